@@ -320,7 +320,9 @@ struct Agent::Impl {
       has_latent = true;
     }
     auto first = torch::full({1}, is_first ? 1.0f : 0.0f, torch::TensorOptions().device(device));
-    latent = rssm().obsStep(latent, prev_action, embed, first, sample).post;
+    // The posterior is always sampled, as DreamerV2's policy does in evaluation too
+    // (eval_state_mean off): trials of one goal differ; `sample` only picks mean actions.
+    latent = rssm().obsStep(latent, prev_action, embed, first, /*sample=*/true).post;
     auto feat = rssm().feat(latent);
     const StrategyConfig& st = cfg.strategy;
     torch::Tensor action;

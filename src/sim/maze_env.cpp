@@ -11,7 +11,7 @@ namespace drs {
 MazeEnv::MazeEnv(WorldSpec spec, int image_size) : WorldEnv(std::move(spec), image_size) {
   if (spec_.type != WorldType::Maze) throw InvalidInput(spec_.file + ": not a maze world");
   renderer_ = std::make_unique<Renderer>(image_size, image_size, sceneBoxes(spec_), spec_.maze.sky,
-                                         FloorStyle{});
+                                         FloorStyle{}, spec_.supersample);
   walls_ = std::make_unique<OdeWalls>(wallBoxes(spec_), spec_.maze.ball_radius);
   ball_ = std::make_unique<OdeBall>(*walls_, spec_.maze.ball_radius);
   placeAtStart();

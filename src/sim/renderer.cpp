@@ -3,6 +3,9 @@
 #include <GL/osmesa.h>
 
 #include <cmath>
+#include <string>
+
+#include "dr_strategy/core/error.hpp"
 
 #include "dr_strategy/sim/gl_context.hpp"
 
@@ -60,10 +63,13 @@ void drawScene(const std::vector<SceneBox>& boxes, FloorStyle floor, unsigned te
 }  // namespace
 
 Renderer::Renderer(int width, int height, const std::vector<SceneBox>& boxes, Color clear,
-                   FloorStyle floor)
-    : ctx_(std::make_unique<GlContext>(width, height)) {
+                   FloorStyle floor, int supersample)
+    : width_(width), height_(height), supersample_(supersample) {
+  if (supersample < 1 || supersample > 8)
+    throw InvalidInput("supersample " + std::to_string(supersample) + " outside 1..8");
+  ctx_ = std::make_unique<GlContext>(width * supersample, height * supersample);
   ctx_->makeCurrent();
-  glViewport(0, 0, width, height);
+  glViewport(0, 0, width * supersample, height * supersample);
   glClearColor(clear.r, clear.g, clear.b, 1.0f);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);
@@ -100,8 +106,8 @@ Renderer::~Renderer() {
   if (texture_) glDeleteTextures(1, &texture_);
 }
 
-int Renderer::width() const { return ctx_->width(); }
-int Renderer::height() const { return ctx_->height(); }
+int Renderer::width() const { return width_; }
+int Renderer::height() const { return height_; }
 
 Image Renderer::topDown(double cx, double cy, double half_w, double half_h) {
   ctx_->makeCurrent();
@@ -122,7 +128,7 @@ Image Renderer::firstPerson(double x, double y, double z, double yaw, double fov
   glLoadIdentity();
   const double near = 0.05, far = 100.0;
   const double top = near * std::tan(fov_deg * M_PI / 360.0);
-  const double right = top * width() / height();
+  const double right = top * width_ / height_;
   glFrustum(-right, right, -top, top, near, far);
   glMatrixMode(GL_MODELVIEW);
   // Eye axes: right s = (sin, -cos, 0), up u = (0, 0, 1), back = -forward = (-cos, -sin, 0).
@@ -136,15 +142,21 @@ Image Renderer::firstPerson(double x, double y, double z, double yaw, double fov
 
 Image Renderer::readImage() {
   glFinish();
-  Image img(width(), height());
+  Image img(width_, height_);
   const std::uint8_t* src = ctx_->rgba();
   std::uint8_t* dst = img.data.data();
-  const size_t n = static_cast<size_t>(width()) * height();
-  for (size_t i = 0; i < n; ++i) {
-    dst[3 * i] = src[4 * i];
-    dst[3 * i + 1] = src[4 * i + 1];
-    dst[3 * i + 2] = src[4 * i + 2];
-  }
+  const int k = supersample_, src_w = width_ * k;
+  const unsigned area = static_cast<unsigned>(k * k);
+  for (int y = 0; y < height_; ++y)
+    for (int x = 0; x < width_; ++x)
+      for (int c = 0; c < 3; ++c) {
+        unsigned sum = 0;
+        for (int dy = 0; dy < k; ++dy) {
+          const std::uint8_t* row = src + 4 * (static_cast<size_t>(y * k + dy) * src_w + x * k) + c;
+          for (int dx = 0; dx < k; ++dx) sum += row[4 * dx];
+        }
+        dst[3 * (static_cast<size_t>(y) * width_ + x) + c] = static_cast<std::uint8_t>((sum + area / 2) / area);
+      }
   return img;
 }
 

@@ -61,7 +61,8 @@ Observation WorldEnv::step(const std::vector<float>& action) {
 RoomsEnv::RoomsEnv(WorldSpec spec, int image_size) : WorldEnv(std::move(spec), image_size) {
   if (spec_.type != WorldType::Rooms) throw InvalidInput(spec_.file + ": not a rooms world");
   FloorStyle floor{spec_.rooms.floor_tile, spec_.rooms.floor_contrast};
-  renderer_ = std::make_unique<Renderer>(image_size, image_size, sceneBoxes(spec_), Color{0, 0, 0}, floor);
+  renderer_ = std::make_unique<Renderer>(image_size, image_size, sceneBoxes(spec_), Color{0, 0, 0}, floor,
+                                         spec_.supersample);
   walls_ = std::make_unique<OdeWalls>(wallBoxes(spec_), spec_.rooms.agent_radius);
   placeAtStart();
 }

@@ -328,6 +328,8 @@ WorldSpec parseRoot(const YamlField& root) {
   if (w.goal_step_limit < 1) ev["step_limit"].fail("expected a positive integer");
   w.goal_trials = ev.get<int>("trials", 3);
   if (w.goal_trials < 1) ev["trials"].fail("expected a positive integer");
+  w.supersample = root.get<int>("supersample", w.supersample);
+  if (w.supersample < 1 || w.supersample > 8) root["supersample"].fail("expected an integer in 1..8");
   if (w.type == WorldType::Kitchen) {
     // Success is per object (kitchen.objects); the agent's start is the arm's home pose.
     parseKitchen(root, w);

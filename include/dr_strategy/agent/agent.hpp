@@ -60,7 +60,8 @@ class Agent {
   /// achiever (or achiever only, per config). Throws InvalidInput for an empty image.
   void beginGoal(const Image& goal);
   /// Feeds the observation that followed the previous action (`is_first` at a stream start)
-  /// and returns the next action. `sample` = false takes the policies' means (evaluation).
+  /// and returns the next action. `sample` = false takes the policies' means (evaluation); the
+  /// latent state is sampled from the posterior either way.
   std::vector<float> act(const Image& obs, bool is_first, bool sample = true);
   /// State of the strategy after the last act().
   const ActInfo& info() const;

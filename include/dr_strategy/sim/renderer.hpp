@@ -22,7 +22,10 @@ struct FloorStyle {
 class Renderer {
  public:
   /// Compiles `boxes` for images of width x height; `clear` is the background (sky) colour.
-  Renderer(int width, int height, const std::vector<SceneBox>& boxes, Color clear, FloorStyle floor);
+  /// With supersample k > 1 it renders k*width x k*height and averages each k x k block, so
+  /// that edges land between pixels and moves smaller than a pixel still change the image.
+  Renderer(int width, int height, const std::vector<SceneBox>& boxes, Color clear, FloorStyle floor,
+           int supersample = 1);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -38,6 +41,7 @@ class Renderer {
  private:
   Image readImage();
   std::unique_ptr<GlContext> ctx_;
+  int width_, height_, supersample_;
   unsigned top_list_ = 0, persp_list_ = 0, texture_ = 0;
 };
 

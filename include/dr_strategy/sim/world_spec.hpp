@@ -156,6 +156,7 @@ struct WorldSpec {
   int episode_length = 1000;
   int goal_step_limit = 1000;
   int goal_trials = 3;
+  int supersample = 2;  ///< rooms and mazes render k x k samples per pixel (1 = none)
   std::vector<Goal> goals;
   SuccessRule success;
   RoomsSpec rooms;  ///< valid if type == Rooms
