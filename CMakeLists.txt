@@ -160,7 +160,7 @@ if(CATKIN_ENABLE_TESTING)
       PROPERTIES ENVIRONMENT "DRS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endfunction()
 
-  drs_gtest(test_core test/core/test_image.cpp test/core/test_yaml_util.cpp)
+  drs_gtest(test_core test/core/test_image.cpp test/core/test_yaml_util.cpp test/core/test_progress.cpp)
   target_link_libraries(test_core PRIVATE drs_core)
   drs_gtest(test_sim test/sim/test_world_spec.cpp test/sim/test_rooms.cpp test/sim/test_maze.cpp
             test/sim/test_renderer.cpp test/sim/test_kitchen.cpp)

@@ -258,7 +258,9 @@ struct Agent::Impl {
           return achiever->act(torch::cat({f, goals}, -1));
         }, H);
         auto pred = wm->model()->embed_head->forward(traj.feat);  // [H + 1, n, E]
-        auto reward = -td->forward(pred.slice(0, 1, H + 1), goals.unsqueeze(0).expand({H, n, E}));
+        auto later = pred.slice(0, 1, H + 1), goal = goals.unsqueeze(0).expand({H, n, E});
+        auto reward = cfg.achiever.reward == "cosine" ? F::cosine_similarity(later, goal, F::CosineSimilarityFuncOptions().dim(-1))
+                                                      : -td->forward(later, goal);
         auto input = torch::cat({traj.feat, goals.unsqueeze(0).expand({H + 1, n, E})}, -1);
         for (const auto& [k, v] : achiever->update(input, reward)) m[k] = v;
         td_traj = pred.detach();
@@ -269,7 +271,13 @@ struct Agent::Impl {
     // Temporal distance on the achiever's own imagined rollouts.
     {
       learn::TdPairs p = learn::temporalDistancePairs(td_traj, cfg.achiever.positives, cfg.achiever.negatives, rng);
-      auto r = td_opt->step((td->forward(p.a, p.b) - p.label).pow(2).mean());
+      auto loss = (td->forward(p.a, p.b) - p.label).pow(2).mean();
+      if (cfg.achiever.td_replay) {
+        learn::TdPairs q = learn::sequenceTdPairs(embed, cfg.achiever.goal_offset, cfg.achiever.positives,
+                                                  cfg.achiever.negatives, rng);
+        loss = loss + (td->forward(q.a, q.b) - q.label).pow(2).mean();
+      }
+      auto r = td_opt->step(loss);
       m["temporal_distance/loss"] = r.loss;
     }
     lap("temporal_distance");

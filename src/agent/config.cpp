@@ -99,13 +99,18 @@ AgentConfig parseAgent(const YamlField& f) {
   }
   if (f.has("achiever")) {
     YamlField g = f["achiever"];
-    g.onlyKeys({"goal_offset", "focused", "td_layers", "td_units", "positives", "negatives", "td_opt"});
+    g.onlyKeys({"goal_offset", "focused", "td_layers", "td_units", "positives", "negatives", "reward",
+                "td_replay", "td_opt"});
     readPos(g, "goal_offset", c.achiever.goal_offset);
     read(g, "focused", c.achiever.focused);
     readPos(g, "td_layers", c.achiever.td_layers);
     readPos(g, "td_units", c.achiever.td_units);
     readPos(g, "positives", c.achiever.positives);
     readNonNeg(g, "negatives", c.achiever.negatives);
+    read(g, "reward", c.achiever.reward);
+    if (c.achiever.reward != "temporal_distance" && c.achiever.reward != "cosine")
+      g["reward"].fail("expected temporal_distance or cosine");
+    read(g, "td_replay", c.achiever.td_replay);
     readOpt(g, "td_opt", c.achiever.td_opt);
   }
   if (f.has("strategy")) {
@@ -208,6 +213,8 @@ YAML::Node toYaml(const AgentConfig& c) {
   ach["td_units"] = c.achiever.td_units;
   ach["positives"] = c.achiever.positives;
   ach["negatives"] = c.achiever.negatives;
+  ach["reward"] = c.achiever.reward;
+  ach["td_replay"] = c.achiever.td_replay;
   ach["td_opt"] = opt(c.achiever.td_opt);
   n["achiever"] = ach;
   YAML::Node st;

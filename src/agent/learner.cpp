@@ -67,7 +67,7 @@ EvalReport evaluate(Agent& agent, Env& env, int trials, const std::string& out_d
     Image goal_img = env.renderState(g.state);
     GoalResult gr;
     gr.name = g.name;
-    double steps_sum = 0;
+    double steps_sum = 0, closest_sum = 0;
     int arrivals = 0;
     for (int t = 0; t < trials; ++t) {
       Observation obs = env.reset(seed + t);
@@ -90,6 +90,10 @@ EvalReport evaluate(Agent& agent, Env& env, int trials, const std::string& out_d
         }
       }
       arrivals += agent.info().highway_arrived;
+      double closest = 1e300;
+      for (const Pose2& p : tr.poses)
+        closest = std::min(closest, std::abs(p.x - g.state.pose.x) + std::abs(p.y - g.state.pose.y));
+      closest_sum += closest;
       gr.trials++;
       if (tr.success) {
         gr.successes++;
@@ -99,27 +103,31 @@ EvalReport evaluate(Agent& agent, Env& env, int trials, const std::string& out_d
     }
     gr.mean_steps = gr.successes ? steps_sum / gr.successes : 0;
     gr.highway_arrivals = static_cast<double>(arrivals) / trials;
+    gr.mean_closest = closest_sum / trials;
+    rep.mean_closest += gr.mean_closest / env.goals().size();
     total += gr.trials;
     wins += gr.successes;
     rep.goals.push_back(gr);
     char line[200];
-    std::snprintf(line, sizeof line, "  %-16s %d/%d  mean steps %6.1f  highway arrived %3.0f%%\n", gr.name.c_str(),
-                  gr.successes, gr.trials, gr.mean_steps, 100 * gr.highway_arrivals);
+    std::snprintf(line, sizeof line, "  %-16s %d/%d  mean steps %6.1f  highway arrived %3.0f%%  closest %6.2f\n",
+                  gr.name.c_str(), gr.successes, gr.trials, gr.mean_steps, 100 * gr.highway_arrivals, gr.mean_closest);
     out << line << std::flush;
   }
   rep.success_rate = total ? static_cast<double>(wins) / total : 0;
   char line[120];
-  std::snprintf(line, sizeof line, "  success rate %.1f%% (%d/%d)\n", 100 * rep.success_rate, wins, total);
+  std::snprintf(line, sizeof line, "  success rate %.1f%% (%d/%d), mean closest approach %.2f\n", 100 * rep.success_rate,
+                wins, total, rep.mean_closest);
   out << line;
 
   if (!out_dir.empty()) {
     fs::create_directories(out_dir);
     std::ostringstream j;
-    j << "{\n  \"world\": \"" << rep.world << "\",\n  \"success_rate\": " << rep.success_rate << ",\n  \"goals\": [\n";
+    j << "{\n  \"world\": \"" << rep.world << "\",\n  \"success_rate\": " << rep.success_rate
+      << ",\n  \"mean_closest\": " << rep.mean_closest << ",\n  \"goals\": [\n";
     for (size_t i = 0; i < rep.goals.size(); ++i) {
       const auto& g = rep.goals[i];
       j << "    {\"name\": \"" << g.name << "\", \"trials\": " << g.trials << ", \"successes\": " << g.successes
-        << ", \"mean_steps\": " << g.mean_steps << ", \"highway_arrivals\": " << g.highway_arrivals << "}"
+        << ", \"mean_steps\": " << g.mean_steps << ", \"highway_arrivals\": " << g.highway_arrivals << ", \"mean_closest\": " << g.mean_closest << "}"
         << (i + 1 < rep.goals.size() ? "," : "") << "\n";
     }
     j << "  ]\n}\n";

@@ -15,11 +15,19 @@ double Progress::elapsed() const {
 
 void Progress::update(std::uint64_t done, const std::string& extra, bool force) {
   auto now = std::chrono::steady_clock::now();
-  if (!force && printed_ && std::chrono::duration<double>(now - last_).count() < interval_) return;
+  const double dt = std::chrono::duration<double>(now - last_).count();
+  if (!force && printed_ && dt < interval_) return;
+  if (!printed_) {
+    const double t = elapsed();
+    rate_ = t > 0 ? done / t : 0.0;
+  } else if (dt > 0 && done >= last_done_) {
+    const double recent = (done - last_done_) / dt;
+    rate_ = intervals_++ > 0 ? 0.5 * rate_ + 0.5 * recent : recent;
+  }
   last_ = now;
+  last_done_ = done;
   printed_ = true;
-  double t = elapsed();
-  double rate = t > 0 ? done / t : 0.0;
+  const double rate = rate_;
   char buf[256];
   if (total_ > 0) {
     double eta = rate > 0 ? (total_ - std::min(done, total_)) / rate : 0.0;

@@ -18,9 +18,11 @@ std::pair<torch::Tensor, torch::Tensor> ActorImpl::dist(const torch::Tensor& inp
 torch::Tensor ActorImpl::act(const torch::Tensor& input, bool sample) {
   auto [mean, std] = dist(input);
   if (!sample) return mean;
-  auto x = mean + std * torch::randn_like(mean);
-  // Clip to the action range; the gradient passes straight through the clip.
-  return x + (x.clamp(-1.0, 1.0) - x).detach();
+  // A Normal clipped to the action range. The clip's own gradient (zero outside the range) is
+  // the exact reparameterised gradient of this distribution, point masses at +-1 included.
+  // A straight-through clip instead hides from the std what saturated samples cost, and the std
+  // then drifts up to its maximum (measured: highway std 1.1 -> 2.1 in 10k frames).
+  return (mean + std * torch::randn_like(mean)).clamp(-1.0, 1.0);
 }
 
 torch::Tensor lambdaReturn(const torch::Tensor& reward, const torch::Tensor& value, double discount,

@@ -69,6 +69,32 @@ TdPairs temporalDistancePairs(const torch::Tensor& traj, int positives, int nega
           torch::tensor(label).to(traj.device())};
 }
 
+TdPairs sequenceTdPairs(const torch::Tensor& seq, int horizon, int positives, int negatives, std::mt19937_64& rng) {
+  const int64_t n = seq.size(0), steps = seq.size(1);
+  std::uniform_int_distribution<int64_t> ut(0, steps - 1), un(0, n - 1);
+  std::vector<int64_t> ai, bi;  // flat indices b * T + t
+  std::vector<float> label;
+  for (int p = 0; p < positives; ++p) {
+    const int64_t b = un(rng), t = ut(rng);
+    std::uniform_int_distribution<int64_t> uk(0, std::min<int64_t>(horizon, steps - 1 - t));
+    const int64_t k = uk(rng);
+    ai.push_back(b * steps + t);
+    bi.push_back(b * steps + t + k);
+    label.push_back(static_cast<float>(k) / horizon);
+  }
+  for (int q = 0; q < negatives && n > 1; ++q) {
+    int64_t b = un(rng), c = un(rng);
+    while (c == b) c = un(rng);
+    ai.push_back(b * steps + ut(rng));
+    bi.push_back(c * steps + ut(rng));
+    label.push_back(static_cast<float>(horizon + 1) / horizon);
+  }
+  auto flat = seq.reshape({n * steps, seq.size(2)});
+  auto opts = torch::TensorOptions().dtype(torch::kInt64);
+  auto ia = torch::tensor(ai, opts).to(seq.device()), ib = torch::tensor(bi, opts).to(seq.device());
+  return {flat.index_select(0, ia), flat.index_select(0, ib), torch::tensor(label).to(seq.device())};
+}
+
 torch::Tensor particleReward(const torch::Tensor& points, int k) {
   const int64_t m = points.size(0);
   const int64_t kk = std::min<int64_t>(k + 1, m);

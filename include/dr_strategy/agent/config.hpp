@@ -61,6 +61,12 @@ struct AchieverConfig {
   bool focused = true;        ///< false: goals drawn at random from the batch (LEXA)
   int td_layers = 4, td_units = 400;
   int positives = 256, negatives = 25;
+  /// Reward: "temporal_distance" (the paper: -predicted steps to the goal) or "cosine" (LEXA's
+  /// alternative: cosine similarity of the predicted embedding and the goal embedding).
+  std::string reward = "temporal_distance";
+  /// Also train the temporal-distance model on replay pairs (real embeddings up to goal_offset
+  /// steps apart, labelled by their offset), not only on the achiever's imagined rollouts.
+  bool td_replay = false;
   learn::OptimConfig td_opt{3e-4, 1e-5, 100, 1e-6};
 };
 

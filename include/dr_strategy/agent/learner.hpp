@@ -36,6 +36,7 @@ struct GoalResult {
   int trials = 0, successes = 0;
   double mean_steps = 0;        ///< mean steps of the successful trials
   double highway_arrivals = 0;  ///< fraction of trials whose highway phase arrived
+  double mean_closest = 0;      ///< closest L1 approach to the goal position, mean over trials
 };
 
 /// A whole evaluation.
@@ -43,6 +44,7 @@ struct EvalReport {
   std::string world;
   std::vector<GoalResult> goals;
   double success_rate = 0;  ///< successes / trials over all goals
+  double mean_closest = 0;  ///< GoalResult::mean_closest averaged over goals
 };
 
 /// What the training loop reports after every env step (and for the first observation).

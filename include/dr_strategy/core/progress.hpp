@@ -12,7 +12,9 @@ class Progress {
  public:
   /// `total` = 0 means unknown (no percentage or ETA).
   Progress(std::string label, std::uint64_t total, std::ostream& out, double interval_s = 2.0);
-  /// Reports `done` units finished; prints if the interval has passed or `force` is set.
+  /// Reports `done` units finished; prints if the interval has passed or `force` is set. The
+  /// rate (and the ETA from it) is the recent one, smoothed over the last prints, so that a fast
+  /// start (seed frames, a resumed count) does not inflate it.
   void update(std::uint64_t done, const std::string& extra = "", bool force = false);
   /// Seconds since construction.
   double elapsed() const;
@@ -24,6 +26,9 @@ class Progress {
   double interval_;
   std::chrono::steady_clock::time_point start_, last_;
   bool printed_ = false;
+  std::uint64_t last_done_ = 0;
+  double rate_ = 0.0;  ///< units/s: overall at the first print, then smoothed over intervals
+  int intervals_ = 0;
 };
 
 }  // namespace drs

@@ -1,7 +1,7 @@
 #pragma once
 // Actor-critic learned in imagination (DreamerV2 style), shared by the highway, explorer and
 // achiever policies. Continuous actions: truncated-normal actor (clipped sample with
-// straight-through gradients), gradients of the lambda-return through the dynamics.
+// the clip's own gradient), gradients of the lambda-return through the dynamics.
 //
 // Shapes: H = horizon, N = imagined trajectories, I = policy input size (feature ++ condition),
 // A = action dimension.
@@ -35,7 +35,7 @@ class ActorImpl : public torch::nn::Module {
   ActorImpl(const ActorCriticSpec& s);
   /// [N..., I] -> {mean, std}, each [N..., A].
   std::pair<torch::Tensor, torch::Tensor> dist(const torch::Tensor& input);
-  /// A reparameterised sample clipped to [-1, 1] (straight-through), or the mean.
+  /// A reparameterised sample clipped to [-1, 1] (the clip's gradient, exact for a clipped Normal), or the mean.
   torch::Tensor act(const torch::Tensor& input, bool sample);
  private:
   Mlp net_{nullptr};

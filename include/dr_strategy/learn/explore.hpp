@@ -44,6 +44,10 @@ struct TdPairs {
   torch::Tensor a, b, label;
 };
 TdPairs temporalDistancePairs(const torch::Tensor& traj, int positives, int negatives, std::mt19937_64& rng);
+/// The same from real sequences [B, T, E] (batch-major, as replay gives them): `positives` pairs
+/// (t, t + k) of one sequence with k uniform in 0..min(horizon, T - 1 - t), labelled k / horizon,
+/// and `negatives` pairs from different sequences labelled (horizon + 1) / horizon.
+TdPairs sequenceTdPairs(const torch::Tensor& seq, int horizon, int positives, int negatives, std::mt19937_64& rng);
 
 /// Particle-based novelty of the highway reward: each point's mean distance to its k nearest
 /// other points, minus 1e-4, clipped at 0. points [M, D] -> [M].
