@@ -188,3 +188,26 @@ TEST(ActorCritic, LearnsAToyTaskInImagination) {
   EXPECT_GT(after, before + 0.1) << "before " << before << " after " << after;
   EXPECT_GT(after, -0.05) << "the policy should nearly solve the toy task";
 }
+
+TEST(ActorCritic, StdShrinksWhenTheBestActionIsAtTheBound) {
+  // Reward = the action itself: the best policy puts all its mass at +1, so the std must fall.
+  // (With a straight-through clip the saturated samples hide their cost and the std does not.)
+  torch::manual_seed(0);
+  ActorCriticSpec spec;
+  spec.input = 1;
+  spec.action_dim = 1;
+  spec.layers = 1;
+  spec.units = 16;
+  spec.actor_opt.lr = 1e-2;
+  ActorCritic ac("bound", spec, torch::kCPU);
+  auto x = torch::ones({512, 1});
+  const double std0 = ac.actor->dist(x).second.mean().item<double>();
+  for (int i = 0; i < 200; ++i) {
+    auto a = ac.act(x, true);
+    ac.update(torch::stack({x, x}, 0), a.transpose(0, 1));  // [H = 1, N] reward
+  }
+  auto [mean, std] = ac.actor->dist(x);
+  EXPECT_GT(mean.mean().item<double>(), 0.9);
+  // Measured: 0.93 -> 0.10 (the min std is 0.1); with the straight-through clip 0.93 -> 0.40.
+  EXPECT_LT(std.mean().item<double>(), 0.2) << "std " << std0 << " -> " << std.mean().item<double>();
+}
