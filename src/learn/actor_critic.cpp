@@ -29,9 +29,10 @@ torch::Tensor lambdaReturn(const torch::Tensor& reward, const torch::Tensor& val
                            double lambda) {
   const int64_t h = reward.size(0);
   std::vector<torch::Tensor> out(h);
-  torch::Tensor next = value[h];
+  const auto r = reward.unbind(0), v = value.unbind(0);  // one backward each, not h selects
+  torch::Tensor next = v[h];
   for (int64_t t = h - 1; t >= 0; --t) {
-    next = reward[t] + discount * ((1.0 - lambda) * value[t + 1] + lambda * next);
+    next = r[t] + discount * ((1.0 - lambda) * v[t + 1] + lambda * next);
     out[t] = next;
   }
   return torch::stack(out, 0);

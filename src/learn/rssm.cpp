@@ -93,13 +93,16 @@ RssmObservation RssmImpl::observe(const torch::Tensor& embed, const torch::Tenso
   post_stoch.reserve(T);
   deters.reserve(T);
   prior_logits.reserve(T);
+  // unbind, not [t]: the backward of T selects would add T full-size gradients (O(T^2) work);
+  // unbind's backward stacks them once.
+  const auto pre_a_t = pre_a.unbind(0), pre_e_t = pre_e.unbind(0), mask_t = mask.unbind(0);
   for (int64_t t = 0; t < T; ++t) {
-    auto m = mask[t];
-    auto x = torch::elu(torch::addmm(pre_a[t], state.stoch.flatten(1), w_stoch_t) * m + img_in_->bias);
+    const auto& m = mask_t[t];
+    auto x = torch::elu(torch::addmm(pre_a_t[t], state.stoch.flatten(1), w_stoch_t) * m + img_in_->bias);
     auto deter = cell_->forwardProjected(torch::matmul(x, gru_x_t), state.deter * m);
     auto prior_h = torch::elu(img_out_->forward(deter));
     prior_logits.push_back(img_dist_->forward(prior_h).view({B, c_.stoch, c_.classes}));
-    auto h = torch::elu(torch::addmm(pre_e[t], deter, w_deter_t));
+    auto h = torch::elu(torch::addmm(pre_e_t[t], deter, w_deter_t));
     auto logits = obs_dist_->forward(h).view({B, c_.stoch, c_.classes});
     auto stoch = sampleStraightThrough(logits, sample);
     post_logits.push_back(logits);
