@@ -135,11 +135,11 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   if (hooks.on_step) hooks.on_step(agent, TrainStep{obs, zeros, st.frames, false, nullptr});
   agent.beginExplore();
   std::ofstream metrics(o.out + "/metrics.jsonl", std::ios::app);
-  Progress progress("train", o.frames, out, 10.0);
+  const std::uint64_t start_frames = st.frames;
+  Progress progress("train", o.frames, out, 10.0, start_frames);
   Metrics last;
   std::uint64_t next_ckpt = st.frames + cfg.train.checkpoint_every;
   std::uint64_t next_eval = cfg.train.eval_every > 0 ? st.frames + cfg.train.eval_every : ~0ull;
-  const std::uint64_t start_frames = st.frames;
   std::uint64_t highway_picks = 0, highway_arrivals = 0;
   Phase prev_phase = Phase::Explorer;
   auto checkpoint = [&] {
@@ -184,7 +184,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
         << fmt(last["explorer/return"]) << " ach ret " << fmt(last["achiever/return"]) << " | lm "
         << static_cast<int>(last["landmarks/in_use"]) << " arrive " << highway_arrivals << "/" << highway_picks
         << " phase " << phaseName(agent.info().phase);
-      progress.update(st.frames - start_frames, x.str());
+      progress.update(st.frames, x.str());
     }
     if (!last.empty() && agent.updates() % 50 == 0 && st.frames % cfg.train.train_every == 0) {
       metrics << "{\"frames\": " << st.frames << ", \"updates\": " << agent.updates();
@@ -212,7 +212,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
     out << "stopped at frame " << st.frames << "; checkpoint " << ckpt << " (resume with the same options)\n";
     return 0;
   }
-  progress.update(st.frames - start_frames, "done", true);
+  progress.update(st.frames, "done", true);
   if (o.final_eval && hooks.evaluate) {
     EvalReport r = hooks.evaluate(agent, o.out + "/eval");
     out << "final success rate " << std::fixed << std::setprecision(1) << 100 * r.success_rate << "% ("

@@ -5,9 +5,10 @@
 
 namespace drs {
 
-Progress::Progress(std::string label, std::uint64_t total, std::ostream& out, double interval_s)
+Progress::Progress(std::string label, std::uint64_t total, std::ostream& out, double interval_s,
+                   std::uint64_t start)
     : label_(std::move(label)), total_(total), out_(out), interval_(interval_s),
-      start_(std::chrono::steady_clock::now()), last_(start_) {}
+      start_(std::chrono::steady_clock::now()), last_(start_), start_done_(start), last_done_(start) {}
 
 double Progress::elapsed() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -19,7 +20,7 @@ void Progress::update(std::uint64_t done, const std::string& extra, bool force) 
   if (!force && printed_ && dt < interval_) return;
   if (!printed_) {
     const double t = elapsed();
-    rate_ = t > 0 ? done / t : 0.0;
+    rate_ = t > 0 && done > start_done_ ? (done - start_done_) / t : 0.0;
   } else if (dt > 0 && done >= last_done_) {
     const double recent = (done - last_done_) / dt;
     rate_ = intervals_++ > 0 ? 0.5 * rate_ + 0.5 * recent : recent;

@@ -28,3 +28,12 @@ TEST(Progress, RateFollowsRecentWorkAfterAFastStart) {
   EXPECT_LT(rate, 100.0) << out.str();
   EXPECT_NE(out.str().find("train 100010/1000000 (10%)"), std::string::npos) << out.str();
 }
+
+TEST(Progress, AResumedCountShowsButDoesNotCountInTheRate) {
+  std::ostringstream out;
+  Progress p("train", 100000, out, 0.0, /*start=*/50000);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  p.update(50010);  // 10 units in 0.2 s, not 50,010
+  EXPECT_NE(out.str().find("train 50010/100000 (50%)"), std::string::npos) << out.str();
+  EXPECT_LT(lastRate(out.str()), 100.0) << out.str();
+}
