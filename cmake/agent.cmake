@@ -32,7 +32,8 @@ set(DRS_WITH_AGENT ON)
 function(drs_agent_tests)
   drs_gtest(test_agent
     ${PROJECT_SOURCE_DIR}/test/agent/test_modules.cpp
-    ${PROJECT_SOURCE_DIR}/test/agent/test_agent.cpp)
+    ${PROJECT_SOURCE_DIR}/test/agent/test_agent.cpp
+    ${PROJECT_SOURCE_DIR}/test/agent/test_learning.cpp)
   target_link_libraries(test_agent PRIVATE drs_train)
   target_precompile_headers(test_agent PRIVATE <torch/torch.h>)
 endfunction()

@@ -1,0 +1,57 @@
+// Learning end to end on a tiny world (test/data/tiny_room.yaml, tiny preset): after training,
+// the achiever gets closer to nearby goal images than the same agent did before training.
+//
+// DISABLED: the agent does not pass it yet. Measured (one thread, seed 0, 1,180 updates, about
+// 110 s): mean closest approach 1.39 before and 1.43 after (4 trials per goal); a run of the same
+// training evaluated with 2 trials gave 1.07, so the difference is evaluation noise. The trained
+// achiever's trajectories barely depend on the goal (issue 5's note). Enable it when it passes.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "dr_strategy/agent/learner.hpp"
+#include "dr_strategy/sim/make_env.hpp"
+
+using namespace drs;
+using namespace drs::agent;
+namespace fs = std::filesystem;
+
+namespace {
+EvalReport evalRun(const std::string& run_dir, const std::string& world) {
+  auto agent = loadRun(run_dir, 1);
+  EnvOptions eo;
+  eo.image_size = agent->imageSize();
+  auto env = makeEnv(world, eo);
+  std::ostringstream quiet;
+  return evaluate(*agent, *env, 4, "", quiet, 0);
+}
+}  // namespace
+
+TEST(Learning, DISABLED_AchieverGetsCloserToNearbyGoalsAfterTraining) {
+  const char* src = std::getenv("DRS_SOURCE_DIR");
+  ASSERT_NE(src, nullptr) << "DRS_SOURCE_DIR is set by ctest";
+  TrainOptions o;
+  o.world = std::string(src) + "/test/data/tiny_room.yaml";
+  o.preset = "tiny";
+  o.seed = 0;
+  o.threads = 1;  // deterministic, and no OpenMP spin-waiting when the machine is loaded
+  o.final_eval = false;
+  // The achiever alone (no landmark first).
+  o.overrides = {"agent.strategy.strategic_achieve=false"};
+  o.out = (fs::temp_directory_path() / "drs_learning_test").string();
+  fs::remove_all(o.out);
+  std::ostringstream log;
+  o.frames = 200;  // the seed frames: no update yet
+  ASSERT_EQ(train(o, log), 0) << log.str();
+  EvalReport before = evalRun(o.out, o.world);
+  o.frames = 12000;  // resumes the same run: 1,180 updates
+  ASSERT_EQ(train(o, log), 0) << log.str();
+  EvalReport after = evalRun(o.out, o.world);
+  // Start: 1.5 (the four axis goals) to 2.0 (the diagonal ones) from every goal.
+  EXPECT_LT(after.mean_closest, before.mean_closest - 0.2)
+      << "closest approach before " << before.mean_closest << ", after " << after.mean_closest;
+  EXPECT_GE(after.success_rate, before.success_rate);
+  fs::remove_all(o.out);
+}
