@@ -131,6 +131,36 @@ TEST(Rewards, TemporalDistanceLabels) {
   }
 }
 
+TEST(Rewards, TemporalDistanceLabelsFromReplaySequences) {
+  // Real sequences [B = 3, T = 10, E = 2] encoding (sequence, t); horizon 4 < T - 1.
+  const int64_t b = 3, t = 10;
+  auto seq = torch::zeros({b, t, 2});
+  for (int64_t i = 0; i < b; ++i)
+    for (int64_t k = 0; k < t; ++k) {
+      seq[i][k][0] = static_cast<float>(i);
+      seq[i][k][1] = static_cast<float>(k);
+    }
+  std::mt19937_64 rng(4);
+  TdPairs p = sequenceTdPairs(seq, 4, 300, 20, rng);
+  ASSERT_EQ(p.label.size(0), 320);
+  int far = 0;
+  for (int64_t n = 0; n < 320; ++n) {
+    double sa = p.a[n][0].item<double>(), sb = p.b[n][0].item<double>();
+    double ta = p.a[n][1].item<double>(), tb = p.b[n][1].item<double>();
+    if (n < 300) {
+      EXPECT_EQ(sa, sb);
+      EXPECT_GE(tb - ta, 0);
+      EXPECT_LE(tb - ta, 4);
+      EXPECT_NEAR(p.label[n].item<double>(), (tb - ta) / 4.0, 1e-6);
+      far += tb - ta == 4;
+    } else {
+      EXPECT_NE(sa, sb);
+      EXPECT_NEAR(p.label[n].item<double>(), 5.0 / 4.0, 1e-6);
+    }
+  }
+  EXPECT_GT(far, 0);  // the horizon itself is reached
+}
+
 TEST(Rewards, FocusedSamplingOffsetsWrapWithinTheSequence) {
   auto x = torch::arange(20).reshape({2, 10});  // x[b, t] = 10 b + t
   auto y = shiftTime(x, 3);

@@ -63,3 +63,30 @@ TEST(Renderer, FirstPersonLooksAlongYaw) {
   EXPECT_EQ(other.topDown(0, 0, 1, 1).at(8, 8)[1], 255);
   EXPECT_EQ(r.firstPerson(0, 0, 0.5, 0.0, 60).data, east.data);
 }
+
+TEST(Renderer, SupersamplingShowsMovesSmallerThanAPixel) {
+  // Red floor left of x = 0, blue right; a 16-pixel window 2 units wide (a pixel = 0.125 units).
+  std::vector<SceneBox> boxes = {box(-5, -5, -0.1, 0, 5, 0, kRed, BoxKind::Floor),
+                                 box(0, -5, -0.1, 5, 5, 0, kBlue, BoxKind::Floor)};
+  auto edgeColumns = [&](int k, double cx) {
+    Renderer r(16, 16, boxes, Color{0, 0, 0}, FloorStyle{}, k);
+    Image img = r.topDown(cx, 0, 1, 1);
+    EXPECT_EQ(img.width, 16);
+    EXPECT_EQ(img.height, 16);
+    std::vector<int> red;
+    for (int x = 0; x < 16; ++x) red.push_back(img.at(x, 8)[0]);
+    return red;
+  };
+  // The edge sits at x = 0 in the world; moving the window by 0.06 units (half a pixel) moves
+  // it by half a pixel. With 1 sample per pixel the image may not change at all; with 2 x 2
+  // samples the edge pixel turns half red.
+  auto a2 = edgeColumns(2, 0.0), b2 = edgeColumns(2, 0.0625);
+  EXPECT_NE(a2, b2);
+  bool blended = false;
+  for (int v : b2) blended |= v > 60 && v < 195;
+  EXPECT_TRUE(blended) << "an edge pixel averages red and blue";
+  // The image keeps its size and its colours away from the edge.
+  EXPECT_EQ(a2.front(), 255);
+  EXPECT_EQ(a2.back(), 0);
+  EXPECT_THROW(Renderer(16, 16, boxes, Color{0, 0, 0}, FloorStyle{}, 9), std::exception);
+}
