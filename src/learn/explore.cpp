@@ -43,56 +43,59 @@ torch::Tensor TemporalDistanceImpl::forward(const torch::Tensor& a, const torch:
   return net->forward(torch::cat({a, b}, -1)).squeeze(-1);
 }
 
+namespace {
+// Index pairs into a flattened [rows, E] tensor, with their labels.
+struct PairList {
+  std::vector<int64_t> a, b;
+  std::vector<float> label;
+  void add(int64_t i, int64_t j, float l) {
+    a.push_back(i);
+    b.push_back(j);
+    label.push_back(l);
+  }
+  TdPairs gather(const torch::Tensor& flat) const {
+    auto opts = torch::TensorOptions().dtype(torch::kInt64);
+    auto ia = torch::tensor(a, opts).to(flat.device()), ib = torch::tensor(b, opts).to(flat.device());
+    return {flat.index_select(0, ia), flat.index_select(0, ib), torch::tensor(label).to(flat.device())};
+  }
+};
+}  // namespace
+
 TdPairs temporalDistancePairs(const torch::Tensor& traj, int positives, int negatives, std::mt19937_64& rng) {
   const int64_t steps = traj.size(0), n = traj.size(1), h = steps - 1;
   std::uniform_int_distribution<int64_t> ut(0, steps - 1), un(0, n - 1);
-  std::vector<int64_t> ai, bi;  // flat indices t * n + traj
-  std::vector<float> label;
+  PairList pl;  // flat indices t * n + trajectory
   for (int p = 0; p < positives; ++p) {
     int64_t i = ut(rng), j = ut(rng), k = un(rng);
     if (i > j) std::swap(i, j);
-    ai.push_back(i * n + k);
-    bi.push_back(j * n + k);
-    label.push_back(static_cast<float>(j - i) / h);
+    pl.add(i * n + k, j * n + k, static_cast<float>(j - i) / h);
   }
   for (int q = 0; q < negatives && n > 1; ++q) {
     int64_t k = un(rng), m = un(rng);
     while (m == k) m = un(rng);
-    ai.push_back(ut(rng) * n + k);
-    bi.push_back(ut(rng) * n + m);
-    label.push_back(static_cast<float>(h + 1) / h);
+    const int64_t i = ut(rng) * n + k;
+    pl.add(i, ut(rng) * n + m, static_cast<float>(h + 1) / h);
   }
-  auto flat = traj.reshape({steps * n, traj.size(2)});
-  auto opts = torch::TensorOptions().dtype(torch::kInt64);
-  auto ia = torch::tensor(ai, opts).to(traj.device()), ib = torch::tensor(bi, opts).to(traj.device());
-  return {flat.index_select(0, ia), flat.index_select(0, ib),
-          torch::tensor(label).to(traj.device())};
+  return pl.gather(traj.reshape({steps * n, traj.size(2)}));
 }
 
 TdPairs sequenceTdPairs(const torch::Tensor& seq, int horizon, int positives, int negatives, std::mt19937_64& rng) {
   const int64_t n = seq.size(0), steps = seq.size(1);
   std::uniform_int_distribution<int64_t> ut(0, steps - 1), un(0, n - 1);
-  std::vector<int64_t> ai, bi;  // flat indices b * T + t
-  std::vector<float> label;
+  PairList pl;  // flat indices b * T + t
   for (int p = 0; p < positives; ++p) {
     const int64_t b = un(rng), t = ut(rng);
     std::uniform_int_distribution<int64_t> uk(0, std::min<int64_t>(horizon, steps - 1 - t));
     const int64_t k = uk(rng);
-    ai.push_back(b * steps + t);
-    bi.push_back(b * steps + t + k);
-    label.push_back(static_cast<float>(k) / horizon);
+    pl.add(b * steps + t, b * steps + t + k, static_cast<float>(k) / horizon);
   }
   for (int q = 0; q < negatives && n > 1; ++q) {
     int64_t b = un(rng), c = un(rng);
     while (c == b) c = un(rng);
-    ai.push_back(b * steps + ut(rng));
-    bi.push_back(c * steps + ut(rng));
-    label.push_back(static_cast<float>(horizon + 1) / horizon);
+    const int64_t i = b * steps + ut(rng);
+    pl.add(i, c * steps + ut(rng), static_cast<float>(horizon + 1) / horizon);
   }
-  auto flat = seq.reshape({n * steps, seq.size(2)});
-  auto opts = torch::TensorOptions().dtype(torch::kInt64);
-  auto ia = torch::tensor(ai, opts).to(seq.device()), ib = torch::tensor(bi, opts).to(seq.device());
-  return {flat.index_select(0, ia), flat.index_select(0, ib), torch::tensor(label).to(seq.device())};
+  return pl.gather(seq.reshape({n * steps, seq.size(2)}));
 }
 
 torch::Tensor particleReward(const torch::Tensor& points, int k) {
