@@ -21,6 +21,20 @@ namespace drs {
 
 namespace fs = std::filesystem;
 
+namespace {
+// The service response and the action result carry the same outcome fields.
+template <typename Msg>
+void copyOutcome(const GoalOutcome& o, Msg& m) {
+  m.reached = o.reached;
+  m.steps = o.steps;
+  m.landmark = o.landmark;
+  m.switch_step = o.switch_step;
+  m.distance = o.distance;
+  m.highway_arrived = o.highway_arrived;
+  m.message = o.message;
+}
+}  // namespace
+
 AgentNodeParams AgentNodeParams::fromParams(const ros::NodeHandle& pnh) {
   AgentNodeParams p;
   pnh.param("mode", p.mode, p.mode);
@@ -407,13 +421,7 @@ bool AgentNode::onService(dr_strategy::ReachGoalImage::Request& req, dr_strategy
     Image goal = goalImage(req.goal);
     GoalOutcome o = runGoal(goal, req.max_steps, req.reach_distance, [] { return !ros::ok(); }, nullptr);
     res.success = true;
-    res.reached = o.reached;
-    res.steps = o.steps;
-    res.landmark = o.landmark;
-    res.switch_step = o.switch_step;
-    res.distance = o.distance;
-    res.highway_arrived = o.highway_arrived;
-    res.message = o.message;
+    copyOutcome(o, res);
   } catch (const std::exception& e) {
     res.success = false;
     res.message = e.what();
@@ -457,13 +465,7 @@ void AgentNode::onAction(const dr_strategy::ReachGoalImageGoalConstPtr& goal) {
           fb.pose = toPoseMsg(pose);
           action_->publishFeedback(fb);
         });
-    result.reached = o.reached;
-    result.steps = o.steps;
-    result.landmark = o.landmark;
-    result.switch_step = o.switch_step;
-    result.distance = o.distance;
-    result.highway_arrived = o.highway_arrived;
-    result.message = o.message;
+    copyOutcome(o, result);
     if (o.preempted) action_->setPreempted(result, o.message);
     else action_->setSucceeded(result, o.message);
   } catch (const std::exception& e) {
