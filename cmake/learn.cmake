@@ -16,6 +16,7 @@ set(DRS_LEARN_TORCH_SOURCES
   ${PROJECT_SOURCE_DIR}/src/learn/rssm.cpp
   ${PROJECT_SOURCE_DIR}/src/learn/world_model.cpp
   ${PROJECT_SOURCE_DIR}/src/learn/optim.cpp
+  ${PROJECT_SOURCE_DIR}/src/learn/random.cpp
   ${PROJECT_SOURCE_DIR}/src/learn/checkpoint.cpp
   ${PROJECT_SOURCE_DIR}/src/learn/wm_trainer.cpp
   ${PROJECT_SOURCE_DIR}/src/learn/wm_tools.cpp)
@@ -39,7 +40,9 @@ endif()
 add_library(drs_learn ${DRS_LEARN_SOURCES} ${DRS_LEARN_TORCH_SOURCES})
 target_include_directories(drs_learn PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(drs_learn PRIVATE ${DRS_WARN})
-target_link_libraries(drs_learn PUBLIC drs_core ${TORCH_LIBRARIES})
+# OpenMP: per-thread intra-op thread counts (learn/random.hpp); torch itself runs on libgomp.
+find_package(OpenMP REQUIRED)
+target_link_libraries(drs_learn PUBLIC drs_core ${TORCH_LIBRARIES} PRIVATE OpenMP::OpenMP_CXX)
 set_target_properties(drs_learn PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(drs_learn PRIVATE DRS_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 # One TU with <torch/torch.h> costs ~15 s; share the parse through a precompiled header.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <cmath>
 #include <cstring>
 #include <numeric>
@@ -16,6 +17,7 @@
 #include "dr_strategy/learn/checkpoint.hpp"
 #include "dr_strategy/learn/explore.hpp"
 #include "dr_strategy/learn/landmarks.hpp"
+#include "dr_strategy/learn/random.hpp"
 #include "dr_strategy/learn/wm_trainer.hpp"
 #include "dr_strategy/learn/world_model.hpp"
 
@@ -85,6 +87,10 @@ struct Agent::Impl {
   std::int64_t steps_since_pick = -1;
   std::vector<double> curiosity;
   std::string trace_path;  // profile the next update into this chrome trace
+  bool tracing = false;    // this update is profiled: one thread, so the trace holds every op
+
+  // Run the policy phases on two lanes (CPU, two or more threads, not profiling).
+  bool sideBySide() const { return run.threads >= 2 && device.is_cpu() && !tracing; }
 
   Impl(const learn::RunConfig& r, const AgentConfig& c) : run(r), cfg(c) {
     wm = std::make_unique<learn::WorldModelTrainer>(run);
@@ -200,21 +206,33 @@ struct Agent::Impl {
 
     torch::Tensor td_traj;  // achiever's predicted embeddings, for the temporal-distance model
     {
-      // The policies learn through the frozen models.
+      // The policies learn through the frozen models. The three phases are independent: each
+      // draws from its own generator (seeded here, in a fixed order), so they give the same
+      // result whether they run one after the other or side by side.
       learn::FreezeGuard freeze({wm->model().get(), landmarks.get(), ensemble.get(), td.get()});
       const int H = cfg.imagine.horizon;
       auto sel = subsetIndex(B * T, cfg.imagine.starts);
       RssmState start = select(flat, sel);
       const int64_t n = sel.size(0);
       auto lm_all = landmarks->landmarkDeters();  // [N, D]
+      auto lm_starts = subsetIndex(N, cfg.explorer.landmark_starts);
+      const std::uint64_t seed_hw = rng(), seed_ex = rng(), seed_ach = rng();
+      Metrics m_hw, m_ex, m_ach;
+      using Clock = std::chrono::steady_clock;
+      auto timed = [](Metrics& mm, const char* name, auto&& body) {
+        auto t0 = Clock::now();
+        body();
+        mm[std::string("time/") + name] = std::chrono::duration<double>(Clock::now() - t0).count();
+      };
 
       // Highway: target = landmark 15 steps later; where that is the current one, a random
       // landmark from the batch's assignments.
-      {
+      auto highwayPhase = [&] {
+        learn::GeneratorScope gen(seed_hw);
         auto idx = lo.index.reshape({B, T});
         auto target = learn::shiftTime(idx, cfg.highway.target_offset).reshape({-1});
         auto same = target == lo.index;
-        auto pick = torch::randint(B * T, {B * T}, torch::TensorOptions().dtype(torch::kInt64).device(device));
+        auto pick = learn::randomIndex(B * T, B * T, device);
         target = torch::where(same, lo.index.index_select(0, pick), target).index_select(0, sel);
         auto cond = F::one_hot(target, N).to(torch::kFloat);
         auto traj = rssm().imagine(start, [&](const torch::Tensor& f) {
@@ -226,46 +244,75 @@ struct Agent::Impl {
         auto knn = learn::particleReward(deters.reshape({H * n, D}), cfg.highway.knn).reshape({H, n});
         auto reward = reach + cfg.highway.knn_scale * knn;
         auto input = torch::cat({traj.feat, cond.unsqueeze(0).expand({H + 1, n, N})}, -1);
-        for (const auto& [k, v] : highway->update(input, reward)) m[k] = v;
-        m["highway/reach"] = reach.mean().item<double>();
-        m["highway/knn"] = knn.mean().item<double>();
-      }
-      lap("highway");
+        m_hw = highway->update(input, reward);
+        m_hw["highway/reach"] = reach.mean().item<double>();
+        m_hw["highway/knn"] = knn.mean().item<double>();
+      };
 
       // Explorer: from every landmark and the replay states; disagreement reward.
-      {
+      auto explorerPhase = [&] {
+        learn::GeneratorScope gen(seed_ex);
         // Landmark states: decoded deter plus a prior sample of the stochastic part.
-        RssmState lstart = select(rssm().priorFromDeter(lm_all, true), subsetIndex(N, cfg.explorer.landmark_starts));
+        RssmState lstart = select(rssm().priorFromDeter(lm_all, true), lm_starts);
         RssmState both{torch::cat({lstart.logits, start.logits}), torch::cat({lstart.stoch, start.stoch}),
                        torch::cat({lstart.deter, start.deter})};
         auto traj = rssm().imagine(both, [&](const torch::Tensor& f) { return explorer->act(f); }, H);
         auto x = torch::cat({traj.feat.slice(0, 0, H), traj.action.slice(0, 1, H + 1)}, -1);
         auto reward = ensemble->disagreement(x);  // [H, n + N]
-        for (const auto& [k, v] : explorer->update(traj.feat, reward)) m[k] = v;
-      }
-      lap("explorer");
+        m_ex = explorer->update(traj.feat, reward);
+      };
 
-      // Achiever: goal = encoder embedding 15 steps later (focused) or any state of the batch.
-      {
-        torch::Tensor goals;
-        if (cfg.achiever.focused) {
-          goals = learn::shiftTime(embed, cfg.achiever.goal_offset).reshape({-1, E}).index_select(0, sel);
-        } else {
-          auto pick = torch::randint(B * T, {n}, torch::TensorOptions().dtype(torch::kInt64).device(device));
-          goals = embed.reshape({-1, E}).index_select(0, pick);
-        }
+      // Achiever: goal = the replay state goal_offset steps later in the same sequence (focused;
+      // wrapping round to its start) or any state of the batch.
+      auto achieverPhase = [&] {
+        learn::GeneratorScope gen(seed_ach);
+        torch::Tensor gidx;  // [n] indices into the flattened batch
+        if (cfg.achiever.focused)
+          gidx = sel.div(T, "floor") * T + (sel.remainder(T) + cfg.achiever.goal_offset).remainder(T);
+        else
+          gidx = learn::randomIndex(B * T, n, device);
+        auto goals = embed.reshape({-1, E}).index_select(0, gidx);
         auto traj = rssm().imagine(start, [&](const torch::Tensor& f) {
           return achiever->act(torch::cat({f, goals}, -1));
         }, H);
-        auto pred = wm->model()->embed_head->forward(traj.feat);  // [H + 1, n, E]
-        auto later = pred.slice(0, 1, H + 1), goal = goals.unsqueeze(0).expand({H, n, E});
-        auto reward = cfg.achiever.reward == "cosine" ? F::cosine_similarity(later, goal, F::CosineSimilarityFuncOptions().dim(-1))
-                                                      : -td->forward(later, goal);
+        const bool td_reward = cfg.achiever.reward == "temporal_distance";
+        torch::Tensor reward, pred;
+        if (cfg.achiever.reward == "deter") {
+          auto goal_deter = flat.deter.index_select(0, gidx);  // [n, D]
+          reward = -(traj.state.deter.slice(0, 1, H + 1) - goal_deter.unsqueeze(0)).norm(2, -1);
+          torch::NoGradGuard ng;  // the embeddings only feed the temporal-distance model
+          pred = wm->model()->embed_head->forward(traj.feat.detach());
+        } else {
+          pred = wm->model()->embed_head->forward(traj.feat);  // [H + 1, n, E]
+          auto later = pred.slice(0, 1, H + 1), goal = goals.unsqueeze(0).expand({H, n, E});
+          reward = td_reward ? -td->forward(later, goal)
+                             : F::cosine_similarity(later, goal, F::CosineSimilarityFuncOptions().dim(-1));
+        }
         auto input = torch::cat({traj.feat, goals.unsqueeze(0).expand({H + 1, n, E})}, -1);
-        for (const auto& [k, v] : achiever->update(input, reward)) m[k] = v;
+        m_ach = achiever->update(input, reward);
         td_traj = pred.detach();
+      };
+
+      if (sideBySide()) {
+        // Highway and achiever gain little from a second thread, the explorer (its ensemble)
+        // more: explorer on one lane, highway then achiever on the other, one thread each.
+        auto ex = std::async(std::launch::async, [&] {
+          learn::IntraOpThreads one(1);
+          timed(m_ex, "explorer", explorerPhase);
+        });
+        {
+          learn::IntraOpThreads one(1);
+          timed(m_hw, "highway", highwayPhase);
+          timed(m_ach, "achiever", achieverPhase);
+        }
+        ex.get();
+      } else {
+        timed(m_hw, "highway", highwayPhase);
+        timed(m_ex, "explorer", explorerPhase);
+        timed(m_ach, "achiever", achieverPhase);
       }
-      lap("achiever");
+      for (const Metrics* part : {&m_hw, &m_ex, &m_ach}) m.insert(part->begin(), part->end());
+      lap("policies");
     }
 
     // Temporal distance on the achiever's own imagined rollouts.
@@ -471,6 +518,8 @@ Metrics Agent::update(const ReplayBuffer& replay) {
   std::string path;
   std::swap(path, impl_->trace_path);
   torch::autograd::profiler::RecordProfile guard(path);
+  impl_->tracing = true;
+  struct Reset { bool& b; ~Reset() { b = false; } } reset{impl_->tracing};
   return impl_->update(replay);
 }
 void Agent::traceNextUpdate(const std::string& path) { impl_->trace_path = path; }

@@ -108,8 +108,8 @@ AgentConfig parseAgent(const YamlField& f) {
     readPos(g, "positives", c.achiever.positives);
     readNonNeg(g, "negatives", c.achiever.negatives);
     read(g, "reward", c.achiever.reward);
-    if (c.achiever.reward != "temporal_distance" && c.achiever.reward != "cosine")
-      g["reward"].fail("expected temporal_distance or cosine");
+    if (c.achiever.reward != "temporal_distance" && c.achiever.reward != "cosine" && c.achiever.reward != "deter")
+      g["reward"].fail("expected temporal_distance, cosine or deter");
     read(g, "td_replay", c.achiever.td_replay);
     readOpt(g, "td_opt", c.achiever.td_opt);
   }

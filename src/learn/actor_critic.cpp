@@ -1,5 +1,7 @@
 #include "dr_strategy/learn/actor_critic.hpp"
 
+#include "dr_strategy/learn/random.hpp"
+
 #include <cmath>
 
 namespace drs::learn {
@@ -22,7 +24,7 @@ torch::Tensor ActorImpl::act(const torch::Tensor& input, bool sample) {
   // the exact reparameterised gradient of this distribution, point masses at +-1 included.
   // A straight-through clip instead hides from the std what saturated samples cost, and the std
   // then drifts up to its maximum (measured: highway std 1.1 -> 2.1 in 10k frames).
-  return (mean + std * torch::randn_like(mean)).clamp(-1.0, 1.0);
+  return (mean + std * normalLike(mean)).clamp(-1.0, 1.0);
 }
 
 torch::Tensor lambdaReturn(const torch::Tensor& reward, const torch::Tensor& value, double discount,

@@ -1,5 +1,7 @@
 #include "dr_strategy/learn/rssm.hpp"
 
+#include "dr_strategy/learn/random.hpp"
+
 namespace drs::learn {
 
 namespace F = torch::nn::functional;
@@ -36,7 +38,7 @@ torch::Tensor RssmImpl::sampleStraightThrough(const torch::Tensor& logits, bool 
   torch::Tensor idx;
   if (sample) {
     // Gumbel-max: argmax(logits + G) with G = -log(-log(U)) is a draw from softmax(logits).
-    auto u = torch::rand_like(logits);
+    auto u = uniformLike(logits);
     idx = (logits.detach() - torch::log(-torch::log(u))).argmax(-1);
   } else {
     idx = logits.detach().argmax(-1);

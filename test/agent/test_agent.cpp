@@ -85,6 +85,36 @@ TEST(Agent, SameSeedSameUpdatesAndActions) {
   EXPECT_NE(ma["wm/loss"], mc["wm/loss"]);
 }
 
+TEST(Agent, PolicyPhasesSideBySideGiveTheSameUpdateAsOneAfterTheOther) {
+  // With 2 threads the explorer learns on a second thread while the highway and the achiever
+  // learn on the first; a profiled update runs them one after the other. Same numbers either way,
+  // up to float rounding: side by side each phase runs on one thread, one after the other on two.
+  auto [run, cfg] = tiny();
+  ASSERT_GE(run.threads, 2);
+  auto replay = syntheticReplay(run.world_model.image_size, 400, 3);
+  const auto trace = (std::filesystem::temp_directory_path() / "drs_side_by_side_trace.json").string();
+  auto once = [&](bool profiled) {
+    Agent a(run, cfg);
+    Metrics m = a.update(replay);
+    if (profiled) a.traceNextUpdate(trace);
+    return std::make_pair(m, a.update(replay));
+  };
+  auto [side1, side2] = once(false);
+  auto [side1b, sequential] = once(true);
+  EXPECT_TRUE(std::filesystem::exists(trace));
+  std::filesystem::remove(trace);
+  ASSERT_EQ(side1["wm/loss"], side1b["wm/loss"]);
+  int compared = 0;
+  for (const auto& [k, v] : side2) {
+    if (k.rfind("time/", 0) == 0) continue;
+    ASSERT_TRUE(sequential.count(k)) << k;
+    EXPECT_NEAR(v, sequential[k], 1e-4 * (1 + std::abs(v))) << k;
+    ++compared;
+  }
+  EXPECT_GT(compared, 20);
+  for (const char* k : {"highway/return", "explorer/return", "achiever/return"}) EXPECT_TRUE(side2.count(k)) << k;
+}
+
 TEST(Agent, HighwaySwitchesToTheAchieverAtTheThresholdOrAtTL) {
   // Threshold so high that the highway arrives at once: the achiever takes over on step 0.
   auto [run, cfg] = tiny();

@@ -61,8 +61,10 @@ struct AchieverConfig {
   bool focused = true;        ///< false: goals drawn at random from the batch (LEXA)
   int td_layers = 4, td_units = 400;
   int positives = 256, negatives = 25;
-  /// Reward: "temporal_distance" (the paper: -predicted steps to the goal) or "cosine" (LEXA's
-  /// alternative: cosine similarity of the predicted embedding and the goal embedding).
+  /// Reward: "temporal_distance" (the paper: -predicted steps to the goal), "cosine" (LEXA's
+  /// alternative: cosine similarity of the predicted embedding and the goal embedding) or
+  /// "deter" (-L2 distance of the imagined deter to the goal's posterior deter in replay, the
+  /// highway's reach reward; the actor is still conditioned on the goal embedding only).
   std::string reward = "temporal_distance";
   /// Also train the temporal-distance model on replay pairs (real embeddings up to goal_offset
   /// steps apart, labelled by their offset), not only on the achiever's imagined rollouts.
