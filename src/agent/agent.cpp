@@ -134,6 +134,7 @@ struct Agent::Impl {
       s.units = cfg.ac.units;
       s.min_std = cfg.ac.min_std;
       s.entropy = cfg.ac.entropy;
+      s.mean_bound = cfg.ac.mean_bound;
       s.slow_every = cfg.ac.slow_every;
       s.discount = cfg.imagine.discount;
       s.lambda = cfg.imagine.lambda;
@@ -277,8 +278,14 @@ struct Agent::Impl {
         }, H);
         const bool td_reward = cfg.achiever.reward == "temporal_distance";
         torch::Tensor reward, pred;
+        auto goal_deter = flat.deter.index_select(0, gidx);  // [n, D]
+        {
+          // Progress: how much closer (L2, deter) to its goal a trajectory ends than it starts.
+          torch::NoGradGuard ng;
+          auto d = (traj.state.deter - goal_deter.unsqueeze(0)).norm(2, -1);  // [H + 1, n]
+          m_ach["achiever/progress"] = (d[0] - d[H]).mean().item<double>();
+        }
         if (cfg.achiever.reward == "deter") {
-          auto goal_deter = flat.deter.index_select(0, gidx);  // [n, D]
           reward = -(traj.state.deter.slice(0, 1, H + 1) - goal_deter.unsqueeze(0)).norm(2, -1);
           torch::NoGradGuard ng;  // the embeddings only feed the temporal-distance model
           pred = wm->model()->embed_head->forward(traj.feat.detach());
@@ -289,7 +296,7 @@ struct Agent::Impl {
                              : F::cosine_similarity(later, goal, F::CosineSimilarityFuncOptions().dim(-1));
         }
         auto input = torch::cat({traj.feat, goals.unsqueeze(0).expand({H + 1, n, E})}, -1);
-        m_ach = achiever->update(input, reward);
+        for (const auto& [k, v] : achiever->update(input, reward)) m_ach[k] = v;
         td_traj = pred.detach();
       };
 

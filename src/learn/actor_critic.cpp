@@ -10,11 +10,14 @@ ActorImpl::ActorImpl(const ActorCriticSpec& s) : min_std_(s.min_std) {
   net_ = register_module("net", Mlp(s.input, 2 * s.action_dim, s.layers, s.units));
 }
 
-std::pair<torch::Tensor, torch::Tensor> ActorImpl::dist(const torch::Tensor& input) {
+std::pair<torch::Tensor, torch::Tensor> ActorImpl::rawDist(const torch::Tensor& input) {
   auto out = net_->forward(input).chunk(2, -1);
-  auto mean = torch::tanh(out[0]);
-  auto std = 2.0 * torch::sigmoid(out[1] / 2.0) + min_std_;
-  return {mean, std};
+  return {out[0], 2.0 * torch::sigmoid(out[1] / 2.0) + min_std_};
+}
+
+std::pair<torch::Tensor, torch::Tensor> ActorImpl::dist(const torch::Tensor& input) {
+  auto [mu, std] = rawDist(input);
+  return {torch::tanh(mu), std};
 }
 
 torch::Tensor ActorImpl::act(const torch::Tensor& input, bool sample) {
@@ -68,9 +71,10 @@ std::map<std::string, double> ActorCritic::update(const torch::Tensor& input, co
                            torch::arange(h, reward.options()).unsqueeze(1));
   auto value = slow_critic->forward(input).squeeze(-1);  // [H + 1, N], graph through input
   auto ret = lambdaReturn(reward, value, spec_.discount, spec_.lambda);
-  auto [mean, std] = actor->dist(input.slice(0, 0, h).detach());
+  auto [mu, std] = actor->rawDist(input.slice(0, 0, h).detach());
   auto entropy = torch::log(std).sum(-1);  // Gaussian entropy up to a constant
   auto actor_loss = -(weight * ret).mean() - spec_.entropy * (weight * entropy).mean();
+  if (spec_.mean_bound > 0) actor_loss = actor_loss + (mu.abs() - spec_.mean_bound).relu().pow(2).mean();
   StepResult a = actor_opt_->step(actor_loss);
 
   auto v = critic->forward(input.slice(0, 0, h).detach()).squeeze(-1);
@@ -84,6 +88,7 @@ std::map<std::string, double> ActorCritic::update(const torch::Tensor& input, co
   m[name_ + "/return"] = ret.mean().item<double>();
   m[name_ + "/reward"] = reward.mean().item<double>();
   m[name_ + "/std"] = std.mean().item<double>();
+  m[name_ + "/saturated"] = (mu.abs() > 2.65).to(torch::kFloat).mean().item<double>();  // |tanh mu| > 0.99
   m[name_ + "/skipped"] = static_cast<double>(actor_opt_->skipped() + critic_opt_->skipped());
   return m;
 }

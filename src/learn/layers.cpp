@@ -88,8 +88,7 @@ torch::Tensor ConvDecoderImpl::forward(const torch::Tensor& feat) {
     if (subpixel_) {
       // 3x3 conv with padding 2 gives side + 2 positions per output phase; the 2x2 phases
       // interleaved are a (side - 1) * 2 + 6 map, cropped to the transposed conv's output.
-      const auto& conv = l->as<torch::nn::Conv2d>();
-      x = subpixelShuffle(side == 1 ? conv3x3Pad2OnPoint(x, conv->weight, conv->bias) : conv->forward(x));
+      x = subpixelShuffle(l->as<torch::nn::Conv2d>()->forward(x));
       const int64_t o = (side - 1) * 2 + kernels_[i];
       if (o != x.size(2)) x = x.narrow(2, 0, o).narrow(3, 0, o);
     } else {
@@ -98,14 +97,6 @@ torch::Tensor ConvDecoderImpl::forward(const torch::Tensor& feat) {
     if (i + 1 < n) x = torch::elu(x);
   }
   return x;
-}
-
-torch::Tensor conv3x3Pad2OnPoint(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& bias) {
-  // Output pixel (i, j) sees the input only through kernel tap (2 - i, 2 - j).
-  const int64_t N = x.size(0), C = x.size(1), O = weight.size(0);
-  auto w = weight.flip({2, 3}).permute({1, 2, 3, 0}).reshape({C, 9 * O});  // [C, (i, j, o)]
-  auto y = torch::addmm(bias.repeat({9}), x.reshape({N, C}), w);          // [N, 9 O]
-  return y.view({N, 3, 3, O}).permute({0, 3, 1, 2});
 }
 
 torch::Tensor subpixelShuffle(const torch::Tensor& x) {

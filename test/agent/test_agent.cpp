@@ -57,6 +57,20 @@ TEST(Agent, UpdatesEveryModuleWithFiniteMetrics) {
     EXPECT_TRUE(std::isfinite(m[k])) << k;
   }
   EXPECT_EQ(agent.updates(), 1);
+  EXPECT_TRUE(std::isfinite(m["achiever/progress"]));
+}
+
+TEST(Agent, AchieverRewardOptionsGiveFiniteUpdates) {
+  auto replay = syntheticReplay(16, 400, 4);
+  for (const char* r : {"cosine", "deter"}) {
+    auto [run, cfg] = tiny({std::string("agent.achiever.reward=") + r});
+    ASSERT_EQ(cfg.achiever.reward, r);
+    Agent agent(run, cfg);
+    Metrics m = agent.update(replay);
+    for (const char* k : {"achiever/actor_loss", "achiever/reward", "achiever/progress", "temporal_distance/loss"})
+      EXPECT_TRUE(std::isfinite(m[k])) << r << " " << k;
+  }
+  EXPECT_THROW(tiny({"agent.achiever.reward=distance"}), ConfigError);
 }
 
 TEST(Agent, SameSeedSameUpdatesAndActions) {

@@ -241,3 +241,33 @@ TEST(ActorCritic, StdShrinksWhenTheBestActionIsAtTheBound) {
   // Measured: 0.93 -> 0.10 (the min std is 0.1); with the straight-through clip 0.93 -> 0.40.
   EXPECT_LT(std.mean().item<double>(), 0.2) << "std " << std0 << " -> " << std.mean().item<double>();
 }
+
+TEST(ActorCritic, MeanBoundKeepsTheMeanOutOfTanhsFlatTail) {
+  // Reward = the action: unchecked, the pre-tanh mean runs far into tanh's flat tail, where its
+  // gradient vanishes; with mean_bound 2 it stays near 2 (tanh 0.96).
+  auto trainedMu = [](double bound) {
+    torch::manual_seed(0);
+    ActorCriticSpec spec;
+    spec.input = 1;
+    spec.action_dim = 1;
+    spec.layers = 1;
+    spec.units = 16;
+    spec.actor_opt.lr = 1e-2;
+    spec.mean_bound = bound;
+    ActorCritic ac("bound", spec, torch::kCPU);
+    auto x = torch::ones({512, 1});
+    std::map<std::string, double> m;
+    for (int i = 0; i < 300; ++i) {
+      auto a = ac.act(x, true);
+      m = ac.update(torch::stack({x, x}, 0), a.transpose(0, 1));
+    }
+    return std::make_pair(ac.actor->rawDist(x).first.mean().item<double>(), m["bound/saturated"]);
+  };
+  auto [free_mu, free_sat] = trainedMu(0);
+  auto [bounded_mu, bounded_sat] = trainedMu(2.0);
+  EXPECT_GT(free_mu, 4.0);
+  EXPECT_EQ(free_sat, 1.0);
+  EXPECT_GT(bounded_mu, 1.5);
+  EXPECT_LT(bounded_mu, 2.5);
+  EXPECT_EQ(bounded_sat, 0.0);
+}

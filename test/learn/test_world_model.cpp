@@ -96,21 +96,6 @@ TEST(WorldModel, SubpixelLayerEqualsKernel6TransposedConv) {
   EXPECT_TRUE(torch::equal(subpixelShuffle(z), torch::pixel_shuffle(z, 2)));
 }
 
-TEST(Decoder, ConvOnAOnePixelInputIsAMatmul) {
-  // The decoder's first subpixel conv sees a 1x1 map; conv3x3Pad2OnPoint computes it as a matmul.
-  torch::manual_seed(0);
-  torch::nn::Conv2d conv(torch::nn::Conv2dOptions(6, 8, 3).padding(2));
-  auto x = torch::randn({4, 6, 1, 1}, torch::requires_grad());
-  auto y1 = conv->forward(x);
-  auto g = torch::randn_like(y1);
-  auto gx1 = torch::autograd::grad({y1}, {x, conv->weight, conv->bias}, {g});
-  auto y2 = conv3x3Pad2OnPoint(x, conv->weight, conv->bias);
-  ASSERT_EQ(y1.sizes(), y2.sizes());
-  EXPECT_TRUE(torch::allclose(y1, y2, 1e-5, 1e-5));
-  auto gx2 = torch::autograd::grad({y2}, {x, conv->weight, conv->bias}, {g});
-  for (int i = 0; i < 3; ++i) EXPECT_TRUE(torch::allclose(gx1[i], gx2[i], 1e-4, 1e-5)) << "gradient " << i;
-}
-
 TEST(WorldModel, EveryParameterGetsAGradient) {
   // Free nats 0: under free nats a fresh model's KL (the only path to the prior net) is flat.
   auto cfg = test::tinyConfig({"world_model.embed_head.grad=true", "world_model.kl.free=0.0"});

@@ -24,6 +24,9 @@ struct ActorCriticSpec {
   int layers = 4, units = 400;
   double min_std = 0.1;
   double entropy = 1e-4;  ///< entropy bonus weight
+  /// If > 0: the actor loss adds (|mu| - mean_bound)^2 where the pre-tanh mean mu is beyond it.
+  /// Without it a mean can run into tanh's flat tail, where no gradient brings it back (0: off).
+  double mean_bound = 0;
   int slow_every = 100;   ///< updates between slow-critic copies
   double discount = 0.99, lambda = 0.95;
   OptimConfig actor_opt, critic_opt;
@@ -35,6 +38,8 @@ class ActorImpl : public torch::nn::Module {
   ActorImpl(const ActorCriticSpec& s);
   /// [N..., I] -> {mean, std}, each [N..., A].
   std::pair<torch::Tensor, torch::Tensor> dist(const torch::Tensor& input);
+  /// {mu, std}: the mean before the tanh.
+  std::pair<torch::Tensor, torch::Tensor> rawDist(const torch::Tensor& input);
   /// A reparameterised sample clipped to [-1, 1] (the clip's gradient, exact for a clipped Normal), or the mean.
   torch::Tensor act(const torch::Tensor& input, bool sample);
  private:

@@ -80,10 +80,6 @@ TORCH_MODULE(ConvDecoder);
 /// pixel_shuffle(x, 2) for channels-last x [N, 4C, H, W] -> [N, C, 2H, 2W] (channels-last).
 torch::Tensor subpixelShuffle(const torch::Tensor& x);
 
-/// conv2d(x, weight, bias, padding 2) for a 1x1 input x [N, C, 1, 1] and a 3x3 weight: a matmul.
-/// Output [N, O, 3, 3] (channels-last strides). The conv spends 8/9 of its work on the padding.
-torch::Tensor conv3x3Pad2OnPoint(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& bias);
-
 /// Moves the 4-d weights of `m` to channels-last so convs take oneDNN's fast path.
 void toChannelsLast(torch::nn::Module& m);
 
