@@ -63,8 +63,9 @@ agent:
     td_units: 64
     positives: 64
     negatives: 8
-    reward: temporal_distance    # or cosine (LEXA's alternative)
+    reward: temporal_distance    # or cosine (LEXA's alternative) or deter (-L2 to the goal's deter)
     td_replay: false             # also fit the temporal distance on real replay pairs
+    condition: embed             # or deter: the goal input of the achiever (replay / G-landmark deter)
     td_opt: {lr: 3.0e-4, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}
   strategy:
     strategic_explore: true

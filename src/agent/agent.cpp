@@ -55,6 +55,8 @@ std::vector<std::string> agentArchitectureDiff(const AgentConfig& a, const Agent
   cmp("explorer.hidden", a.explorer.hidden, b.explorer.hidden);
   cmp("achiever.td_layers", a.achiever.td_layers, b.achiever.td_layers);
   cmp("achiever.td_units", a.achiever.td_units, b.achiever.td_units);
+  if (a.achiever.condition != b.achiever.condition)
+    out.push_back("agent.achiever.condition: " + a.achiever.condition + " vs " + b.achiever.condition);
   return out;
 }
 
@@ -81,13 +83,16 @@ struct Agent::Impl {
   torch::Tensor prev_action;   // [1, A]
   bool goal_mode = false;
   torch::Tensor goal_embed;    // [1, E]
+  torch::Tensor goal_cond;     // [1, C] the achiever's goal input (embedding or G-landmark deter)
   torch::Tensor lm_deters;     // [N, D] decoded landmarks, refreshed at picks and goals
-  torch::Tensor recent_goals;  // [M, E] encoder embeddings of the last batch (lexa_explore)
+  torch::Tensor recent_goals;  // [M, C] goal inputs of the last batch's states (lexa_explore)
   ActInfo info;
   std::int64_t steps_since_pick = -1;
   std::vector<double> curiosity;
   std::string trace_path;  // profile the next update into this chrome trace
   bool tracing = false;    // this update is profiled: one thread, so the trace holds every op
+
+  bool deterGoals() const { return cfg.achiever.condition == "deter"; }
 
   // Run the policy phases on two lanes (CPU, two or more threads, not profiling).
   bool sideBySide() const { return run.threads >= 2 && device.is_cpu() && !tracing; }
@@ -144,7 +149,7 @@ struct Agent::Impl {
     };
     highway = std::make_unique<learn::ActorCritic>("highway", spec(Fd + N), device);
     explorer = std::make_unique<learn::ActorCritic>("explorer", spec(Fd), device);
-    achiever = std::make_unique<learn::ActorCritic>("achiever", spec(Fd + E), device);
+    achiever = std::make_unique<learn::ActorCritic>("achiever", spec(Fd + (deterGoals() ? D : E)), device);
   }
 
   learn::RssmImpl& rssm() { return *wm->model()->rssm; }
@@ -273,12 +278,13 @@ struct Agent::Impl {
         else
           gidx = learn::randomIndex(B * T, n, device);
         auto goals = embed.reshape({-1, E}).index_select(0, gidx);
+        auto goal_deter = flat.deter.index_select(0, gidx);  // [n, D]
+        auto cond = deterGoals() ? goal_deter : goals;        // the actor's and critic's goal input
         auto traj = rssm().imagine(start, [&](const torch::Tensor& f) {
-          return achiever->act(torch::cat({f, goals}, -1));
+          return achiever->act(torch::cat({f, cond}, -1));
         }, H);
         const bool td_reward = cfg.achiever.reward == "temporal_distance";
         torch::Tensor reward, pred;
-        auto goal_deter = flat.deter.index_select(0, gidx);  // [n, D]
         {
           // Progress: how much closer (L2, deter) to its goal a trajectory ends than it starts.
           torch::NoGradGuard ng;
@@ -295,7 +301,7 @@ struct Agent::Impl {
           reward = td_reward ? -td->forward(later, goal)
                              : F::cosine_similarity(later, goal, F::CosineSimilarityFuncOptions().dim(-1));
         }
-        auto input = torch::cat({traj.feat, goals.unsqueeze(0).expand({H + 1, n, E})}, -1);
+        auto input = torch::cat({traj.feat, cond.unsqueeze(0).expand({H + 1, n, cond.size(1)})}, -1);
         for (const auto& [k, v] : achiever->update(input, reward)) m_ach[k] = v;
         td_traj = pred.detach();
       };
@@ -335,7 +341,7 @@ struct Agent::Impl {
       m["temporal_distance/loss"] = r.loss;
     }
     lap("temporal_distance");
-    recent_goals = embed.reshape({-1, E});
+    recent_goals = deterGoals() ? flat.deter : embed.reshape({-1, E});
     ++updates;
     return m;
   }
@@ -413,7 +419,7 @@ struct Agent::Impl {
           setPhase(Phase::Highway);
         } else {
           std::uniform_int_distribution<int64_t> u(0, recent_goals.size(0) - 1);
-          goal_embed = recent_goals[u(rng)].unsqueeze(0);
+          goal_cond = recent_goals[u(rng)].unsqueeze(0);
           setPhase(Phase::Achiever);
         }
       }
@@ -427,7 +433,7 @@ struct Agent::Impl {
         action = highway->act(torch::cat({feat, F::one_hot(l, N).to(torch::kFloat)}, -1), sample);
         break;
       }
-      case Phase::Achiever: action = achiever->act(torch::cat({feat, goal_embed}, -1), sample); break;
+      case Phase::Achiever: action = achiever->act(torch::cat({feat, goal_cond}, -1), sample); break;
       case Phase::Explorer: action = explorer->act(feat, sample); break;
     }
     if (!goal_mode && st.explore_noise > 0)
@@ -451,6 +457,7 @@ struct Agent::Impl {
     }
     info = ActInfo{};
     info.landmark = static_cast<int>(landmarks->assign(s.deter).item<int64_t>());
+    goal_cond = deterGoals() ? s.deter : goal_embed;
     goal_mode = true;
     setPhase(cfg.strategy.strategic_achieve ? Phase::Highway : Phase::Achiever);
     if (!cfg.strategy.strategic_achieve) info.switch_step = 0;

@@ -70,6 +70,10 @@ struct AchieverConfig {
   /// Also train the temporal-distance model on replay pairs (real embeddings up to goal_offset
   /// steps apart, labelled by their offset), not only on the achiever's imagined rollouts.
   bool td_replay = false;
+  /// The achiever's goal input: "embed" (the paper: the goal image's encoder embedding) or
+  /// "deter" (the goal's deter: in training its replay posterior, at test time the G-landmark
+  /// deter that picks the goal's landmark).
+  std::string condition = "embed";
   learn::OptimConfig td_opt{3e-4, 1e-5, 100, 1e-6};
 };
 
