@@ -37,6 +37,7 @@ agent:
     min_std: 0.1
     entropy: 1.0e-4
     mean_bound: 0.0      # > 0: penalise pre-tanh action means beyond it (0: off, the paper)
+    value_grad: true     # false: actor gradients through the rewards only, not the critic values
     slow_every: 100
     actor_opt: {lr: 8.0e-5, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}
     critic_opt: {lr: 8.0e-5, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}

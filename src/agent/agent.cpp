@@ -140,6 +140,7 @@ struct Agent::Impl {
       s.min_std = cfg.ac.min_std;
       s.entropy = cfg.ac.entropy;
       s.mean_bound = cfg.ac.mean_bound;
+      s.value_grad = cfg.ac.value_grad;
       s.slow_every = cfg.ac.slow_every;
       s.discount = cfg.imagine.discount;
       s.lambda = cfg.imagine.lambda;

@@ -51,12 +51,13 @@ AgentConfig parseAgent(const YamlField& f) {
                "strategy", "train"});
   if (f.has("actor_critic")) {
     YamlField g = f["actor_critic"];
-    g.onlyKeys({"layers", "units", "min_std", "entropy", "mean_bound", "slow_every", "actor_opt", "critic_opt"});
+    g.onlyKeys({"layers", "units", "min_std", "entropy", "mean_bound", "value_grad", "slow_every", "actor_opt", "critic_opt"});
     readPos(g, "layers", c.ac.layers);
     readPos(g, "units", c.ac.units);
     readNum(g, "min_std", c.ac.min_std, 1e-4, 1);
     readNum(g, "entropy", c.ac.entropy, 0, 10);
     readNum(g, "mean_bound", c.ac.mean_bound, 0, 100);
+    read(g, "value_grad", c.ac.value_grad);
     readPos(g, "slow_every", c.ac.slow_every);
     readOpt(g, "actor_opt", c.ac.actor_opt);
     readOpt(g, "critic_opt", c.ac.critic_opt);
@@ -179,6 +180,7 @@ YAML::Node toYaml(const AgentConfig& c) {
   ac["min_std"] = c.ac.min_std;
   ac["entropy"] = c.ac.entropy;
   ac["mean_bound"] = c.ac.mean_bound;
+  ac["value_grad"] = c.ac.value_grad;
   ac["slow_every"] = c.ac.slow_every;
   ac["actor_opt"] = opt(c.ac.actor_opt);
   ac["critic_opt"] = opt(c.ac.critic_opt);

@@ -70,6 +70,7 @@ std::map<std::string, double> ActorCritic::update(const torch::Tensor& input, co
   auto weight = torch::pow(torch::full({h, 1}, spec_.discount, reward.options()),
                            torch::arange(h, reward.options()).unsqueeze(1));
   auto value = slow_critic->forward(input).squeeze(-1);  // [H + 1, N], graph through input
+  if (!spec_.value_grad) value = value.detach();
   auto ret = lambdaReturn(reward, value, spec_.discount, spec_.lambda);
   auto [mu, std] = actor->rawDist(input.slice(0, 0, h).detach());
   auto entropy = torch::log(std).sum(-1);  // Gaussian entropy up to a constant

@@ -242,6 +242,34 @@ TEST(ActorCritic, StdShrinksWhenTheBestActionIsAtTheBound) {
   EXPECT_LT(std.mean().item<double>(), 0.2) << "std " << std0 << " -> " << std.mean().item<double>();
 }
 
+TEST(ActorCritic, WithoutValueGradTheActorLearnsFromRewardsOnly) {
+  // One imagined step whose next state is the action itself; zero reward, no entropy bonus. The
+  // only actor gradient is then the slow critic's slope at the next state: value_grad false
+  // leaves the actor as it was, true moves it.
+  auto actorChange = [](bool value_grad) {
+    torch::manual_seed(0);
+    ActorCriticSpec spec;
+    spec.input = 1;
+    spec.action_dim = 1;
+    spec.layers = 1;
+    spec.units = 16;
+    spec.entropy = 0;
+    spec.value_grad = value_grad;
+    spec.actor_opt.lr = 1e-2;
+    spec.actor_opt.wd = 0;  // weight decay alone would move it
+    ActorCritic ac("vg", spec, torch::kCPU);
+    auto x = torch::ones({64, 1});
+    auto before = ac.actor->dist(x).first.clone();
+    for (int i = 0; i < 5; ++i) {
+      auto a = ac.act(x, true);
+      ac.update(torch::stack({x, a}, 0), torch::zeros({1, 64}));
+    }
+    return (ac.actor->dist(x).first - before).abs().max().item<double>();
+  };
+  EXPECT_EQ(actorChange(false), 0.0);
+  EXPECT_GT(actorChange(true), 1e-3);
+}
+
 TEST(ActorCritic, MeanBoundKeepsTheMeanOutOfTanhsFlatTail) {
   // Reward = the action: unchecked, the pre-tanh mean runs far into tanh's flat tail, where its
   // gradient vanishes; with mean_bound 2 it stays near 2 (tanh 0.96).

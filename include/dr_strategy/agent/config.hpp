@@ -15,6 +15,7 @@ struct ActorCriticConfig {
   double min_std = 0.1;       ///< truncated-normal minimum std
   double entropy = 1e-4;      ///< actor entropy bonus
   double mean_bound = 0;      ///< > 0: penalise pre-tanh means beyond it (learn::ActorCriticSpec)
+  bool value_grad = true;     ///< actor gradient through the critic's values too (learn::ActorCriticSpec)
   int slow_every = 100;       ///< updates between slow-critic copies
   learn::OptimConfig actor_opt{8e-5, 1e-5, 100, 1e-6};
   learn::OptimConfig critic_opt{8e-5, 1e-5, 100, 1e-6};

@@ -27,6 +27,9 @@ struct ActorCriticSpec {
   /// If > 0: the actor loss adds (|mu| - mean_bound)^2 where the pre-tanh mean mu is beyond it.
   /// Without it a mean can run into tanh's flat tail, where no gradient brings it back (0: off).
   double mean_bound = 0;
+  /// false: the actor's gradient flows through the rewards only, not through the slow critic's
+  /// values in the λ-returns (true: DreamerV2, the whole return).
+  bool value_grad = true;
   int slow_every = 100;   ///< updates between slow-critic copies
   double discount = 0.99, lambda = 0.95;
   OptimConfig actor_opt, critic_opt;
