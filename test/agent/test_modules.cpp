@@ -219,17 +219,24 @@ TEST(ActorCritic, LearnsAToyTaskInImagination) {
   EXPECT_GT(after, -0.05) << "the policy should nearly solve the toy task";
 }
 
-TEST(ActorCritic, StdShrinksWhenTheBestActionIsAtTheBound) {
-  // Reward = the action itself: the best policy puts all its mass at +1, so the std must fall.
-  // (With a straight-through clip the saturated samples hide their cost and the std does not.)
-  torch::manual_seed(0);
+namespace {
+// A one-input, one-action actor-critic for the toy tests below (fast learning rate).
+ActorCriticSpec toySpec() {
   ActorCriticSpec spec;
   spec.input = 1;
   spec.action_dim = 1;
   spec.layers = 1;
   spec.units = 16;
   spec.actor_opt.lr = 1e-2;
-  ActorCritic ac("bound", spec, torch::kCPU);
+  return spec;
+}
+}  // namespace
+
+TEST(ActorCritic, StdShrinksWhenTheBestActionIsAtTheBound) {
+  // Reward = the action itself: the best policy puts all its mass at +1, so the std must fall.
+  // (With a straight-through clip the saturated samples hide their cost and the std does not.)
+  torch::manual_seed(0);
+  ActorCritic ac("bound", toySpec(), torch::kCPU);
   auto x = torch::ones({512, 1});
   const double std0 = ac.actor->dist(x).second.mean().item<double>();
   for (int i = 0; i < 200; ++i) {
@@ -248,14 +255,9 @@ TEST(ActorCritic, WithoutValueGradTheActorLearnsFromRewardsOnly) {
   // leaves the actor as it was, true moves it.
   auto actorChange = [](bool value_grad) {
     torch::manual_seed(0);
-    ActorCriticSpec spec;
-    spec.input = 1;
-    spec.action_dim = 1;
-    spec.layers = 1;
-    spec.units = 16;
+    ActorCriticSpec spec = toySpec();
     spec.entropy = 0;
     spec.value_grad = value_grad;
-    spec.actor_opt.lr = 1e-2;
     spec.actor_opt.wd = 0;  // weight decay alone would move it
     ActorCritic ac("vg", spec, torch::kCPU);
     auto x = torch::ones({64, 1});
@@ -275,12 +277,7 @@ TEST(ActorCritic, MeanBoundKeepsTheMeanOutOfTanhsFlatTail) {
   // gradient vanishes; with mean_bound 2 it stays near 2 (tanh 0.96).
   auto trainedMu = [](double bound) {
     torch::manual_seed(0);
-    ActorCriticSpec spec;
-    spec.input = 1;
-    spec.action_dim = 1;
-    spec.layers = 1;
-    spec.units = 16;
-    spec.actor_opt.lr = 1e-2;
+    ActorCriticSpec spec = toySpec();
     spec.mean_bound = bound;
     ActorCritic ac("bound", spec, torch::kCPU);
     auto x = torch::ones({512, 1});
