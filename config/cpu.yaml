@@ -73,6 +73,7 @@ agent:
     reward: temporal_distance    # or cosine (LEXA's alternative) or deter (-L2 to the goal's deter)
     td_replay: false             # also fit the temporal distance on real replay pairs
     condition: embed             # or deter: the goal input of the achiever (replay / G-landmark deter)
+    value_grad: true             # false: the achiever learns through its rewards only
     td_opt: {lr: 3.0e-4, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}
   strategy:
     strategic_explore: true

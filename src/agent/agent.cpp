@@ -150,7 +150,9 @@ struct Agent::Impl {
     };
     highway = std::make_unique<learn::ActorCritic>("highway", spec(Fd + N), device);
     explorer = std::make_unique<learn::ActorCritic>("explorer", spec(Fd), device);
-    achiever = std::make_unique<learn::ActorCritic>("achiever", spec(Fd + (deterGoals() ? D : E)), device);
+    learn::ActorCriticSpec ach = spec(Fd + (deterGoals() ? D : E));
+    ach.value_grad = ach.value_grad && cfg.achiever.value_grad;
+    achiever = std::make_unique<learn::ActorCritic>("achiever", ach, device);
   }
 
   learn::RssmImpl& rssm() { return *wm->model()->rssm; }

@@ -102,7 +102,7 @@ AgentConfig parseAgent(const YamlField& f) {
   if (f.has("achiever")) {
     YamlField g = f["achiever"];
     g.onlyKeys({"goal_offset", "focused", "td_layers", "td_units", "positives", "negatives", "reward",
-                "td_replay", "condition", "td_opt"});
+                "td_replay", "condition", "value_grad", "td_opt"});
     readPos(g, "goal_offset", c.achiever.goal_offset);
     read(g, "focused", c.achiever.focused);
     readPos(g, "td_layers", c.achiever.td_layers);
@@ -114,6 +114,7 @@ AgentConfig parseAgent(const YamlField& f) {
       g["reward"].fail("expected temporal_distance, cosine or deter");
     read(g, "td_replay", c.achiever.td_replay);
     read(g, "condition", c.achiever.condition);
+    read(g, "value_grad", c.achiever.value_grad);
     if (c.achiever.condition != "embed" && c.achiever.condition != "deter")
       g["condition"].fail("expected embed or deter");
     readOpt(g, "td_opt", c.achiever.td_opt);
@@ -223,6 +224,7 @@ YAML::Node toYaml(const AgentConfig& c) {
   ach["reward"] = c.achiever.reward;
   ach["td_replay"] = c.achiever.td_replay;
   ach["condition"] = c.achiever.condition;
+  ach["value_grad"] = c.achiever.value_grad;
   ach["td_opt"] = opt(c.achiever.td_opt);
   n["achiever"] = ach;
   YAML::Node st;

@@ -75,6 +75,8 @@ struct AchieverConfig {
   /// "deter" (the goal's deter: in training its replay posterior, at test time the G-landmark
   /// deter that picks the goal's landmark).
   std::string condition = "embed";
+  /// false: the achiever alone learns through its rewards only (actor_critic.value_grad for all).
+  bool value_grad = true;
   learn::OptimConfig td_opt{3e-4, 1e-5, 100, 1e-6};
 };
 
