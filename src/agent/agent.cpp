@@ -9,6 +9,7 @@
 #include <random>
 
 #include <torch/csrc/autograd/profiler_legacy.h>
+#include <torch/csrc/profiler/api.h>
 #include <torch/torch.h>
 
 #include "dr_strategy/core/error.hpp"
@@ -90,12 +91,14 @@ struct Agent::Impl {
   std::int64_t steps_since_pick = -1;
   std::vector<double> curiosity;
   std::string trace_path;  // profile the next update into this chrome trace
-  bool tracing = false;    // this update is profiled: one thread, so the trace holds every op
 
   bool deterGoals() const { return cfg.achiever.condition == "deter"; }
 
-  // Run the policy phases on two lanes (CPU, two or more threads, not profiling).
-  bool sideBySide() const { return run.threads >= 2 && device.is_cpu() && !tracing; }
+  // Run the policy phases on two lanes (CPU, two or more threads). Not while torch's profiler
+  // records this thread: it would miss the other lane's ops.
+  bool sideBySide() const {
+    return run.threads >= 2 && device.is_cpu() && !torch::autograd::profiler::profilerEnabled();
+  }
 
   Impl(const learn::RunConfig& r, const AgentConfig& c) : run(r), cfg(c) {
     wm = std::make_unique<learn::WorldModelTrainer>(run);
@@ -288,16 +291,14 @@ struct Agent::Impl {
         }, H);
         const bool td_reward = cfg.achiever.reward == "temporal_distance";
         torch::Tensor reward, pred;
-        {
-          // Progress: how much closer (L2, deter) to its goal a trajectory ends than it starts.
-          torch::NoGradGuard ng;
-          auto d = (traj.state.deter - goal_deter.unsqueeze(0)).norm(2, -1);  // [H + 1, n]
-          m_ach["achiever/progress"] = (d[0] - d[H]).mean().item<double>();
-        }
+        // L2 distance of the imagined deters to the goal's deter; progress = how much closer a
+        // trajectory ends than it starts.
+        auto to_goal = (traj.state.deter - goal_deter.unsqueeze(0)).norm(2, -1);  // [H + 1, n]
+        m_ach["achiever/progress"] = (to_goal[0] - to_goal[H]).mean().item<double>();
         if (cfg.achiever.reward == "deter") {
-          reward = -(traj.state.deter.slice(0, 1, H + 1) - goal_deter.unsqueeze(0)).norm(2, -1);
+          reward = -to_goal.slice(0, 1, H + 1);
           torch::NoGradGuard ng;  // the embeddings only feed the temporal-distance model
-          pred = wm->model()->embed_head->forward(traj.feat.detach());
+          pred = wm->model()->embed_head->forward(traj.feat);
         } else {
           pred = wm->model()->embed_head->forward(traj.feat);  // [H + 1, n, E]
           auto later = pred.slice(0, 1, H + 1), goal = goals.unsqueeze(0).expand({H, n, E});
@@ -535,8 +536,6 @@ Metrics Agent::update(const ReplayBuffer& replay) {
   std::string path;
   std::swap(path, impl_->trace_path);
   torch::autograd::profiler::RecordProfile guard(path);
-  impl_->tracing = true;
-  struct Reset { bool& b; ~Reset() { b = false; } } reset{impl_->tracing};
   return impl_->update(replay);
 }
 void Agent::traceNextUpdate(const std::string& path) { impl_->trace_path = path; }
