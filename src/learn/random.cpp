@@ -21,8 +21,6 @@ GeneratorScope::GeneratorScope(std::uint64_t seed) : prev_(current) {
 
 GeneratorScope::~GeneratorScope() { current = prev_; }
 
-c10::optional<at::Generator> currentGenerator() { return current; }
-
 torch::Tensor uniformLike(const torch::Tensor& x) {
   return at::rand(x.sizes(), generatorFor(x.device()), x.options());
 }

@@ -21,10 +21,7 @@ class GeneratorScope {
   c10::optional<at::Generator> prev_;
 };
 
-/// The generator of the innermost GeneratorScope on this thread, or none (torch's default).
-c10::optional<at::Generator> currentGenerator();
-
-/// Uniform [0, 1) / standard normal draws shaped like x (CPU tensors use currentGenerator()).
+/// Uniform [0, 1) / standard normal draws shaped like x (CPU tensors use the GeneratorScope's generator).
 torch::Tensor uniformLike(const torch::Tensor& x);
 torch::Tensor normalLike(const torch::Tensor& x);
 /// n integers uniform in [0, high), int64, on `device`.
