@@ -41,10 +41,12 @@ std::string stateText(const RunState& s) {
   return o.str();
 }
 
-// Loads the run config: the stored config of a run, or a preset with overrides.
+// Loads the run config: the stored config of a run, or a preset with overrides. `defaults` fills
+// fields a stored config lacks (see learn::loadRunConfig).
 std::pair<learn::RunConfig, AgentConfig> loadConfigs(const std::string& preset,
-                                                     const std::vector<std::string>& overrides) {
-  learn::RunConfig run = learn::loadRunConfig(preset, overrides);
+                                                     const std::vector<std::string>& overrides,
+                                                     const YAML::Node& defaults = YAML::Node()) {
+  learn::RunConfig run = learn::loadRunConfig(preset, overrides, defaults);
   AgentConfig cfg;
   if (run.root["agent"]) cfg = parseAgent(YamlField(run.root["agent"], run.name, "agent"));
   return {run, cfg};
@@ -75,7 +77,13 @@ std::unique_ptr<Agent> loadRun(const std::string& run_dir, int threads) {
 }
 
 std::pair<learn::RunConfig, AgentConfig> runConfigs(const TrainOptions& o) {
-  if (!o.out.empty() && resuming(o)) return loadConfigs(o.out + "/config.yaml", o.overrides);
+  if (!o.out.empty() && resuming(o)) {
+    // A run stored before a field existed parses it as its default; filling it in with that
+    // default changes nothing and lets --set override it.
+    YAML::Node defaults;
+    defaults["agent"] = toYaml(AgentConfig{});
+    return loadConfigs(o.out + "/config.yaml", o.overrides, defaults);
+  }
   auto rc = loadConfigs(o.preset, o.overrides);
   applyKind(rc.second, o.kind);
   rc.first.seed = o.seed;

@@ -53,6 +53,18 @@ void setPath(YAML::Node node, const std::vector<std::string>& keys, std::size_t 
     setPath(node[keys[i]], keys, i + 1, value, where);
 }
 
+// Adds to `node` every field of `defaults` it lacks, recursively through maps.
+void fillMissing(YAML::Node node, const YAML::Node& defaults) {
+  if (!node.IsMap() || !defaults.IsMap()) return;
+  for (const auto& kv : defaults) {
+    const auto key = kv.first.as<std::string>();
+    if (!node[key].IsDefined())
+      node[key] = YAML::Clone(kv.second);
+    else
+      fillMissing(node[key], kv.second);
+  }
+}
+
 }  // namespace
 
 int WorldModelConfig::encoderOutSide() const {
@@ -212,10 +224,12 @@ std::string resolvePresetPath(const std::string& name_or_path) {
                                       std::string(DRS_CONFIG_DIR) + ": " + known + ")");
 }
 
-RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::string>& overrides) {
+RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::string>& overrides,
+                        const YAML::Node& defaults) {
   const std::string path = resolvePresetPath(name_or_path);
   YamlField file = YamlField::loadFile(path);
   YAML::Node root = YAML::Clone(file.node());
+  fillMissing(root, defaults);
   for (const auto& o : overrides) {
     auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0)

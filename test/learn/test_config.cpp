@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+
+#include <yaml-cpp/yaml.h>
+
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/learn/config.hpp"
 #include "test_util.hpp"
@@ -53,6 +57,26 @@ TEST(Config, OverridesApplyAndTyposAreRefused) {
     EXPECT_NE(m.find("world_model.rssm.deter"), std::string::npos) << m;
     EXPECT_NE(m.find("-3"), std::string::npos) << m;
   }
+}
+
+TEST(Config, DefaultsFillFieldsAStoredConfigLacks) {
+  // A run's config.yaml written before a field existed: the field can still be overridden when
+  // the defaults supply it, and is refused (as a typo would be) when they do not.
+  YAML::Node doc = YAML::LoadFile(test::presetPath("tiny"));
+  doc["world_model"]["embed_head"].remove("grad");
+  const std::string path = ::testing::TempDir() + "/old_config.yaml";
+  {
+    std::ofstream f(path);
+    f << YAML::Dump(doc);
+  }
+  EXPECT_THROW(loadRunConfig(path, {"world_model.embed_head.grad=true"}), ConfigError);
+  YAML::Node defaults;
+  defaults["world_model"]["embed_head"]["grad"] = false;
+  defaults["world_model"]["rssm"]["deter"] = 999;  // present in the file: the file wins
+  auto c = loadRunConfig(path, {"world_model.embed_head.grad=true"}, defaults);
+  EXPECT_TRUE(c.world_model.embed_head_grad);
+  EXPECT_EQ(c.world_model.rssm.deter, loadRunConfig(test::presetPath("tiny")).world_model.rssm.deter);
+  EXPECT_THROW(loadRunConfig(path, {"world_model.embed_head.gard=true"}, defaults), ConfigError);
 }
 
 TEST(Config, DecoderThatDoesNotFitTheImageIsRefused) {

@@ -119,8 +119,11 @@ struct RunConfig {
 /// Throws ConfigError listing the known presets if neither exists.
 std::string resolvePresetPath(const std::string& name_or_path);
 /// Loads a preset and applies overrides "a.b.c=value" (value parsed as YAML); unknown fields
-/// and bad values throw ConfigError naming the file, field and value.
-RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::string>& overrides = {});
+/// and bad values throw ConfigError naming the file, field and value. Fields of `defaults` (a
+/// tree of the same shape) that the file lacks are added before the overrides, so that a run
+/// stored before a field existed can still override it (pass the values a missing field takes).
+RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::string>& overrides = {},
+                        const YAML::Node& defaults = YAML::Node());
 /// Parses the world_model section; unknown fields throw.
 WorldModelConfig parseWorldModel(const YamlField& node);
 /// The world_model section as YAML (every field, including action_dim).
