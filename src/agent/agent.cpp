@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <optional>
 #include <random>
 
 #include <torch/csrc/autograd/profiler_legacy.h>
@@ -155,6 +156,7 @@ struct Agent::Impl {
     explorer = std::make_unique<learn::ActorCritic>("explorer", spec(Fd), device);
     learn::ActorCriticSpec ach = spec(Fd + (deterGoals() ? D : E));
     ach.value_grad = ach.value_grad && cfg.achiever.value_grad;
+    ach.reinforce = cfg.achiever.reinforce;
     achiever = std::make_unique<learn::ActorCritic>("achiever", ach, device);
   }
 
@@ -286,6 +288,9 @@ struct Agent::Impl {
         auto goals = embed.reshape({-1, E}).index_select(0, gidx);
         auto goal_deter = flat.deter.index_select(0, gidx);  // [n, D]
         auto cond = deterGoals() ? goal_deter : goals;        // the actor's and critic's goal input
+        // Pure REINFORCE needs no gradient through the imagination.
+        std::optional<torch::NoGradGuard> no_grad;
+        if (cfg.achiever.reinforce >= 1) no_grad.emplace();
         auto traj = rssm().imagine(start, [&](const torch::Tensor& f) {
           return achiever->act(torch::cat({f, cond}, -1));
         }, H);
@@ -306,7 +311,8 @@ struct Agent::Impl {
                              : F::cosine_similarity(later, goal, F::CosineSimilarityFuncOptions().dim(-1));
         }
         auto input = torch::cat({traj.feat, cond.unsqueeze(0).expand({H + 1, n, cond.size(1)})}, -1);
-        for (const auto& [k, v] : achiever->update(input, reward)) m_ach[k] = v;
+        no_grad.reset();
+        for (const auto& [k, v] : achiever->update(input, reward, traj.action)) m_ach[k] = v;
         td_traj = pred.detach();
       };
 

@@ -3,6 +3,7 @@
 #include "dr_strategy/learn/random.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace drs::learn {
 
@@ -28,6 +29,16 @@ torch::Tensor ActorImpl::act(const torch::Tensor& input, bool sample) {
   // A straight-through clip instead hides from the std what saturated samples cost, and the std
   // then drifts up to its maximum (measured: highway std 1.1 -> 2.1 in 10k frames).
   return (mean + std * normalLike(mean)).clamp(-1.0, 1.0);
+}
+
+torch::Tensor ActorImpl::logProb(const torch::Tensor& mean, const torch::Tensor& std, const torch::Tensor& action) {
+  constexpr double kHalfLog2Pi = 0.91893853320467274;
+  auto z = (action - mean) / std;
+  auto inside = -0.5 * z.pow(2) - torch::log(std) - kHalfLog2Pi;
+  auto upper = torch::special::log_ndtr((mean - 1.0) / std);   // P(sample >= 1)
+  auto lower = torch::special::log_ndtr((-1.0 - mean) / std);  // P(sample <= -1)
+  auto lp = torch::where(action >= 1.0, upper, torch::where(action <= -1.0, lower, inside));
+  return lp.sum(-1);
 }
 
 torch::Tensor lambdaReturn(const torch::Tensor& reward, const torch::Tensor& value, double discount,
@@ -64,7 +75,8 @@ void ActorCritic::copySlow() {
   for (size_t i = 0; i < src.size(); ++i) dst[i].copy_(src[i]);
 }
 
-std::map<std::string, double> ActorCritic::update(const torch::Tensor& input, const torch::Tensor& reward) {
+std::map<std::string, double> ActorCritic::update(const torch::Tensor& input, const torch::Tensor& reward,
+                                                  const torch::Tensor& action) {
   const int64_t h = reward.size(0);
   // Discount weights: the weight of step t is γ^t (no learned continuation here).
   auto weight = torch::pow(torch::full({h, 1}, spec_.discount, reward.options()),
@@ -74,7 +86,16 @@ std::map<std::string, double> ActorCritic::update(const torch::Tensor& input, co
   auto ret = lambdaReturn(reward, value, spec_.discount, spec_.lambda);
   auto [mu, std] = actor->rawDist(input.slice(0, 0, h).detach());
   auto entropy = torch::log(std).sum(-1);  // Gaussian entropy up to a constant
-  auto actor_loss = -(weight * ret).mean() - spec_.entropy * (weight * entropy).mean();
+  const double mix = spec_.reinforce;
+  auto objective = ret;
+  if (mix > 0) {
+    if (!action.defined()) throw std::invalid_argument(name_ + ": REINFORCE needs the imagined actions");
+    // The baseline is the slow critic's value of the state the action was taken in.
+    auto advantage = (ret - value.slice(0, 0, h)).detach();
+    auto logp = ActorImpl::logProb(torch::tanh(mu), std, action.slice(0, 1, h + 1).detach());
+    objective = (1 - mix) * ret + mix * logp * advantage;
+  }
+  auto actor_loss = -(weight * objective).mean() - spec_.entropy * (weight * entropy).mean();
   if (spec_.mean_bound > 0) actor_loss = actor_loss + (mu.abs() - spec_.mean_bound).relu().pow(2).mean();
   StepResult a = actor_opt_->step(actor_loss);
 

@@ -62,15 +62,21 @@ TEST(Agent, UpdatesEveryModuleWithFiniteMetrics) {
 
 TEST(Agent, AchieverRewardOptionsGiveFiniteUpdates) {
   auto replay = syntheticReplay(16, 400, 4);
-  for (const char* r : {"cosine", "deter"}) {
-    auto [run, cfg] = tiny({std::string("agent.achiever.reward=") + r});
-    ASSERT_EQ(cfg.achiever.reward, r);
+  // The alternative rewards, and REINFORCE (mixed, and alone without gradients through imagination).
+  const std::vector<std::vector<std::string>> variants = {{"agent.achiever.reward=cosine"},
+                                                          {"agent.achiever.reward=deter"},
+                                                          {"agent.achiever.reinforce=0.5"},
+                                                          {"agent.achiever.reinforce=1", "agent.achiever.reward=deter"}};
+  for (const auto& v : variants) {
+    auto [run, cfg] = tiny(v);
+    const std::string r = v.back();
     Agent agent(run, cfg);
     Metrics m = agent.update(replay);
     for (const char* k : {"achiever/actor_loss", "achiever/reward", "achiever/progress", "temporal_distance/loss"})
       EXPECT_TRUE(std::isfinite(m[k])) << r << " " << k;
   }
   EXPECT_THROW(tiny({"agent.achiever.reward=distance"}), ConfigError);
+  EXPECT_THROW(tiny({"agent.achiever.reinforce=2"}), ConfigError);
 }
 
 TEST(Agent, SameSeedSameUpdatesAndActions) {

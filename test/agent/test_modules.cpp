@@ -219,6 +219,64 @@ TEST(ActorCritic, LearnsAToyTaskInImagination) {
   EXPECT_GT(after, -0.05) << "the policy should nearly solve the toy task";
 }
 
+TEST(ActorCritic, ReinforceLearnsTheToyTaskWithoutGradientsThroughTheDynamics) {
+  // The toy task above, but the dynamics pass no gradient (the actions are detached): only the
+  // REINFORCE share of the actor loss can teach the state-dependent action.
+  auto trained = [](double reinforce) {
+    torch::manual_seed(0);
+    ActorCriticSpec spec;
+    spec.input = 2;
+    spec.action_dim = 2;
+    spec.layers = 2;
+    spec.units = 64;
+    spec.entropy = 0.0;
+    spec.reinforce = reinforce;
+    spec.actor_opt.lr = 1e-3;
+    spec.critic_opt.lr = 3e-3;
+    ActorCritic ac("toy", spec, torch::kCPU);
+    auto rollout = [&](bool sample) {
+      auto s = torch::randn({256, 2}) * 0.5;
+      auto a = ac.act(s, sample).detach();
+      auto next = s + a;
+      auto reward = -(next - 0.5 * torch::tanh(s)).pow(2).sum(-1).unsqueeze(0);  // [1, N]
+      return std::make_tuple(torch::stack({s, next}, 0), reward, torch::stack({torch::zeros_like(a), a}, 0));
+    };
+    auto score = [&] {
+      torch::NoGradGuard ng;
+      return std::get<1>(rollout(false)).mean().item<double>();
+    };
+    const double before = score();
+    for (int i = 0; i < 400; ++i) {
+      auto [input, reward, action] = rollout(true);
+      ac.update(input, reward, action);
+    }
+    return std::make_pair(before, score());
+  };
+  auto [before, after] = trained(1.0);
+  EXPECT_GT(after, before + 0.1) << "before " << before << " after " << after;
+  EXPECT_GT(after, -0.1) << "REINFORCE alone should nearly solve the toy task";
+  auto [before0, after0] = trained(0.0);
+  EXPECT_NEAR(after0, before0, 0.05) << "without REINFORCE nothing reaches the actor here";
+  ActorCritic needs_actions("toy", [] { ActorCriticSpec s; s.input = 1; s.action_dim = 1; s.reinforce = 0.5; return s; }(),
+                            torch::kCPU);
+  EXPECT_THROW(needs_actions.update(torch::zeros({2, 4, 1}), torch::zeros({1, 4})), std::invalid_argument);
+}
+
+TEST(ActorCritic, LogProbIsTheClippedNormalsDensityAndTailMass) {
+  auto mean = torch::tensor({0.5, 0.5, 0.5, -0.2});
+  auto std = torch::tensor({0.3, 0.3, 0.3, 0.4});
+  auto action = torch::tensor({0.2, 1.0, -1.0, 0.1});
+  auto lp = Actor::ContainedType::logProb(mean.unsqueeze(-1), std.unsqueeze(-1), action.unsqueeze(-1));
+  auto normalLogDensity = [](double x, double m, double s) {
+    return -0.5 * std::pow((x - m) / s, 2) - std::log(s * std::sqrt(2 * M_PI));
+  };
+  auto tail = [](double z) { return std::log(0.5 * std::erfc(z / std::sqrt(2.0))); };  // log P(Z > z)
+  EXPECT_NEAR(lp[0].item<double>(), normalLogDensity(0.2, 0.5, 0.3), 1e-5);
+  EXPECT_NEAR(lp[1].item<double>(), tail((1.0 - 0.5) / 0.3), 1e-5);
+  EXPECT_NEAR(lp[2].item<double>(), tail((0.5 + 1.0) / 0.3), 1e-4);
+  EXPECT_NEAR(lp[3].item<double>(), normalLogDensity(0.1, -0.2, 0.4), 1e-5);
+}
+
 namespace {
 // A one-input, one-action actor-critic for the toy tests below (fast learning rate).
 ActorCriticSpec toySpec() {

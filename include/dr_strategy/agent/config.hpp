@@ -77,6 +77,9 @@ struct AchieverConfig {
   std::string condition = "embed";
   /// false: the achiever alone learns through its rewards only (actor_critic.value_grad for all).
   bool value_grad = true;
+  /// Share of REINFORCE in the achiever's actor gradient (learn::ActorCriticSpec::reinforce):
+  /// 0 = through the dynamics only (the paper), 1 = REINFORCE only.
+  double reinforce = 0;
   learn::OptimConfig td_opt{3e-4, 1e-5, 100, 1e-6};
 };
 

@@ -30,6 +30,10 @@ struct ActorCriticSpec {
   /// false: the actor's gradient flows through the rewards only, not through the slow critic's
   /// values in the λ-returns (true: DreamerV2, the whole return).
   bool value_grad = true;
+  /// Share of REINFORCE in the actor's gradient: the loss mixes (1 - reinforce) x the return
+  /// through the dynamics with reinforce x log pi(a) (return - slow critic value). Needs the
+  /// actions (update's `action`). 0: DreamerV2 for continuous actions.
+  double reinforce = 0;
   int slow_every = 100;   ///< updates between slow-critic copies
   double discount = 0.99, lambda = 0.95;
   OptimConfig actor_opt, critic_opt;
@@ -45,6 +49,9 @@ class ActorImpl : public torch::nn::Module {
   std::pair<torch::Tensor, torch::Tensor> rawDist(const torch::Tensor& input);
   /// A reparameterised sample clipped to [-1, 1] (the clip's gradient, exact for a clipped Normal), or the mean.
   torch::Tensor act(const torch::Tensor& input, bool sample);
+  /// Log-likelihood of actions under the clipped Normal of act(): a density inside (-1, 1), the
+  /// mass of the clipped tail at +-1. mean, std, action [N..., A] -> [N...] (summed over A).
+  static torch::Tensor logProb(const torch::Tensor& mean, const torch::Tensor& std, const torch::Tensor& action);
  private:
   Mlp net_{nullptr};
   double min_std_;
@@ -68,8 +75,11 @@ class ActorCritic {
 
   /// One update from an imagined trajectory. `input` [H + 1, N, I] keeps its graph through the
   /// dynamics to the actions; `reward` [H, N] too (reward of reaching state t + 1). Only the
-  /// actor's and critic's parameters change. Returns metrics prefixed with the name.
-  std::map<std::string, double> update(const torch::Tensor& input, const torch::Tensor& reward);
+  /// actor's and critic's parameters change. `action` [H + 1, N, A] (action t + 1 taken in state
+  /// t, as ImaginedTrajectory::action) is needed when spec.reinforce > 0. Returns metrics
+  /// prefixed with the name.
+  std::map<std::string, double> update(const torch::Tensor& input, const torch::Tensor& reward,
+                                       const torch::Tensor& action = torch::Tensor());
 
   /// Mean λ-return of trajectories (no gradients): input [H + 1, N, I], reward [H, N] -> [N].
   torch::Tensor meanReturn(const torch::Tensor& input, const torch::Tensor& reward);
