@@ -300,6 +300,24 @@ struct Agent::Impl {
         // trajectory ends than it starts.
         auto to_goal = (traj.state.deter - goal_deter.unsqueeze(0)).norm(2, -1);  // [H + 1, n]
         m_ach["achiever/progress"] = (to_goal[0] - to_goal[H]).mean().item<double>();
+        m_ach["achiever/goal_distance"] = to_goal[0].mean().item<double>();
+        if (cfg.achiever.focused && H == cfg.achiever.goal_offset) {
+          // The same measure for the replay's own actions, imagined from the same starts (those
+          // whose goal does not wrap round): how far the world model lets a perfect achiever get.
+          torch::NoGradGuard ng;
+          auto t = sel.remainder(T);
+          auto keep = (t + H < T).nonzero().squeeze(1);
+          if (keep.numel() > 0) {
+            auto rows = sel.index_select(0, keep);
+            auto steps = torch::arange(1, H + 1, rows.options());
+            auto aidx = (rows.unsqueeze(1) + steps.unsqueeze(0)).reshape({-1});  // [k H]
+            auto acts = in.action.reshape({B * T, -1}).index_select(0, aidx).view({rows.size(0), H, -1});
+            auto end = rssm().imagineActions(select(start, keep), acts, true).deter.select(1, H - 1);
+            auto g = goal_deter.index_select(0, keep);
+            m_ach["achiever/replay_progress"] =
+                (to_goal[0].index_select(0, keep) - (end - g).norm(2, -1)).mean().item<double>();
+          }
+        }
         if (cfg.achiever.reward == "deter") {
           reward = -to_goal.slice(0, 1, H + 1);
           torch::NoGradGuard ng;  // the embeddings only feed the temporal-distance model

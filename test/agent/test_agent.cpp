@@ -57,7 +57,11 @@ TEST(Agent, UpdatesEveryModuleWithFiniteMetrics) {
     EXPECT_TRUE(std::isfinite(m[k])) << k;
   }
   EXPECT_EQ(agent.updates(), 1);
-  EXPECT_TRUE(std::isfinite(m["achiever/progress"]));
+  for (const char* k : {"achiever/progress", "achiever/goal_distance", "achiever/replay_progress"}) {
+    ASSERT_TRUE(m.count(k)) << k;
+    EXPECT_TRUE(std::isfinite(m[k])) << k;
+  }
+  EXPECT_GT(m["achiever/goal_distance"], 0);
 }
 
 TEST(Agent, AchieverRewardOptionsGiveFiniteUpdates) {
