@@ -7,7 +7,10 @@
 // achiever's trajectories barely depend on the goal (issue 5's note). Session 3 found why: the
 // achiever's action means saturate within ~200 updates (achiever/saturated 0.9), to the same
 // corner whatever the reward (also with the reward set to zero), and then every goal gets the
-// same action. Enable it when it passes.
+// same action. Session 4 measured two limits (README, "Learning speed and results so far"):
+// imagined open-loop, the replay's own actions close only 18-38% of the deter distance to a goal
+// in this room (achiever/replay_progress), and the achiever closes 3% of it. Enable it when it
+// passes.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
