@@ -65,11 +65,20 @@ bool resuming(const TrainOptions& o) {
 
 }  // namespace
 
+std::pair<learn::RunConfig, AgentConfig> storedConfigs(const std::string& config_path,
+                                                       const std::vector<std::string>& overrides) {
+  // A field missing from the file parses as its default; filling it in with that default
+  // changes nothing and lets an override reach it.
+  YAML::Node defaults;
+  defaults["agent"] = toYaml(AgentConfig{});
+  return loadConfigs(config_path, overrides, defaults);
+}
+
 std::unique_ptr<Agent> loadRun(const std::string& run_dir, int threads) {
   const std::string cfg_path = run_dir + "/config.yaml", ckpt = run_dir + "/checkpoint.pt";
   if (!fs::exists(cfg_path)) throw DataError(run_dir + ": no config.yaml (not a run directory?)");
   if (!fs::exists(ckpt)) throw DataError(run_dir + ": no checkpoint.pt yet");
-  auto [run, cfg] = loadConfigs(cfg_path, {});
+  auto [run, cfg] = storedConfigs(cfg_path);
   if (threads > 0) run.threads = threads;
   auto agent = std::make_unique<Agent>(run, cfg);
   agent->load(ckpt);
@@ -77,13 +86,7 @@ std::unique_ptr<Agent> loadRun(const std::string& run_dir, int threads) {
 }
 
 std::pair<learn::RunConfig, AgentConfig> runConfigs(const TrainOptions& o) {
-  if (!o.out.empty() && resuming(o)) {
-    // A run stored before a field existed parses it as its default; filling it in with that
-    // default changes nothing and lets --set override it.
-    YAML::Node defaults;
-    defaults["agent"] = toYaml(AgentConfig{});
-    return loadConfigs(o.out + "/config.yaml", o.overrides, defaults);
-  }
+  if (!o.out.empty() && resuming(o)) return storedConfigs(o.out + "/config.yaml", o.overrides);
   auto rc = loadConfigs(o.preset, o.overrides);
   applyKind(rc.second, o.kind);
   rc.first.seed = o.seed;

@@ -86,8 +86,7 @@ bool TrainerNode::add(const dr_strategy::Experience& m, bool force_first) {
     agent::AgentConfig ac;
     const bool resume = fs::exists(cfg) && fs::exists(ckpt);
     if (resume) {
-      run = learn::loadRunConfig(cfg, params_.overrides);
-      if (run.root["agent"]) ac = agent::parseAgent(YamlField(run.root["agent"], run.name, "agent"));
+      std::tie(run, ac) = agent::storedConfigs(cfg, params_.overrides);
     } else {
       agent::TrainOptions o;
       o.preset = params_.preset;

@@ -71,6 +71,10 @@ struct TrainHooks {
 /// The run config of `o`: the run directory's stored config when resuming (o.overrides on top),
 /// else the preset with overrides, o.kind and o.seed applied.
 std::pair<learn::RunConfig, AgentConfig> runConfigs(const TrainOptions& o);
+/// A run's stored config.yaml with overrides on top. Agent fields the file predates take their
+/// defaults (what they parse to when missing), so that they can be overridden too.
+std::pair<learn::RunConfig, AgentConfig> storedConfigs(const std::string& config_path,
+                                                       const std::vector<std::string>& overrides = {});
 
 /// The paper's loop over any env (an in-process world or the ROS simulator): seed frames of
 /// random actions, then the agent acts and every train_every frames updates every module;
