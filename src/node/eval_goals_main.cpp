@@ -9,9 +9,11 @@
 // map; default the simulator's world_name), ~landmark_images (topic, default
 // dr_strategy/landmark_images).
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <actionlib/client/simple_action_client.h>
@@ -74,11 +76,12 @@ int main(int argc, char** argv) {
     std::ostringstream json;
     json << "{\n  \"goals\": [\n";
     int total = 0, wins = 0;
+    double closest_sum = 0;  // over goals, of the per-goal mean closest approach
     for (size_t gi = 0; gi < R.goals.size() && ros::ok(); ++gi) {
       const auto& g = R.goals[gi];
       const drs::Pose2 gp = drs::fromPoseMsg(g.pose);
       int succ = 0, arrivals = 0;
-      double steps_sum = 0;
+      double steps_sum = 0, closest = 0;  // closest: sum over trials of the closest L1 approach
       for (int t = 0; t < trials && ros::ok(); ++t) {
         dr_strategy::Reset rs;
         rs.request.seed = static_cast<std::uint64_t>(seed + t);
@@ -116,22 +119,27 @@ int main(int argc, char** argv) {
           steps_sum += success_step;
         }
         arrivals += res && res->highway_arrived;
+        double best = std::numeric_limits<double>::infinity();
+        for (const auto& p : tr.poses) best = std::min(best, std::abs(p.x - gp.x) + std::abs(p.y - gp.y));
+        closest += best;
         tracks.push_back(tr);
       }
       total += trials;
       wins += succ;
-      const double mean_steps = succ ? steps_sum / succ : 0;
-      std::printf("  %-16s %d/%d  mean steps %6.1f  highway arrived %3.0f%%\n", g.name.c_str(), succ, trials, mean_steps,
-                  100.0 * arrivals / trials);
+      const double mean_steps = succ ? steps_sum / succ : 0, mean_closest = trials ? closest / trials : 0;
+      closest_sum += mean_closest;
+      std::printf("  %-16s %d/%d  mean steps %6.1f  highway arrived %3.0f%%  closest %6.2f\n", g.name.c_str(), succ,
+                  trials, mean_steps, 100.0 * arrivals / trials, mean_closest);
       std::fflush(stdout);
       json << "    {\"name\": \"" << g.name << "\", \"trials\": " << trials << ", \"successes\": " << succ
            << ", \"mean_steps\": " << mean_steps << ", \"highway_arrivals\": " << static_cast<double>(arrivals) / trials
-           << "}" << (gi + 1 < R.goals.size() ? "," : "") << "\n";
+           << ", \"mean_closest\": " << mean_closest << "}" << (gi + 1 < R.goals.size() ? "," : "") << "\n";
     }
     const double rate = total ? static_cast<double>(wins) / total : 0;
-    std::printf("  success rate %.1f%% (%d/%d)\n", 100 * rate, wins, total);
+    const double mean_closest = R.goals.empty() ? 0 : closest_sum / R.goals.size();
+    std::printf("  success rate %.1f%% (%d/%d), mean closest approach %.2f\n", 100 * rate, wins, total, mean_closest);
     std::fflush(stdout);
-    json << "  ],\n  \"success_rate\": " << rate << "\n}\n";
+    json << "  ],\n  \"success_rate\": " << rate << ",\n  \"mean_closest\": " << mean_closest << "\n}\n";
 
     std::filesystem::create_directories(out);
     drs::atomicWriteText(out + "/eval.json", json.str());
