@@ -8,8 +8,8 @@
 // ~simulator (namespace, default simulator), ~action (default reach_goal_image), ~world (for the
 // map; default the simulator's world_name), ~landmark_images (topic, default
 // dr_strategy/landmark_images).
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
