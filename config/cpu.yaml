@@ -43,6 +43,7 @@ agent:
     entropy: 1.0e-4
     mean_bound: 0.0      # > 0: penalise pre-tanh action means beyond it (0: off, the paper)
     value_grad: true     # false: actor gradients through the rewards only, not the critic values
+    side_by_side: true   # threads >= 2 on CPU: the explorer learns on a second thread meanwhile
     slow_every: 100
     actor_opt: {lr: 8.0e-5, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}
     critic_opt: {lr: 8.0e-5, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}

@@ -98,7 +98,8 @@ struct Agent::Impl {
   // Run the policy phases on two lanes (CPU, two or more threads). Not while torch's profiler
   // records this thread: it would miss the other lane's ops.
   bool sideBySide() const {
-    return run.threads >= 2 && device.is_cpu() && !torch::autograd::profiler::profilerEnabled();
+    return cfg.ac.side_by_side && run.threads >= 2 && device.is_cpu() &&
+           !torch::autograd::profiler::profilerEnabled();
   }
 
   Impl(const learn::RunConfig& r, const AgentConfig& c) : run(r), cfg(c) {
@@ -334,7 +335,9 @@ struct Agent::Impl {
         td_traj = pred.detach();
       };
 
-      if (sideBySide()) {
+      const bool side_by_side = sideBySide();
+      m["policies/side_by_side"] = side_by_side;  // 1: the policy phases ran on two threads at once
+      if (side_by_side) {
         // Highway and achiever gain little from a second thread, the explorer (its ensemble)
         // more: explorer on one lane, highway then achiever on the other, one thread each.
         auto ex = std::async(std::launch::async, [&] {

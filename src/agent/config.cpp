@@ -51,7 +51,8 @@ AgentConfig parseAgent(const YamlField& f) {
                "strategy", "train"});
   if (f.has("actor_critic")) {
     YamlField g = f["actor_critic"];
-    g.onlyKeys({"layers", "units", "min_std", "entropy", "mean_bound", "value_grad", "slow_every", "actor_opt", "critic_opt"});
+    g.onlyKeys({"layers", "units", "min_std", "entropy", "mean_bound", "value_grad", "slow_every", "side_by_side", "actor_opt",
+                "critic_opt"});
     readPos(g, "layers", c.ac.layers);
     readPos(g, "units", c.ac.units);
     readNum(g, "min_std", c.ac.min_std, 1e-4, 1);
@@ -59,6 +60,7 @@ AgentConfig parseAgent(const YamlField& f) {
     readNum(g, "mean_bound", c.ac.mean_bound, 0, 100);
     read(g, "value_grad", c.ac.value_grad);
     readPos(g, "slow_every", c.ac.slow_every);
+    read(g, "side_by_side", c.ac.side_by_side);
     readOpt(g, "actor_opt", c.ac.actor_opt);
     readOpt(g, "critic_opt", c.ac.critic_opt);
   }
@@ -183,6 +185,7 @@ YAML::Node toYaml(const AgentConfig& c) {
   ac["entropy"] = c.ac.entropy;
   ac["mean_bound"] = c.ac.mean_bound;
   ac["value_grad"] = c.ac.value_grad;
+  ac["side_by_side"] = c.ac.side_by_side;
   ac["slow_every"] = c.ac.slow_every;
   ac["actor_opt"] = opt(c.ac.actor_opt);
   ac["critic_opt"] = opt(c.ac.critic_opt);

@@ -76,6 +76,7 @@ int cmdBenchAgent(const std::vector<std::string>& argv) {
   for (int i = 0; i < warmup; ++i) ag.update(replay);
   if (a.has("trace")) ag.traceNextUpdate(a.str("trace"));
   std::vector<double> times;
+  double side_by_side = 0;
   std::map<std::string, std::vector<double>> phases;
   for (int i = 0; i < n; ++i) {
     auto t0 = std::chrono::steady_clock::now();
@@ -84,6 +85,7 @@ int cmdBenchAgent(const std::vector<std::string>& argv) {
     std::cout << "update " << i << ": " << times.back() << " s" << std::endl;
     for (const auto& [k, v] : m)
       if (k.rfind("time/", 0) == 0) phases[k.substr(5)].push_back(v);
+    side_by_side = m["policies/side_by_side"];
   }
   for (auto& [k, v] : phases) {
     std::sort(v.begin(), v.end());
@@ -91,7 +93,8 @@ int cmdBenchAgent(const std::vector<std::string>& argv) {
   }
   std::sort(times.begin(), times.end());
   std::cout << "preset=" << run.name << " threads=" << run.threads << " batch=" << run.world_model.batch << "x"
-            << run.world_model.length << " image=" << run.world_model.image_size << "\n";
+            << run.world_model.length << " image=" << run.world_model.image_size
+            << " policies_side_by_side=" << side_by_side << "\n";
   std::cout << "s_per_update=" << times[times.size() / 2] << std::endl;
   return 0;
 }

@@ -128,15 +128,27 @@ TEST(Agent, PolicyPhasesSideBySideGiveTheSameUpdateAsOneAfterTheOther) {
   EXPECT_TRUE(std::filesystem::exists(trace));
   std::filesystem::remove(trace);
   ASSERT_EQ(side1["wm/loss"], side1b["wm/loss"]);
+  EXPECT_EQ(side2["policies/side_by_side"], 1.0);
+  EXPECT_EQ(sequential["policies/side_by_side"], 0.0);
   int compared = 0;
   for (const auto& [k, v] : side2) {
-    if (k.rfind("time/", 0) == 0) continue;
+    if (k.rfind("time/", 0) == 0 || k == "policies/side_by_side") continue;
     ASSERT_TRUE(sequential.count(k)) << k;
     EXPECT_NEAR(v, sequential[k], 1e-4 * (1 + std::abs(v))) << k;
     ++compared;
   }
   EXPECT_GT(compared, 20);
   for (const char* k : {"highway/return", "explorer/return", "achiever/return"}) EXPECT_TRUE(side2.count(k)) << k;
+  // actor_critic.side_by_side false (the paper preset, for memory) runs them one after the
+  // other without a profiler, with the same numbers.
+  auto [run2, cfg2] = tiny({"agent.actor_critic.side_by_side=false"});
+  ASSERT_FALSE(cfg2.ac.side_by_side);
+  Agent off(run2, cfg2);
+  Metrics first = off.update(replay);
+  EXPECT_EQ(first["policies/side_by_side"], 0.0);
+  EXPECT_EQ(side1["policies/side_by_side"], 1.0);
+  EXPECT_NEAR(first["achiever/return"], side1["achiever/return"], 1e-4 * (1 + std::abs(side1["achiever/return"])));
+  EXPECT_NEAR(first["explorer/return"], side1["explorer/return"], 1e-4 * (1 + std::abs(side1["explorer/return"])));
 }
 
 TEST(Agent, HighwaySwitchesToTheAchieverAtTheThresholdOrAtTL) {

@@ -17,6 +17,10 @@ struct ActorCriticConfig {
   double mean_bound = 0;      ///< > 0: penalise pre-tanh means beyond it (learn::ActorCriticSpec)
   bool value_grad = true;     ///< actor gradient through the critic's values too (learn::ActorCriticSpec)
   int slow_every = 100;       ///< updates between slow-critic copies
+  /// With threads >= 2 on the CPU, the explorer learns on a second thread while the highway and
+  /// the achiever learn on the first. Their memory peaks then add up: the paper's sizes need
+  /// more than 24 GB side by side (false: one after the other).
+  bool side_by_side = true;
   learn::OptimConfig actor_opt{8e-5, 1e-5, 100, 1e-6};
   learn::OptimConfig critic_opt{8e-5, 1e-5, 100, 1e-6};
 };
