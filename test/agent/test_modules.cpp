@@ -182,10 +182,11 @@ TEST(ActorCritic, LambdaReturnsMatchHandComputedValues) {
   EXPECT_NEAR(lambdaReturn(r, v, 0.9, 0.0)[0][0].item<double>(), 1 + 0.9 * 1.0, 1e-5);
 }
 
-TEST(ActorCritic, LearnsAToyTaskInImagination) {
-  // Toy differentiable "dynamics": state s ~ N(0, 1)^2; the next state is s + a; reward is
-  // -|s + a - goal(s)|^2 with goal(s) = 0.5 * tanh(s). The best action is goal(s) - s, clipped.
-  torch::manual_seed(0);
+namespace {
+// The toy task of the two tests below. Differentiable "dynamics": state s ~ N(0, 0.5)^2, the
+// next state is s + a, reward -|s + a - goal(s)|^2 with goal(s) = 0.5 tanh(s). The best action
+// is goal(s) - s, clipped.
+ActorCriticSpec toyTaskSpec() {
   ActorCriticSpec spec;
   spec.input = 2;
   spec.action_dim = 2;
@@ -194,13 +195,20 @@ TEST(ActorCritic, LearnsAToyTaskInImagination) {
   spec.entropy = 0.0;
   spec.actor_opt.lr = 3e-3;
   spec.critic_opt.lr = 3e-3;
-  ActorCritic ac("toy", spec, torch::kCPU);
+  return spec;
+}
+torch::Tensor toyTaskReward(const torch::Tensor& s, const torch::Tensor& next) {
+  return -(next - 0.5 * torch::tanh(s)).pow(2).sum(-1).unsqueeze(0);  // [1, N]
+}
+}  // namespace
+
+TEST(ActorCritic, LearnsAToyTaskInImagination) {
+  torch::manual_seed(0);
+  ActorCritic ac("toy", toyTaskSpec(), torch::kCPU);
   auto rollout = [&](bool sample) {
     auto s = torch::randn({256, 2}) * 0.5;
-    auto a = ac.act(s, sample);
-    auto next = s + a;
-    auto reward = -(next - 0.5 * torch::tanh(s)).pow(2).sum(-1).unsqueeze(0);  // [1, N]
-    return std::make_pair(torch::stack({s, next}, 0), reward);
+    auto next = s + ac.act(s, sample);
+    return std::make_pair(torch::stack({s, next}, 0), toyTaskReward(s, next));
   };
   double before = 0, after = 0;
   {
@@ -224,22 +232,16 @@ TEST(ActorCritic, ReinforceLearnsTheToyTaskWithoutGradientsThroughTheDynamics) {
   // REINFORCE share of the actor loss can teach the state-dependent action.
   auto trained = [](double reinforce) {
     torch::manual_seed(0);
-    ActorCriticSpec spec;
-    spec.input = 2;
-    spec.action_dim = 2;
-    spec.layers = 2;
-    spec.units = 64;
-    spec.entropy = 0.0;
+    ActorCriticSpec spec = toyTaskSpec();
     spec.reinforce = reinforce;
     spec.actor_opt.lr = 1e-3;
-    spec.critic_opt.lr = 3e-3;
     ActorCritic ac("toy", spec, torch::kCPU);
     auto rollout = [&](bool sample) {
       auto s = torch::randn({256, 2}) * 0.5;
       auto a = ac.act(s, sample).detach();
       auto next = s + a;
-      auto reward = -(next - 0.5 * torch::tanh(s)).pow(2).sum(-1).unsqueeze(0);  // [1, N]
-      return std::make_tuple(torch::stack({s, next}, 0), reward, torch::stack({torch::zeros_like(a), a}, 0));
+      return std::make_tuple(torch::stack({s, next}, 0), toyTaskReward(s, next),
+                             torch::stack({torch::zeros_like(a), a}, 0));
     };
     auto score = [&] {
       torch::NoGradGuard ng;
