@@ -51,8 +51,8 @@ AgentConfig parseAgent(const YamlField& f) {
                "strategy", "train"});
   if (f.has("actor_critic")) {
     YamlField g = f["actor_critic"];
-    g.onlyKeys({"layers", "units", "min_std", "entropy", "mean_bound", "value_grad", "slow_every", "side_by_side", "actor_opt",
-                "critic_opt"});
+    g.onlyKeys({"layers", "units", "min_std", "entropy", "mean_bound", "value_grad", "slow_every", "side_by_side",
+                "actor_opt", "critic_opt"});
     readPos(g, "layers", c.ac.layers);
     readPos(g, "units", c.ac.units);
     readNum(g, "min_std", c.ac.min_std, 1e-4, 1);
