@@ -4,10 +4,10 @@
 // DISABLED: the agent does not pass it yet. Measured (one thread, seed 0, 1,180 updates, about
 // 110 s): mean closest approach 1.39 before and 1.43 after (4 trials per goal); a run of the same
 // training evaluated with 2 trials gave 1.07, so the difference is evaluation noise. The trained
-// achiever's trajectories barely depend on the goal (issue 5's note). Session 3 found why: the
-// achiever's action means saturate within ~200 updates (achiever/saturated 0.9), to the same
-// corner whatever the reward (also with the reward set to zero), and then every goal gets the
-// same action. Session 4 measured two limits (README, "Learning speed and results so far"):
+// achiever's trajectories barely depend on the goal (issue 5's note). Why (docs/experiments.md,
+// 2026-12-13): the achiever's action means saturate within ~200 updates (achiever/saturated 0.9),
+// to the same corner whatever the reward (also with the reward set to zero), and then every goal
+// gets the same action. Two limits were measured (docs/experiments.md, "How faithful is imagination"):
 // imagined open-loop, the replay's own actions close only 18-38% of the deter distance to a goal
 // in this room (achiever/replay_progress), and the achiever closes 3% of it. Enable it when it
 // passes.
