@@ -54,7 +54,8 @@ add_library(drs_core
   src/core/process.cpp
   src/core/image.cpp
   src/core/yaml_util.cpp
-  src/core/progress.cpp)
+  src/core/progress.cpp
+  src/core/plot.cpp)
 target_include_directories(drs_core PUBLIC include)
 target_compile_options(drs_core PRIVATE ${DRS_WARN})
 target_link_libraries(drs_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)

@@ -25,7 +25,8 @@ add_library(drs_train ${PROJECT_SOURCE_DIR}/src/agent/learner.cpp)
 target_compile_options(drs_train PRIVATE ${DRS_WARN})
 target_link_libraries(drs_train PUBLIC drs_agent drs_sim)
 
-list(APPEND DRS_TOOL_EXTRA_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/cmd_agent.cpp)
+list(APPEND DRS_TOOL_EXTRA_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/cmd_agent.cpp
+  ${PROJECT_SOURCE_DIR}/src/tools/cmd_fidelity.cpp)
 list(APPEND DRS_TOOL_EXTRA_LIBS drs_train)
 set(DRS_WITH_AGENT ON)
 

@@ -10,7 +10,8 @@ target_sources(drs_core PRIVATE ${PROJECT_SOURCE_DIR}/src/core/replay.cpp
 find_package(Torch REQUIRED)
 
 set(DRS_LEARN_SOURCES
-  ${PROJECT_SOURCE_DIR}/src/learn/config.cpp)
+  ${PROJECT_SOURCE_DIR}/src/learn/config.cpp
+  ${PROJECT_SOURCE_DIR}/src/learn/fidelity.cpp)
 set(DRS_LEARN_TORCH_SOURCES
   ${PROJECT_SOURCE_DIR}/src/learn/layers.cpp
   ${PROJECT_SOURCE_DIR}/src/learn/rssm.cpp
@@ -19,7 +20,8 @@ set(DRS_LEARN_TORCH_SOURCES
   ${PROJECT_SOURCE_DIR}/src/learn/random.cpp
   ${PROJECT_SOURCE_DIR}/src/learn/checkpoint.cpp
   ${PROJECT_SOURCE_DIR}/src/learn/wm_trainer.cpp
-  ${PROJECT_SOURCE_DIR}/src/learn/wm_tools.cpp)
+  ${PROJECT_SOURCE_DIR}/src/learn/wm_tools.cpp
+  ${PROJECT_SOURCE_DIR}/src/learn/fidelity_torch.cpp)
 
 # While the learn layer is being written, build only what exists (replay and its test).
 set(DRS_LEARN_COMPLETE ON)
@@ -65,7 +67,8 @@ function(drs_learn_tests)
     ${PROJECT_SOURCE_DIR}/test/learn/test_rssm.cpp
     ${PROJECT_SOURCE_DIR}/test/learn/test_world_model.cpp
     ${PROJECT_SOURCE_DIR}/test/learn/test_checkpoint.cpp
-    ${PROJECT_SOURCE_DIR}/test/learn/test_learning.cpp)
+    ${PROJECT_SOURCE_DIR}/test/learn/test_learning.cpp
+    ${PROJECT_SOURCE_DIR}/test/learn/test_fidelity.cpp)
   target_link_libraries(test_learn PRIVATE drs_learn)
   target_compile_definitions(test_learn PRIVATE DRS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_precompile_headers(test_learn PRIVATE <torch/torch.h>)

@@ -29,6 +29,7 @@ train_wm:
   eval_context: 5
   eval_horizon: 15
   holdout: 0.1
+  fidelity_every: 1000      # updates between fidelity measurements (RUN/fidelity.jsonl; 0: none)
 
 # The agent, sized for 2 CPU cores (see README "Differences from the paper"): imagination from a
 # random subset of 32 replay states and 16 landmarks per update (paper: all B x T states and all
@@ -93,3 +94,4 @@ agent:
     checkpoint_every: 10000
     eval_trials: 0
     replay_chunk: 1000
+    fidelity_every: 5000     # frames between imagination-fidelity measurements (0: none)

@@ -27,6 +27,7 @@ train_wm:
   eval_context: 5
   eval_horizon: 15
   holdout: 0.1
+  fidelity_every: 1000      # updates between fidelity measurements (RUN/fidelity.jsonl; 0: none)
 
 # Dr. Strategy's agent with the paper's / official code's numbers (reference.md).
 agent:
@@ -88,3 +89,4 @@ agent:
     checkpoint_every: 25000
     eval_trials: 0             # 0: the world's (3; kitchen 10)
     replay_chunk: 1000
+    fidelity_every: 25000     # frames between imagination-fidelity measurements (0: none)

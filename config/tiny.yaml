@@ -26,6 +26,7 @@ train_wm:
   eval_context: 3
   eval_horizon: 10
   holdout: 0.2
+  fidelity_every: 0      # updates between fidelity measurements (RUN/fidelity.jsonl; 0: none)
 
 # A tiny agent for tests: every module, small enough to update in a fraction of a second.
 agent:
@@ -87,3 +88,4 @@ agent:
     checkpoint_every: 1000
     eval_trials: 1
     replay_chunk: 500
+    fidelity_every: 0     # frames between imagination-fidelity measurements (0: none)

@@ -20,6 +20,7 @@
 #include "dr_strategy/learn/explore.hpp"
 #include "dr_strategy/learn/landmarks.hpp"
 #include "dr_strategy/learn/random.hpp"
+#include "dr_strategy/learn/fidelity_torch.hpp"
 #include "dr_strategy/learn/wm_trainer.hpp"
 #include "dr_strategy/learn/world_model.hpp"
 
@@ -612,5 +613,9 @@ std::string Agent::configText() const { return impl_->configText(); }
 int Agent::imageSize() const { return impl_->S; }
 int Agent::actionDim() const { return impl_->A; }
 const AgentConfig& Agent::config() const { return impl_->cfg; }
+learn::FidelityResult Agent::fidelity(const learn::ReplayRange& probe, const learn::ReplayRange& held,
+                                      const learn::FidelitySpec& spec) {
+  return learn::measureFidelity(*impl_->wm->model(), probe, held, spec);
+}
 
 }  // namespace drs::agent

@@ -137,13 +137,15 @@ AgentConfig parseAgent(const YamlField& f) {
   }
   if (f.has("train")) {
     YamlField g = f["train"];
-    g.onlyKeys({"seed_frames", "train_every", "eval_every", "checkpoint_every", "eval_trials", "replay_chunk"});
+    g.onlyKeys({"seed_frames", "train_every", "eval_every", "checkpoint_every", "eval_trials", "replay_chunk",
+                "fidelity_every"});
     readNonNeg(g, "seed_frames", c.train.seed_frames);
     readPos(g, "train_every", c.train.train_every);
     readNonNeg(g, "eval_every", c.train.eval_every);
     readPos(g, "checkpoint_every", c.train.checkpoint_every);
     readNonNeg(g, "eval_trials", c.train.eval_trials);
     readPos(g, "replay_chunk", c.train.replay_chunk);
+    readNonNeg(g, "fidelity_every", c.train.fidelity_every);
   }
   if (f.has("kind")) applyKind(c, f["kind"].as<std::string>());
   return c;
@@ -247,6 +249,7 @@ YAML::Node toYaml(const AgentConfig& c) {
   tr["train_every"] = c.train.train_every;
   tr["eval_every"] = c.train.eval_every;
   tr["checkpoint_every"] = c.train.checkpoint_every;
+  tr["fidelity_every"] = c.train.fidelity_every;
   tr["eval_trials"] = c.train.eval_trials;
   tr["replay_chunk"] = c.train.replay_chunk;
   n["train"] = tr;

@@ -1,5 +1,6 @@
 // The environment-agnostic training loop (drs_agent: no sim), shared by `drs train` (over an
 // in-process world) and the dr_strategy node's train mode (over the ROS simulator).
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -23,6 +24,7 @@ namespace {
 struct RunState {
   std::string world, kind;
   std::uint64_t seed = 0, frames = 0;
+  double seconds = 0;  ///< wall time spent in the loop over every resume
 };
 
 RunState readState(const std::string& path) {
@@ -32,12 +34,14 @@ RunState readState(const std::string& path) {
   s.kind = f["kind"].as<std::string>();
   s.seed = static_cast<std::uint64_t>(f["seed"].as<double>());
   s.frames = static_cast<std::uint64_t>(f["frames"].as<double>());
+  if (f.has("seconds")) s.seconds = f["seconds"].as<double>();  // runs from before it was kept: 0
   return s;
 }
 
 std::string stateText(const RunState& s) {
   std::ostringstream o;
-  o << "world: " << s.world << "\nkind: " << s.kind << "\nseed: " << s.seed << "\nframes: " << s.frames << "\n";
+  o << "world: " << s.world << "\nkind: " << s.kind << "\nseed: " << s.seed << "\nframes: " << s.frames
+    << "\nseconds: " << s.seconds << "\n";
   return o.str();
 }
 
@@ -64,6 +68,26 @@ bool resuming(const TrainOptions& o) {
 }
 
 }  // namespace
+
+Metrics replayFidelity(Agent& agent, const ReplayBuffer& replay) {
+  if (replay.size() < 1000) return {};
+  const std::uint64_t held_n = std::min<std::uint64_t>(2000, replay.size() / 10);
+  learn::FidelitySpec spec;
+  spec.horizons = {1, 5, 15};
+  spec.sequences = 32;
+  spec.probe_states = 10000;
+  spec.strip_sequences = 0;
+  learn::FidelityResult r;
+  try {
+    r = agent.fidelity({&replay, replay.begin(), replay.end() - held_n}, {&replay, replay.end() - held_n, replay.end()},
+                       spec);
+  } catch (const InvalidInput&) {
+    return {};  // no window without an episode start among the newest steps
+  }
+  Metrics m;
+  learn::addFidelityMetrics(r, spec.horizons, m);
+  return m;
+}
 
 std::pair<learn::RunConfig, AgentConfig> storedConfigs(const std::string& config_path,
                                                        const std::vector<std::string>& overrides) {
@@ -106,7 +130,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
       throw ConfigError(o.out, "the run was started with world=" + st.world + " agent=" + st.kind + " seed=" +
                                    std::to_string(st.seed) + "; resume it with the same options or use another --out");
   } else {
-    st = RunState{o.world, o.kind, o.seed, 0};
+    st = RunState{o.world, o.kind, o.seed, 0, 0.0};
   }
   auto [run, cfg] = runConfigs(o);
   if (o.threads > 0) run.threads = o.threads;
@@ -124,6 +148,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   rc.image_size = run.world_model.image_size;
   rc.action_dim = env->actionDim();
   rc.chunk = static_cast<std::uint64_t>(cfg.train.replay_chunk);
+  rc.state_dim = static_cast<int>(stateVector(env->state()).size());
   ReplayBuffer replay(rc);
   if (resume) {
     agent.load(ckpt);
@@ -142,18 +167,27 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   std::uniform_real_distribution<float> uni(-1.0f, 1.0f);
   std::vector<float> action(env->actionDim()), zeros(env->actionDim(), 0.0f);
   Observation obs = env->reset(o.seed);
-  replay.add(obs.image, zeros, true, false);
+  replay.add(obs.image, zeros, true, false, stateVector(obs.state));
   if (hooks.on_step) hooks.on_step(agent, TrainStep{obs, zeros, st.frames, false, nullptr});
   agent.beginExplore();
   std::ofstream metrics(o.out + "/metrics.jsonl", std::ios::app);
   const std::uint64_t start_frames = st.frames;
   Progress progress("train", o.frames, out, 10.0, start_frames);
   Metrics last;
+  // Wall time of the run: this process's time in the loop on top of what earlier ones spent.
+  const auto t_start = std::chrono::steady_clock::now();
+  const double seconds_before = st.seconds;
+  auto wallSeconds = [&] {
+    return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  };
+  std::uint64_t next_fidelity =
+      cfg.train.fidelity_every > 0 ? (st.frames / cfg.train.fidelity_every + 1) * cfg.train.fidelity_every : ~0ull;
   std::uint64_t next_ckpt = st.frames + cfg.train.checkpoint_every;
   std::uint64_t next_eval = cfg.train.eval_every > 0 ? st.frames + cfg.train.eval_every : ~0ull;
   std::uint64_t highway_picks = 0, highway_arrivals = 0;
   Phase prev_phase = Phase::Explorer;
   auto checkpoint = [&] {
+    st.seconds = wallSeconds();
     agent.save(ckpt);
     replay.flush();
     atomicWriteText(state_path, stateText(st));
@@ -181,7 +215,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
     obs = env->step(action);
     ++st.frames;
     const std::vector<float>& stored = obs.is_first ? zeros : action;
-    replay.add(obs.image, stored, obs.is_first, obs.is_last);
+    replay.add(obs.image, stored, obs.is_first, obs.is_last, stateVector(obs.state));
     const bool updated = acting && st.frames % cfg.train.train_every == 0;
     if (updated) last = agent.update(replay);
     if (hooks.on_step) hooks.on_step(agent, TrainStep{obs, stored, st.frames, acting, updated ? &last : nullptr});
@@ -198,10 +232,27 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
       progress.update(st.frames, x.str());
     }
     if (!last.empty() && agent.updates() % 50 == 0 && st.frames % cfg.train.train_every == 0) {
-      metrics << "{\"frames\": " << st.frames << ", \"updates\": " << agent.updates();
+      metrics << "{\"frames\": " << st.frames << ", \"updates\": " << agent.updates() << ", \"wall_s\": "
+              << std::lround(wallSeconds());
       for (const auto& [k, v] : last) metrics << ", \"" << k << "\": " << (std::isfinite(v) ? v : -1e30);
       metrics << ", \"highway_arrivals\": " << highway_arrivals << ", \"highway_picks\": " << highway_picks << "}\n";
       metrics.flush();
+    }
+    if (st.frames >= next_fidelity && acting) {
+      next_fidelity += cfg.train.fidelity_every;
+      const Metrics fm = replayFidelity(agent, replay);
+      if (!fm.empty()) {
+        metrics << "{\"frames\": " << st.frames << ", \"updates\": " << agent.updates() << ", \"wall_s\": "
+                << std::lround(wallSeconds());
+        for (const auto& [k, v] : fm) metrics << ", \"" << k << "\": " << (std::isfinite(v) ? v : -1e30);
+        metrics << "}\n";
+        metrics.flush();
+        if (fm.count("fidelity/pos_k15"))
+          out << "fidelity at frame " << st.frames << ": imagined pose error " << std::setprecision(3)
+              << fm.at("fidelity/pos_k5") << " (k=5), " << fm.at("fidelity/pos_k15") << " (k=15), share "
+              << 100 * fm.at("fidelity/share_k15") << "% (k=15), probe floor " << fm.at("fidelity/floor")
+              << std::defaultfloat << "\n";
+      }
     }
     if (st.frames >= next_ckpt) {
       checkpoint();

@@ -19,15 +19,17 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr char kMagic[8] = {'D', 'R', 'S', 'R', 'E', 'P', 'L', '1'};
-constexpr std::uint32_t kVersion = 1;
+// Version 1: frames, actions, flags. Version 2 adds state_dim floats of ground truth per step
+// after the flags (state_dim in the field version 1 reserved, and may be 0).
+constexpr std::uint32_t kVersion = 2;
 
-// Header of a chunk file, followed by frames, actions, flags and a CRC-32 of all of it.
+// Header of a chunk file, followed by frames, actions, flags, states and a CRC-32 of all of it.
 struct ChunkHeader {
   char magic[8];
   std::uint32_t version;
   std::uint32_t image_size;
   std::uint32_t action_dim;
-  std::uint32_t reserved;
+  std::uint32_t state_dim;  // version 1: reserved (0)
   std::uint64_t start;  // global index of the first step
   std::uint64_t count;  // steps in the chunk
 };
@@ -51,6 +53,12 @@ std::uint32_t crc32(std::uint32_t crc, const std::uint8_t* data, std::size_t n) 
 
 }  // namespace
 
+std::vector<float> stateVector(const WorldState& s) {
+  std::vector<float> v{static_cast<float>(s.pose.x), static_cast<float>(s.pose.y), static_cast<float>(s.pose.yaw)};
+  for (double j : s.joints) v.push_back(static_cast<float>(j));
+  return v;
+}
+
 ReplayBuffer::ReplayBuffer(const ReplayConfig& config) : config_(config) {
   if (config.capacity == 0) throw ConfigError("replay.capacity", "must be > 0, got 0");
   if (config.image_size <= 0)
@@ -60,11 +68,13 @@ ReplayBuffer::ReplayBuffer(const ReplayConfig& config) : config_(config) {
   if (config.chunk == 0 || config.chunk > config.capacity)
     throw ConfigError("replay.chunk", "must be in [1, capacity=" + std::to_string(config.capacity) +
                                           "], got " + std::to_string(config.chunk));
+  if (config.state_dim < 0 || config.state_dim > 4096)
+    throw ConfigError("replay.state_dim", "must be in [0, 4096], got " + std::to_string(config.state_dim));
   frame_bytes_ = static_cast<std::size_t>(config.image_size) * config.image_size * 3;
 }
 
 void ReplayBuffer::add(const Image& frame, const std::vector<float>& action, bool is_first,
-                       bool is_last) {
+                       bool is_last, const std::vector<float>& state) {
   if (frame.width != config_.image_size || frame.height != config_.image_size ||
       frame.data.size() != frame_bytes_)
     throw InvalidInput("replay: frame is " + std::to_string(frame.width) + "x" +
@@ -73,14 +83,20 @@ void ReplayBuffer::add(const Image& frame, const std::vector<float>& action, boo
   if (static_cast<int>(action.size()) != config_.action_dim)
     throw InvalidInput("replay: action has " + std::to_string(action.size()) + " values, expected " +
                        std::to_string(config_.action_dim));
-  add(frame.data.data(), action.data(), is_first, is_last);
+  std::vector<float> st;
+  if (config_.state_dim > 0 && !state.empty()) {
+    st.assign(config_.state_dim, std::nanf(""));
+    std::copy_n(state.begin(), std::min<std::size_t>(state.size(), st.size()), st.begin());
+  }
+  add(frame.data.data(), action.data(), is_first, is_last, st.empty() ? nullptr : st.data());
 }
 
-void ReplayBuffer::add(const std::uint8_t* frame, const float* action, bool is_first, bool is_last) {
+void ReplayBuffer::add(const std::uint8_t* frame, const float* action, bool is_first, bool is_last,
+                       const float* state) {
   for (int i = 0; i < config_.action_dim; ++i)
     if (!std::isfinite(action[i]))
       throw InvalidInput("replay: action[" + std::to_string(i) + "] is not finite");
-  appendStep(frame, action, is_first, is_last);
+  appendStep(frame, action, is_first, is_last, state);
   if (!save_dir_.empty() && end_ - chunk_origin_ == config_.chunk) {
     writeChunk(next_chunk_, chunk_origin_, config_.chunk);
     ++next_chunk_;
@@ -89,9 +105,10 @@ void ReplayBuffer::add(const std::uint8_t* frame, const float* action, bool is_f
 }
 
 void ReplayBuffer::appendStep(const std::uint8_t* frame, const float* action, bool is_first,
-                              bool is_last) {
+                              bool is_last, const float* state) {
   const std::size_t s = slot(end_);
   const std::size_t A = static_cast<std::size_t>(config_.action_dim);
+  const std::size_t D = static_cast<std::size_t>(config_.state_dim);
   if (s == flags_.size()) {
     // Still growing. Frames live in fixed blocks so that growth never copies or doubles memory.
     if (s % kBlock == 0) {
@@ -99,10 +116,17 @@ void ReplayBuffer::appendStep(const std::uint8_t* frame, const float* action, bo
       blocks_.emplace_back(steps * frame_bytes_);
     }
     actions_.resize(actions_.size() + A);
+    states_.resize(states_.size() + D);
     flags_.push_back(0);
   }
   std::memcpy(framePtr(s), frame, frame_bytes_);
   std::memcpy(actions_.data() + s * A, action, A * sizeof(float));
+  if (D > 0) {
+    if (state)
+      std::memcpy(states_.data() + s * D, state, D * sizeof(float));
+    else
+      std::fill_n(states_.data() + s * D, D, std::nanf(""));
+  }
   flags_[s] = static_cast<std::uint8_t>((is_first ? 1 : 0) | (is_last ? 2 : 0));
   ++end_;
   if (end_ - begin_ > config_.capacity) ++begin_;
@@ -134,6 +158,12 @@ bool ReplayBuffer::isLast(std::uint64_t g) const {
   return flags_[slot(g)] & 2;
 }
 
+const float* ReplayBuffer::state(std::uint64_t g) const {
+  check(g);
+  if (config_.state_dim == 0) throw InvalidInput("replay: this buffer keeps no ground truth (state_dim 0)");
+  return states_.data() + slot(g) * config_.state_dim;
+}
+
 ReplayBatch ReplayBuffer::sample(int batch, int length, std::mt19937_64& rng) const {
   if (batch < 1 || length < 1)
     throw InvalidInput("replay: batch and length must be >= 1, got " + std::to_string(batch) + " x " +
@@ -154,9 +184,11 @@ ReplayBatch ReplayBuffer::gather(const std::vector<std::uint64_t>& starts, int l
   b.image_size = config_.image_size;
   b.action_dim = config_.action_dim;
   const std::size_t n = starts.size() * length;
-  const std::size_t A = config_.action_dim;
+  const std::size_t A = config_.action_dim, D = config_.state_dim;
+  b.state_dim = config_.state_dim;
   b.frames.resize(n * frame_bytes_);
   b.actions.resize(n * A);
+  b.state.resize(n * D);
   b.is_first.resize(n);
   b.is_last.resize(n);
   b.start = starts;
@@ -168,6 +200,7 @@ ReplayBatch ReplayBuffer::gather(const std::vector<std::uint64_t>& starts, int l
       const std::size_t j = i * length + t, s = slot(g);
       std::memcpy(b.frames.data() + j * frame_bytes_, framePtr(s), frame_bytes_);
       std::memcpy(b.actions.data() + j * A, actions_.data() + s * A, A * sizeof(float));
+      if (D > 0) std::memcpy(b.state.data() + j * D, states_.data() + s * D, D * sizeof(float));
       b.is_first[j] = flags_[s] & 1;
       b.is_last[j] = (flags_[s] >> 1) & 1;
     }
@@ -210,7 +243,7 @@ bool ReplayBuffer::parseChunkName(const std::string& name, std::uint64_t* k) {
   return true;
 }
 
-bool ReplayBuffer::probe(const std::string& dir, int* image_size, int* action_dim) {
+bool ReplayBuffer::probe(const std::string& dir, int* image_size, int* action_dim, int* state_dim) {
   if (!fs::is_directory(dir)) return false;
   std::map<std::uint64_t, fs::path> files;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -224,6 +257,7 @@ bool ReplayBuffer::probe(const std::string& dir, int* image_size, int* action_di
     if (std::memcmp(h.magic, kMagic, 8) != 0 || h.image_size == 0 || h.action_dim == 0) continue;
     *image_size = static_cast<int>(h.image_size);
     *action_dim = static_cast<int>(h.action_dim);
+    if (state_dim) *state_dim = h.version >= 2 ? static_cast<int>(h.state_dim) : 0;
     return true;
   }
   return false;
@@ -254,11 +288,12 @@ void ReplayBuffer::writeChunk(std::uint64_t k, std::uint64_t start, std::uint64_
   h.version = kVersion;
   h.image_size = static_cast<std::uint32_t>(config_.image_size);
   h.action_dim = static_cast<std::uint32_t>(config_.action_dim);
+  h.state_dim = static_cast<std::uint32_t>(config_.state_dim);
   h.start = start;
   h.count = count;
-  const std::size_t A = config_.action_dim;
+  const std::size_t A = config_.action_dim, D = config_.state_dim;
   std::vector<std::uint8_t> data;
-  data.reserve(sizeof h + count * (frame_bytes_ + A * 4 + 1) + 4);
+  data.reserve(sizeof h + count * (frame_bytes_ + A * 4 + 1 + D * 4) + 4);
   auto put = [&](const void* p, std::size_t n) {
     const auto* c = static_cast<const std::uint8_t*>(p);
     data.insert(data.end(), c, c + n);
@@ -267,6 +302,7 @@ void ReplayBuffer::writeChunk(std::uint64_t k, std::uint64_t start, std::uint64_
   for (std::uint64_t g = start; g < start + count; ++g) put(framePtr(slot(g)), frame_bytes_);
   for (std::uint64_t g = start; g < start + count; ++g) put(actions_.data() + slot(g) * A, A * sizeof(float));
   for (std::uint64_t g = start; g < start + count; ++g) put(&flags_[slot(g)], 1);
+  for (std::uint64_t g = start; g < start + count; ++g) put(states_.data() + slot(g) * D, D * sizeof(float));
   const std::uint32_t crc = crc32(0, data.data(), data.size());
   put(&crc, 4);
   atomicWriteFile((fs::path(save_dir_) / chunkName(k)).string(), data.data(), data.size());
@@ -302,19 +338,20 @@ ReplayLoadReport ReplayBuffer::load(const std::string& dir) {
     }
     ChunkHeader h;
     std::memcpy(&h, data.data(), sizeof h);
-    if (std::memcmp(h.magic, kMagic, 8) != 0 || h.version != kVersion) {
-      skip(path, "not a version-1 replay chunk (bad magic or version)");
+    if (std::memcmp(h.magic, kMagic, 8) != 0 || h.version < 1 || h.version > kVersion) {
+      skip(path, "not a replay chunk of version 1 to " + std::to_string(kVersion) + " (bad magic or version)");
       gap = true;
       continue;
     }
+    if (h.version == 1) h.state_dim = 0;  // reserved in version 1
     if (h.image_size == 0 || h.image_size > 4096 || h.action_dim == 0 || h.action_dim > 4096 ||
-        h.count > (1ull << 32)) {
+        h.state_dim > 4096 || h.count > (1ull << 32)) {
       skip(path, "implausible header");
       gap = true;
       continue;
     }
     const std::size_t fb = static_cast<std::size_t>(h.image_size) * h.image_size * 3;
-    const std::size_t expect = sizeof h + h.count * (fb + h.action_dim * 4 + 1) + 4;
+    const std::size_t expect = sizeof h + h.count * (fb + h.action_dim * 4 + 1 + h.state_dim * 4) + 4;
     if (h.count == 0 || data.size() != expect) {
       skip(path, "truncated or wrong size (" + std::to_string(data.size()) + " bytes, expected " +
                      std::to_string(expect) + ")");
@@ -333,17 +370,24 @@ ReplayLoadReport ReplayBuffer::load(const std::string& dir) {
       throw DataError(path.string() + ": chunk has image_size " + std::to_string(h.image_size) +
                       " and action_dim " + std::to_string(h.action_dim) + ", the buffer expects " +
                       std::to_string(config_.image_size) + " and " + std::to_string(config_.action_dim));
+    // Ground truth: a chunk without any (older replay) loads as unknown; another size is refused.
+    if (h.state_dim != 0 && static_cast<int>(h.state_dim) != config_.state_dim)
+      throw DataError(path.string() + ": chunk keeps " + std::to_string(h.state_dim) +
+                      " ground-truth values per step, the buffer expects " + std::to_string(config_.state_dim));
     if (rep.chunks_loaded > 0 && h.start != prev_next) gap = true;
     prev_next = h.start + h.count;
     const std::uint8_t* frames = data.data() + sizeof h;
     const std::uint8_t* actions = frames + h.count * fb;
     const std::uint8_t* flags = actions + h.count * A * 4;
-    std::vector<float> act(A);
+    const std::uint8_t* states = flags + h.count;
+    const std::size_t D = h.state_dim;
+    std::vector<float> act(A), st(D);
     for (std::uint64_t i = 0; i < h.count; ++i) {
       std::memcpy(act.data(), actions + i * A * 4, A * sizeof(float));
+      if (D > 0) std::memcpy(st.data(), states + i * D * 4, D * sizeof(float));
       bool first = (flags[i] & 1) || gap;
       gap = false;
-      appendStep(frames + i * fb, act.data(), first, flags[i] & 2);
+      appendStep(frames + i * fb, act.data(), first, flags[i] & 2, D > 0 ? st.data() : nullptr);
     }
     ++rep.chunks_loaded;
     rep.steps += h.count;

@@ -268,7 +268,8 @@ RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::
   }
   {
     auto t = f["train_wm"];
-    t.onlyKeys({"log_every", "checkpoint_every", "eval_sequences", "eval_context", "eval_horizon", "holdout"});
+    t.onlyKeys({"log_every", "checkpoint_every", "eval_sequences", "eval_context", "eval_horizon", "holdout",
+                "fidelity_every"});
     c.train_wm.log_every = positive(t["log_every"]);
     c.train_wm.checkpoint_every = positive(t["checkpoint_every"]);
     c.train_wm.eval_sequences = positive(t["eval_sequences"]);
@@ -276,6 +277,10 @@ RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::
     c.train_wm.eval_horizon = positive(t["eval_horizon"]);
     c.train_wm.holdout = t["holdout"].as<double>();
     if (!(c.train_wm.holdout > 0 && c.train_wm.holdout < 1)) t["holdout"].fail("expected a number in (0, 1)");
+    if (t.has("fidelity_every")) {
+      c.train_wm.fidelity_every = t["fidelity_every"].as<int>();
+      if (c.train_wm.fidelity_every < 0) t["fidelity_every"].fail("expected >= 0");
+    }
   }
   return c;
 }

@@ -15,6 +15,8 @@
 #include "dr_strategy/core/image.hpp"
 #include "dr_strategy/core/progress.hpp"
 #include "dr_strategy/core/replay.hpp"
+#include "dr_strategy/core/yaml_util.hpp"
+#include "dr_strategy/learn/fidelity_torch.hpp"
 #include "dr_strategy/learn/wm_trainer.hpp"
 
 namespace drs::learn {
@@ -48,7 +50,8 @@ ReplayBuffer slice(const ReplayBuffer& src, std::uint64_t from, std::uint64_t to
   c.chunk = c.capacity;
   ReplayBuffer out(c);
   for (std::uint64_t g = from; g < to; ++g)
-    out.add(src.frame(g), src.action(g), src.isFirst(g) || g == from, src.isLast(g));
+    out.add(src.frame(g), src.action(g), src.isFirst(g) || g == from, src.isLast(g),
+            c.state_dim > 0 ? src.state(g) : nullptr);
   return out;
 }
 
@@ -59,8 +62,8 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
     throw InvalidInput("train-wm: --data DIR and --out RUN are required");
   RunConfig cfg = loadRunConfig(o.preset, o.overrides);
   if (o.threads > 0) cfg.threads = o.threads;
-  int image_size = 0, action_dim = 0;
-  if (!ReplayBuffer::probe(o.data_dir, &image_size, &action_dim))
+  int image_size = 0, action_dim = 0, state_dim = 0;
+  if (!ReplayBuffer::probe(o.data_dir, &image_size, &action_dim, &state_dim))
     throw DataError(o.data_dir + ": no replay chunks (make some with drs collect)");
   if (image_size != cfg.world_model.image_size)
     throw ConfigError(cfg.name + ": world_model.image_size",
@@ -75,6 +78,7 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
   rc.chunk = std::min<std::uint64_t>(cfg.replay.chunk, rc.capacity);
   rc.image_size = image_size;
   rc.action_dim = action_dim;
+  rc.state_dim = state_dim;
   ReplayBuffer all(rc);
   auto rep = all.load(o.data_dir);
   out << "data: " << o.data_dir << ": " << all.size() << " steps from " << rep.chunks_loaded
@@ -102,10 +106,49 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
   {
     const std::string text = dumpRunConfig(trainer.config());
     atomicWriteText((fs::path(o.out_dir) / "config.yaml").string(), text);
+    std::ostringstream d;
+    d << "data: " << fs::absolute(o.data_dir).string() << "\nholdout_begin: " << cut << "\n";
+    atomicWriteText((fs::path(o.out_dir) / "train_wm.yaml").string(), d.str());
   }
   out << "model: " << countParameters(*trainer.model()) << " parameters, preset " << cfg.name << ", "
       << cfg.threads << " threads, device " << cfg.device << std::endl;
 
+  // Fidelity on the held-out tail every tw.fidelity_every updates, against the wall time spent
+  // training (the measurement's own time left out), appended to RUN/fidelity.jsonl.
+  double train_seconds = 0;
+  {
+    const std::string fj = (fs::path(o.out_dir) / "fidelity.jsonl").string();
+    if (trainer.updates() > 0 && fs::exists(fj)) {
+      std::ifstream in(fj);
+      for (std::string line; std::getline(in, line);) {
+        const auto p = line.find("\"wall_s\": ");
+        if (p != std::string::npos) train_seconds = std::stod(line.substr(p + 10));
+      }
+    }
+  }
+  std::ofstream fid_log;
+  if (tw.fidelity_every > 0) fid_log.open((fs::path(o.out_dir) / "fidelity.jsonl").string(), std::ios::app);
+  auto fidelityPoint = [&] {
+    FidelitySpec spec;
+    spec.context = tw.eval_context;
+    spec.horizons = {1, 3, 5, 10, 15};
+    spec.sequences = 64;
+    spec.probe_states = 10000;
+    spec.strip_sequences = 0;
+    auto r = measureFidelity(*trainer.model(), {&train, train.begin(), train.end()}, {&held, held.begin(), held.end()}, spec);
+    trainer.model()->train();
+    std::string json = fidelityJson(r);
+    json.pop_back();  // its newline
+    fid_log << "{\"updates\": " << trainer.updates() << ", \"wall_s\": " << fmt(train_seconds, 6)
+            << ", \"result\": " << json << "}\n";
+    fid_log.flush();
+    if (r.has_pose)
+      out << "fidelity at update " << trainer.updates() << " (" << fmt(train_seconds / 60, 3)
+          << " min): pose error k=5 " << fmt(r.rows[2].pos_error, 3) << ", k=15 " << fmt(r.rows[4].pos_error, 3)
+          << " (true move " << fmt(r.rows[4].true_move, 3) << ", share " << fmt(100 * r.rows[4].share, 3)
+          << "%), probe floor " << fmt(r.floor_pos, 3) << "; image MSE k=15 " << fmt(r.rows[4].mse_model, 3)
+          << " vs copy " << fmt(r.rows[4].mse_copy, 3) << std::endl;
+  };
   const std::int64_t start_updates = trainer.updates();
   // Progress counts this session's updates (rate and ETA stay right for a resumed run).
   Progress progress("train-wm", static_cast<std::uint64_t>(std::max<std::int64_t>(0, o.updates - start_updates)),
@@ -113,7 +156,9 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
   int consecutive_skips = 0;
   WmUpdate last;
   while (trainer.updates() < o.updates) {
+    const auto t_update = Clock::now();
     last = trainer.update(train);
+    train_seconds += seconds(t_update);
     if (!last.applied) {
       out << "warning: non-finite loss or gradient, update skipped (" << trainer.skipped()
           << " skipped so far)" << std::endl;
@@ -131,6 +176,7 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
       progress.update(static_cast<std::uint64_t>(n - start_updates), extra.str(), n == o.updates);
     }
     if (n % tw.checkpoint_every == 0) trainer.save(ckpt);
+    if (tw.fidelity_every > 0 && n % tw.fidelity_every == 0) fidelityPoint();
   }
   trainer.save(ckpt);
   out << "checkpoint: " << ckpt << " (update " << trainer.updates() << ", " << trainer.skipped()
@@ -178,6 +224,30 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
   out << "strip: " << png << " (pairs of rows: real / model; the first " << tw.eval_context
       << " model frames are reconstructions, the rest imagined)" << std::endl;
   return 0;
+}
+
+bool readTrainWmData(const std::string& run_dir, TrainWmData* d) {
+  const std::string path = (fs::path(run_dir) / "train_wm.yaml").string();
+  if (!fs::exists(path)) return false;
+  try {
+    YAML::Node n = YAML::LoadFile(path);
+    d->data_dir = n["data"].as<std::string>();
+    d->holdout_begin = n["holdout_begin"].as<std::uint64_t>();
+  } catch (const YAML::Exception& e) {
+    throw DataError(path + ": " + e.what());
+  }
+  return true;
+}
+
+FidelityResult wmRunFidelity(const std::string& run_dir, const ReplayRange& probe, const ReplayRange& held,
+                             const FidelitySpec& spec, int threads) {
+  const std::string ckpt = (fs::path(run_dir) / "checkpoint.pt").string();
+  if (!fs::exists(ckpt)) throw DataError(run_dir + ": no checkpoint.pt (train one with drs train-wm)");
+  RunConfig cfg = checkpointConfig(ckpt);
+  if (threads > 0) cfg.threads = threads;
+  WorldModelTrainer trainer(cfg);
+  trainer.load(ckpt);
+  return measureFidelity(*trainer.model(), probe, held, spec);
 }
 
 namespace {

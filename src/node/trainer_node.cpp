@@ -112,6 +112,7 @@ bool TrainerNode::add(const dr_strategy::Experience& m, bool force_first) {
     rc.image_size = run.world_model.image_size;
     rc.action_dim = run.world_model.action_dim;
     rc.chunk = std::min<std::uint64_t>(rc.capacity, static_cast<std::uint64_t>(ac.train.replay_chunk));
+    rc.state_dim = 3 + static_cast<int>(m.joints.size());  // ground truth, for diagnostics only
     replay_ = std::make_unique<ReplayBuffer>(rc);
     image_size_ = run.world_model.image_size;
     train_every_ = params_.train_every > 0 ? params_.train_every : ac.train.train_every;
@@ -124,7 +125,8 @@ bool TrainerNode::add(const dr_strategy::Experience& m, bool force_first) {
       throw InvalidInput("action of " + std::to_string(m.action.size()) + " values, expected " +
                          std::to_string(replay_->config().action_dim));
     Image img = fromImageMsg(m.image, image_size_);
-    replay_->add(img, m.action, m.is_first || force_first, m.is_last);
+    WorldState truth{{m.pose.x, m.pose.y, m.pose.theta}, m.joints};
+    replay_->add(img, m.action, m.is_first || force_first, m.is_last, stateVector(truth));
     return true;
   } catch (const InvalidInput& e) {
     ++refused_;

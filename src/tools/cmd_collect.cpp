@@ -7,18 +7,54 @@
 #include "commands_learn.hpp"
 #include "cmd_args.hpp"
 #include "dr_strategy/core/atomic_file.hpp"
+#include "dr_strategy/core/image.hpp"
 #include "dr_strategy/core/progress.hpp"
 #include "dr_strategy/core/replay.hpp"
+#include "dr_strategy/sim/envs.hpp"
 #include "dr_strategy/sim/make_env.hpp"
+#include "dr_strategy/sim/map.hpp"
 
 namespace drs {
+
+namespace {
+
+// The map with every visited position (a dot per step) and, for rooms, the share of steps in
+// each room, printed.
+void writeVisited(const WorldEnv& env, const std::vector<Pose2>& visited, const std::string& dir) {
+  WorldMap map = renderMap(env.spec(), 768, true);
+  const std::uint8_t ink[3] = {10, 10, 10};
+  for (const auto& p : visited) drawDisc(map.image, map.px(p.x), map.py(p.y), 1.0, ink);
+  const std::string path = (std::filesystem::path(dir) / "visited.png").string();
+  savePng(map.image, path);
+  std::ostringstream rooms;
+  if (env.spec().type == WorldType::Rooms) {
+    const auto& r = env.spec().rooms;
+    std::vector<std::uint64_t> count(static_cast<std::size_t>(r.rows * r.cols), 0);
+    for (const auto& p : visited) {
+      const int col = static_cast<int>(p.x / r.cell), row = static_cast<int>(p.y / r.cell);
+      if (row >= 0 && row < r.rows && col >= 0 && col < r.cols) ++count[static_cast<std::size_t>(row * r.cols + col)];
+    }
+    int reached = 0;
+    rooms << "; steps per room:";
+    for (std::size_t i = 0; i < count.size(); ++i) {
+      reached += count[i] > 0;
+      rooms << " " << i << ":" << count[i];
+    }
+    rooms << " (" << reached << " of " << count.size() << " rooms reached)";
+  }
+  std::cout << "visited positions: " << path << rooms.str() << std::endl;
+}
+
+}  // namespace
 
 int cmdCollect(const std::vector<std::string>& args) {
   const std::string usage =
       "usage: drs collect --world W --steps N --out DIR [--image-size S] [--seed K] [--repeat R]\n"
       "                   [--chunk C]\n"
       "Random actions (uniform in [-1, 1], each held for R steps) into replay chunks in DIR;\n"
-      "appends to existing chunks. Default image size 64 (use 32 for the cpu preset).";
+      "appends to existing chunks. Default image size 64 (use 32 for the cpu preset). Each\n"
+      "step's ground-truth pose is kept beside it (diagnostics only). Rooms and mazes: writes\n"
+      "DIR/visited.png, the map with every visited position, and prints the rooms reached.";
   auto a = tool::Args::parse(args, {"world", "steps", "out", "image-size", "seed", "repeat", "chunk"}, {}, usage);
   const std::string world = a.str("world", usage);
   const long long steps = a.integer("steps", -1);
@@ -36,6 +72,7 @@ int cmdCollect(const std::vector<std::string>& args) {
   rc.action_dim = env->actionDim();
   rc.chunk = static_cast<std::uint64_t>(a.integer("chunk", 1000));
   rc.capacity = std::max<std::uint64_t>(rc.chunk, 2 * rc.chunk);  // only the open chunk is needed
+  rc.state_dim = static_cast<int>(stateVector(env->state()).size());
   ReplayBuffer rb(rc);
   rb.setSaveDir(out_dir);
   {
@@ -49,7 +86,8 @@ int cmdCollect(const std::vector<std::string>& args) {
   std::uniform_real_distribution<float> u(-1.f, 1.f);
   Observation obs = env->reset(seed);
   std::vector<float> zero(rc.action_dim, 0.f), action(rc.action_dim, 0.f);
-  rb.add(obs.image, zero, true, obs.is_last);
+  rb.add(obs.image, zero, true, obs.is_last, stateVector(obs.state));
+  std::vector<Pose2> visited{obs.state.pose};
   Progress progress("collect", static_cast<std::uint64_t>(steps), std::cout);
   for (long long i = 1; i < steps; ++i) {
     if ((i - 1) % repeat == 0)
@@ -57,12 +95,15 @@ int cmdCollect(const std::vector<std::string>& args) {
     obs = env->step(action);
     // The env marks is_first after an episode boundary; the agent continues from where it is,
     // and the action that led here is recorded as usual (the model resets on is_first).
-    rb.add(obs.image, obs.is_first ? zero : action, obs.is_first, obs.is_last);
+    rb.add(obs.image, obs.is_first ? zero : action, obs.is_first, obs.is_last, stateVector(obs.state));
+    visited.push_back(obs.state.pose);
     progress.update(static_cast<std::uint64_t>(i + 1));
   }
   rb.flush();
   progress.update(static_cast<std::uint64_t>(steps), "", true);
   std::cout << "wrote " << steps << " steps of " << env->name() << " to " << out_dir << std::endl;
+  if (auto* w = dynamic_cast<WorldEnv*>(env.get()); w && w->spec().type != WorldType::Kitchen)
+    writeVisited(*w, visited, out_dir);
   return 0;
 }
 

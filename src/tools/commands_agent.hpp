@@ -12,11 +12,15 @@ int cmdEval(const std::vector<std::string>& args);
 /// drs bench agent [--preset P] [--updates N] [--warmup N] [--threads T] [--set a.b=v]...
 int cmdBenchAgent(const std::vector<std::string>& args);
 
+/// drs fidelity --run RUN [--data DIR] [--probe-data DIR] [--out DIR] ...
+int cmdFidelity(const std::vector<std::string>& args);
+
 /// Runs `cmd` if it is an agent command: sets rc, returns true.
 inline bool dispatchAgent(const std::string& cmd, const std::vector<std::string>& args, int& rc) {
   if (cmd == "train") rc = cmdTrain(args);
   else if (cmd == "eval") rc = cmdEval(args);
   else if (cmd == "bench agent") rc = cmdBenchAgent(args);
+  else if (cmd == "fidelity") rc = cmdFidelity(args);
   else return false;
   return true;
 }
@@ -31,5 +35,7 @@ inline bool dispatchAgent(const std::string& cmd, const std::vector<std::string>
   "        agents: drstrategy lexa lexa_explore no_strategic_explore no_strategic_achieve no_focused\n" \
   "  eval --run RUN [--world W] [--trials N] [--out DIR] [--threads T]\n"                          \
   "        every goal of the world, trials each; per-goal table, eval.json, map.png, landmarks.png\n" \
+  "  fidelity --run RUN [--data DIR] [--probe-data DIR] [--out DIR] [--context 5] [--sample]\n"   \
+  "        imagination fidelity in world units (pose error, share of the true move, image MSE)\n" \
   "  bench agent [--preset cpu] [--updates 10] [--warmup 2] [--threads 2] [--set a.b=v]... [--trace F]\n" \
   "        seconds per full update (all modules) on synthetic data; last line s_per_update=<median>\n"

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <unistd.h>
@@ -242,5 +243,124 @@ TEST(Replay, LoadBeyondCapacityKeepsNewest) {
   b.load(dir);
   EXPECT_EQ(b.size(), 25u);
   EXPECT_EQ(0, std::memcmp(b.frame(b.begin()), frameFor(35, 4).data.data(), 48));
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// Standard CRC-32 (zlib's), bit by bit: the checksum of a hand-made chunk file.
+std::uint32_t crc32Ref(const std::vector<std::uint8_t>& d) {
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (auto b : d) {
+    c ^= b;
+    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+  }
+  return ~c;
+}
+
+std::vector<float> truthFor(std::uint64_t g) {
+  return {0.5f * static_cast<float>(g), -1.0f * static_cast<float>(g), 0.01f * static_cast<float>(g)};
+}
+
+}  // namespace
+
+// Ground truth rides beside each step: it survives save and load, a truncated chunk does not
+// take it out of step with the frames, and a step added without it reads as unknown (NaN).
+TEST(Replay, GroundTruthSurvivesSaveLoadAndTruncatedChunks) {
+  const auto dir = tempDir("truth");
+  auto c = smallConfig(100, 10);
+  c.state_dim = 3;
+  {
+    ReplayBuffer rb(c);
+    rb.setSaveDir(dir);
+    for (std::uint64_t g = 0; g < 30; ++g)
+      rb.add(frameFor(g, 4), {0.f, 0.f}, g == 0, false, g == 7 ? std::vector<float>{} : truthFor(g));
+    auto b = rb.gather({5}, 4);
+    ASSERT_EQ(b.state_dim, 3);
+    EXPECT_FLOAT_EQ(b.state[0 * 3 + 0], 2.5f);
+    EXPECT_TRUE(std::isnan(b.state[2 * 3 + 1])) << "step 7 was added without ground truth";
+  }
+  // Cut the middle chunk short: its steps are skipped, the others keep their own truth.
+  const fs::path mid = fs::path(dir) / ReplayBuffer::chunkName(1);
+  fs::resize_file(mid, fs::file_size(mid) - 9);
+  int S = 0, A = 0, D = -1;
+  ASSERT_TRUE(ReplayBuffer::probe(dir, &S, &A, &D));
+  EXPECT_EQ(D, 3);
+  ReplayBuffer back(c);
+  auto rep = back.load(dir);
+  EXPECT_EQ(rep.chunks_skipped, 1);
+  ASSERT_EQ(back.size(), 20u);
+  for (std::uint64_t i = 0; i < back.size(); ++i) {
+    const std::uint64_t g = back.begin() + i, orig = i < 10 ? i : i + 10;
+    EXPECT_EQ(stepOf(back.frame(g), 0, 30, 4), orig);
+    const float* s = back.state(g);
+    if (orig == 7) {
+      EXPECT_TRUE(std::isnan(s[0]));
+    } else {
+      EXPECT_FLOAT_EQ(s[0], truthFor(orig)[0]);
+      EXPECT_FLOAT_EQ(s[1], truthFor(orig)[1]);
+      EXPECT_FLOAT_EQ(s[2], truthFor(orig)[2]);
+    }
+  }
+  // A buffer that keeps a different number of values refuses the chunks, naming the file.
+  auto other = c;
+  other.state_dim = 5;
+  ReplayBuffer wrong(other);
+  EXPECT_THROW(wrong.load(dir), drs::DataError);
+  fs::remove_all(dir);
+}
+
+// Replay written before ground truth was kept (chunk version 1) still loads; its steps have no
+// ground truth, and a buffer without a state channel reads both versions.
+TEST(Replay, VersionOneChunksLoadWithoutGroundTruth) {
+  const auto dir = tempDir("v1");
+  fs::create_directories(dir);
+  const std::uint64_t n = 6;
+  std::vector<std::uint8_t> d;
+  auto put = [&](const void* p, std::size_t k) {
+    const auto* b = static_cast<const std::uint8_t*>(p);
+    d.insert(d.end(), b, b + k);
+  };
+  const char magic[8] = {'D', 'R', 'S', 'R', 'E', 'P', 'L', '1'};
+  const std::uint32_t version = 1, size = 4, adim = 2, reserved = 0;
+  const std::uint64_t start = 0;
+  put(magic, 8);
+  put(&version, 4);
+  put(&size, 4);
+  put(&adim, 4);
+  put(&reserved, 4);
+  put(&start, 8);
+  put(&n, 8);
+  for (std::uint64_t g = 0; g < n; ++g) put(frameFor(g, 4).data.data(), 48);
+  for (std::uint64_t g = 0; g < n; ++g) {
+    const float a[2] = {static_cast<float>(g), 0.f};
+    put(a, 8);
+  }
+  for (std::uint64_t g = 0; g < n; ++g) {
+    const std::uint8_t f = g == 0 ? 1 : 0;
+    put(&f, 1);
+  }
+  const std::uint32_t crc = crc32Ref(d);
+  put(&crc, 4);
+  {
+    std::ofstream f(fs::path(dir) / ReplayBuffer::chunkName(0), std::ios::binary);
+    f.write(reinterpret_cast<const char*>(d.data()), static_cast<std::streamsize>(d.size()));
+  }
+  int S = 0, A = 0, D = -1;
+  ASSERT_TRUE(ReplayBuffer::probe(dir, &S, &A, &D));
+  EXPECT_EQ(D, 0);
+  auto c = smallConfig(100, 10);
+  c.state_dim = 3;
+  ReplayBuffer rb(c);
+  auto rep = rb.load(dir);
+  EXPECT_EQ(rep.chunks_loaded, 1);
+  ASSERT_EQ(rb.size(), n);
+  EXPECT_EQ(stepOf(rb.frame(3), 0, n, 4), 3u);
+  EXPECT_FLOAT_EQ(rb.action(3)[0], 3.f);
+  EXPECT_TRUE(std::isnan(rb.state(3)[0]));
+  ReplayBuffer plain(smallConfig(100, 10));
+  plain.load(dir);
+  EXPECT_EQ(plain.size(), n);
+  EXPECT_THROW(plain.state(0), drs::InvalidInput);
   fs::remove_all(dir);
 }

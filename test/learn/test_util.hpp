@@ -23,7 +23,8 @@ inline learn::RunConfig tinyConfig(const std::vector<std::string>& overrides = {
 }
 
 /// A 16x16 world: a bright 3x3 square on a dark gradient, moved by round(1.5 * action) pixels
-/// per step (clamped to the frame). Random-walk actions, held for 3 steps.
+/// per step (clamped to the frame). Random-walk actions, held for 3 steps. With state_dim >= 3
+/// the square's pixel position is kept as the ground truth (x, y, yaw 0).
 inline void fillSpriteWorld(ReplayBuffer& rb, int steps, std::uint64_t seed) {
   const int S = rb.config().image_size;
   std::mt19937_64 rng(seed);
@@ -53,7 +54,8 @@ inline void fillSpriteWorld(ReplayBuffer& rb, int steps, std::uint64_t seed) {
           p[2] = 30;
         }
       }
-    rb.add(im, first ? zero : a, first, false);
+    rb.add(im, first ? zero : a, first, false,
+           {static_cast<float>(x), static_cast<float>(y), 0.f});
   }
 }
 

@@ -12,6 +12,7 @@
 #include "dr_strategy/core/replay.hpp"
 #include "dr_strategy/core/types.hpp"
 #include "dr_strategy/learn/config.hpp"
+#include "dr_strategy/learn/fidelity.hpp"
 
 namespace drs::agent {
 
@@ -87,6 +88,10 @@ class Agent {
   int actionDim() const;
   /// Agent configuration.
   const AgentConfig& config() const;
+  /// How faithfully the world model imagines (learn/fidelity.hpp): held-out windows of `held`,
+  /// poses read by a probe over posterior latents of `probe`. Changes no state but torch's.
+  learn::FidelityResult fidelity(const learn::ReplayRange& probe, const learn::ReplayRange& held,
+                                 const learn::FidelitySpec& spec);
 
  private:
   struct Impl;

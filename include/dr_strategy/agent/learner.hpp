@@ -76,6 +76,12 @@ std::pair<learn::RunConfig, AgentConfig> runConfigs(const TrainOptions& o);
 std::pair<learn::RunConfig, AgentConfig> storedConfigs(const std::string& config_path,
                                                        const std::vector<std::string>& overrides = {});
 
+/// Imagination fidelity of the agent's world model (learn/fidelity.hpp, k = 1, 5, 15) on the
+/// newest replay steps (2,000 or a tenth, whichever is less: barely trained on yet), poses read
+/// by a probe over the rest: "fidelity/pos_k5", "fidelity/share_k15", ... (pose entries only if
+/// replay keeps ground truth). Empty if replay is too short.
+Metrics replayFidelity(Agent& agent, const ReplayBuffer& replay);
+
 /// The paper's loop over any env (an in-process world or the ROS simulator): seed frames of
 /// random actions, then the agent acts and every train_every frames updates every module;
 /// replay chunks, checkpoints, state.yaml and metrics.jsonl in o.out; resumes a run directory.

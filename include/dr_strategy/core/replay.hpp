@@ -16,7 +16,13 @@ struct ReplayConfig {
   int image_size = 64;               ///< frames are image_size x image_size x 3 bytes
   int action_dim = 2;                ///< floats per action
   std::uint64_t chunk = 1000;        ///< steps per chunk file on disk (<= capacity)
+  /// Floats of ground truth per step (stateVector(): x, y, yaw, then the world's joints); 0 =
+  /// none. Diagnostics only: no model ever reads it.
+  int state_dim = 0;
 };
+
+/// The ground truth of a world as replay stores it: x, y, yaw, then the joints.
+std::vector<float> stateVector(const WorldState& s);
 
 /// A batch of B contiguous sequences of T steps, batch-major: element (b, t) is at b * T + t.
 struct ReplayBatch {
@@ -28,6 +34,8 @@ struct ReplayBatch {
   std::vector<float> actions;         ///< B * T * action_dim; action (b, t) led to frame (b, t)
   std::vector<std::uint8_t> is_first; ///< B * T; 1 where an episode starts (the model resets)
   std::vector<std::uint8_t> is_last;  ///< B * T; 1 where an episode ends
+  int state_dim = 0;                  ///< floats of ground truth per step (0: none kept)
+  std::vector<float> state;           ///< B * T * state_dim; NaN where the step's truth is unknown
   std::vector<std::uint64_t> start;   ///< B global step indices of each sequence's first step
 };
 
@@ -43,7 +51,8 @@ struct ReplayLoadReport {
 ///
 /// Contract:
 /// - add() copies the frame; frames must be image_size^2 rgb8 and actions action_dim finite
-///   floats, otherwise InvalidInput is thrown and nothing is stored.
+///   floats, otherwise InvalidInput is thrown and nothing is stored. With state_dim > 0 it also
+///   keeps the step's ground truth (state_dim floats, or unknown = NaN when none is given).
 /// - Valid global indices are [begin(), end()); size() = end() - begin() <= capacity.
 /// - Sampling never returns a step outside [begin(), end()). Sequences may span an episode
 ///   boundary: is_first marks it and the world model resets its state there.
@@ -57,9 +66,14 @@ class ReplayBuffer {
   explicit ReplayBuffer(const ReplayConfig& config);
 
   /// Appends one step. `action` is the action that led to `frame` (zeros if is_first).
-  void add(const Image& frame, const std::vector<float>& action, bool is_first, bool is_last);
-  /// Appends one step from raw bytes (image_size^2 * 3) and action_dim floats.
-  void add(const std::uint8_t* frame, const float* action, bool is_first, bool is_last);
+  /// `state`: the step's ground truth (stateVector(); empty = unknown), at most state_dim values
+  /// are kept (missing ones are NaN).
+  void add(const Image& frame, const std::vector<float>& action, bool is_first, bool is_last,
+           const std::vector<float>& state = {});
+  /// Appends one step from raw bytes (image_size^2 * 3), action_dim floats and, if not null,
+  /// state_dim floats of ground truth.
+  void add(const std::uint8_t* frame, const float* action, bool is_first, bool is_last,
+           const float* state = nullptr);
 
   /// Steps held in memory.
   std::uint64_t size() const { return end_ - begin_; }
@@ -80,6 +94,9 @@ class ReplayBuffer {
   bool isFirst(std::uint64_t g) const;
   /// True if step g ends an episode.
   bool isLast(std::uint64_t g) const;
+  /// The state_dim floats of ground truth of step g (NaN: unknown); throws InvalidInput if g is
+  /// not held or state_dim is 0.
+  const float* state(std::uint64_t g) const;
 
   /// B sequences of T contiguous steps with uniformly random starts.
   /// Throws InvalidInput if fewer than T steps are held or B, T < 1.
@@ -102,8 +119,9 @@ class ReplayBuffer {
   /// size or action dimension throws DataError naming the file.
   ReplayLoadReport load(const std::string& dir);
 
-  /// Image size and action dimension of the first valid chunk in `dir`; false if none.
-  static bool probe(const std::string& dir, int* image_size, int* action_dim);
+  /// Image size, action dimension and (if not null) ground-truth floats per step of the first
+  /// valid chunk in `dir`; false if none. Chunks written before ground truth was kept have 0.
+  static bool probe(const std::string& dir, int* image_size, int* action_dim, int* state_dim = nullptr);
   /// Chunk file name for chunk index k ("chunk_000000012.drsr").
   static std::string chunkName(std::uint64_t k);
   /// Parses a chunk file name; false if `name` is not one.
@@ -112,7 +130,8 @@ class ReplayBuffer {
  private:
   std::size_t slot(std::uint64_t g) const { return static_cast<std::size_t>(g % config_.capacity); }
   void check(std::uint64_t g) const;
-  void appendStep(const std::uint8_t* frame, const float* action, bool is_first, bool is_last);
+  void appendStep(const std::uint8_t* frame, const float* action, bool is_first, bool is_last,
+                  const float* state);
   void writeChunk(std::uint64_t k, std::uint64_t start, std::uint64_t count) const;
 
   ReplayConfig config_;
@@ -125,6 +144,7 @@ class ReplayBuffer {
   }
   std::vector<std::vector<std::uint8_t>> blocks_;
   std::vector<float> actions_;
+  std::vector<float> states_;        ///< state_dim floats per slot
   std::vector<std::uint8_t> flags_;  ///< bit 0 is_first, bit 1 is_last
   std::string save_dir_;
   std::uint64_t next_chunk_ = 0;    ///< file index of the open chunk

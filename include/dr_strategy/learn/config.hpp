@@ -100,6 +100,7 @@ struct TrainWmConfig {
   int eval_context = 5;        ///< observed frames before the open-loop prediction
   int eval_horizon = 15;       ///< predicted frames
   double holdout = 0.1;        ///< fraction of the data (the newest) held out for evaluation
+  int fidelity_every = 0;      ///< updates between fidelity measurements into RUN/fidelity.jsonl (0: none)
 };
 
 /// A whole preset: process settings plus per-module sections. `root` keeps the merged YAML so

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "dr_strategy/learn/fidelity.hpp"
+
 namespace drs::learn {
 
 /// Options of `drs train-wm`.
@@ -20,6 +22,20 @@ struct TrainWmOptions {
 /// Trains (or resumes) a world model, prints progress, checkpoints, and ends with the open-loop
 /// evaluation on held-out sequences and a PNG strip. Returns the process exit code.
 int trainWorldModel(const TrainWmOptions& o, std::ostream& out);
+
+/// The data a `drs train-wm` run trained on (RUN/train_wm.yaml): its replay directory and the
+/// first held-out global step (the newest steps from there on were never trained on).
+struct TrainWmData {
+  std::string data_dir;
+  std::uint64_t holdout_begin = 0;
+};
+/// Reads RUN/train_wm.yaml; false if the run has none (not a train-wm run, or an older one).
+bool readTrainWmData(const std::string& run_dir, TrainWmData* d);
+
+/// Loads the world model of a `drs train-wm` run (RUN/config.yaml + RUN/checkpoint.pt) and
+/// measures its fidelity (learn/fidelity.hpp) with `threads` torch threads (0: the run's).
+FidelityResult wmRunFidelity(const std::string& run_dir, const ReplayRange& probe, const ReplayRange& held,
+                             const FidelitySpec& spec, int threads);
 
 /// Options of `drs bench wm`.
 struct BenchWmOptions {

@@ -1,0 +1,72 @@
+#pragma once
+// How faithfully a world model imagines, in world units: after C observed steps it imagines k
+// steps under the recorded actions; a probe (k-nearest neighbours over posterior latents of
+// training data, with their ground-truth poses) reads a pose off each imagined latent.
+// Torch-free: the types, the report and the plot; measureFidelity() is in fidelity_torch.hpp.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "dr_strategy/core/replay.hpp"
+#include "dr_strategy/core/types.hpp"
+
+namespace drs::learn {
+
+/// What to measure.
+struct FidelitySpec {
+  int context = 5;                         ///< observed steps before imagining (C)
+  std::vector<int> horizons{1, 3, 5, 10, 15};  ///< imagined steps k reported (max = rollout length)
+  int sequences = 64;                      ///< held-out sequences, spread evenly over the held range
+  int probe_states = 20000;                ///< posterior latents the probe holds (from the probe range)
+  int probe_k = 5;                         ///< neighbours averaged by the probe
+  std::string probe_input = "deter";       ///< "deter" (the GRU state) or "feat" (stoch ++ deter)
+  bool sample = false;                     ///< sample the prior while imagining (false: its mode)
+  int strip_sequences = 4;                 ///< sequences drawn in the frame strip
+  std::uint64_t seed = 0;                  ///< picks the probe's sequences
+};
+
+/// Steps [begin, end) of a replay buffer.
+struct ReplayRange {
+  const ReplayBuffer* buffer = nullptr;
+  std::uint64_t begin = 0, end = 0;
+};
+
+/// One imagined horizon k.
+struct FidelityRow {
+  int k = 0;
+  double mse_model = 0;      ///< image MSE of the imagined frame (pixels in [0, 1])
+  double mse_copy = 0;       ///< image MSE of copying the last context frame
+  double pos_error = 0;      ///< mean L2 (x, y) of the probe's pose of the imagined latent (world units)
+  double yaw_error_deg = 0;  ///< mean absolute heading error of it, degrees
+  double true_move = 0;      ///< mean L2 between the true poses at the context's end and k steps later
+  double share = 0;          ///< 1 - pos_error / true_move: the share of the true displacement reproduced
+};
+
+/// The measurement.
+struct FidelityResult {
+  int sequences = 0;          ///< held-out sequences used
+  int probe_states = 0;       ///< latents the probe holds (0: no ground truth, pose columns unset)
+  bool has_pose = false;      ///< the data kept ground-truth poses
+  double floor_pos = 0;       ///< k = 0: the probe's error on the posterior latents (its floor)
+  double floor_yaw_deg = 0;   ///< same for the heading
+  std::vector<FidelityRow> rows;
+  std::vector<Image> strip;   ///< per strip sequence two rows (true, model) of strip_cols frames
+  int strip_cols = 0;         ///< C + max k
+};
+
+/// Held-out sequence starts: `n` evenly spread starts of `length`-step windows in [begin, end)
+/// that hold no episode start after their first step. Fewer if the range is short.
+std::vector<std::uint64_t> fidelityStarts(const ReplayRange& held, int length, int n);
+
+/// The table as text (one line per k, k = 0 the probe floor).
+std::string fidelityTable(const FidelityResult& r);
+/// The result as a JSON object (rows, floor, counts).
+std::string fidelityJson(const FidelityResult& r, const std::map<std::string, std::string>& info = {});
+/// Error against k for each measure, with the frame strip below.
+Image fidelityPlot(const FidelityResult& r, const std::string& title);
+/// Adds "fidelity/pos_k<k>", "fidelity/share_k<k>", "fidelity/mse_k<k>", "fidelity/copy_k<k>"
+/// for the given ks (those measured) and "fidelity/floor" to `m`.
+void addFidelityMetrics(const FidelityResult& r, const std::vector<int>& ks, std::map<std::string, double>& m);
+
+}  // namespace drs::learn

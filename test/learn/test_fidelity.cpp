@@ -1,0 +1,175 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dr_strategy/learn/fidelity_torch.hpp"
+#include "dr_strategy/learn/wm_trainer.hpp"
+#include "test_util.hpp"
+
+using namespace drs;
+using namespace drs::learn;
+
+namespace {
+
+// B random walks of L steps: poses [B, L, 3] and a latent that is the pose itself (x, y, cos,
+// sin of the heading), so that a 1-nearest-neighbour probe over them is exact.
+struct Walks {
+  torch::Tensor pose, latent;
+};
+Walks walks(int B, int L) {
+  torch::manual_seed(3);
+  auto step = torch::randn({B, L, 2});
+  auto xy = step.cumsum(1);
+  auto yaw = (torch::rand({B, L, 1}) * 2 - 1) * 3.0;
+  Walks w;
+  w.pose = torch::cat({xy, yaw}, 2);
+  w.latent = torch::cat({xy, yaw.cos(), yaw.sin()}, 2);
+  return w;
+}
+
+FidelityResult rowsFor(std::vector<int> ks) {
+  FidelityResult r;
+  for (int k : ks) {
+    FidelityRow row;
+    row.k = k;
+    r.rows.push_back(row);
+  }
+  return r;
+}
+
+}  // namespace
+
+// A model that copies its input (imagines that nothing moves) has zero probe error at k = 0 and,
+// beyond, exactly the copy-last error: the true move, so it reproduces none of it.
+TEST(Fidelity, CopyModelHasZeroFloorAndTheCopyLastErrorBeyond) {
+  const int B = 16, C = 3, K = 6;
+  auto w = walks(B, C + K);
+  PoseProbe probe;
+  probe.keys = w.latent.reshape({-1, 4});
+  probe.poses = w.pose.reshape({-1, 3});
+  probe.k = 1;
+  auto start = w.latent.select(1, C - 1);
+  auto copy = start.unsqueeze(1).expand({B, K, 4}).contiguous();
+  auto r = rowsFor({1, 3, 6});
+  scorePoses(probe, start, copy, w.pose, C, r);
+  ASSERT_TRUE(r.has_pose);
+  EXPECT_NEAR(r.floor_pos, 0.0, 1e-5);
+  EXPECT_NEAR(r.floor_yaw_deg, 0.0, 1e-3);
+  for (const auto& row : r.rows) {
+    auto pk = w.pose.select(1, C + row.k - 1), p0 = w.pose.select(1, C - 1);
+    const double move = (pk.narrow(1, 0, 2) - p0.narrow(1, 0, 2)).norm(2, 1).mean().item<double>();
+    EXPECT_GT(move, 0.5);
+    EXPECT_NEAR(row.true_move, move, 1e-5);
+    EXPECT_NEAR(row.pos_error, move, 1e-5) << "k " << row.k;
+    EXPECT_NEAR(row.share, 0.0, 1e-5);
+  }
+  // A faithful model (its latents are the true future ones) has zero error and share 1.
+  auto r2 = rowsFor({1, 3, 6});
+  scorePoses(probe, start, w.latent.narrow(1, C, K).contiguous(), w.pose, C, r2);
+  for (const auto& row : r2.rows) {
+    EXPECT_NEAR(row.pos_error, 0.0, 1e-5);
+    EXPECT_NEAR(row.yaw_error_deg, 0.0, 1e-3);
+    EXPECT_NEAR(row.share, 1.0, 1e-5);
+  }
+}
+
+// Unknown ground truth (NaN) is left out of the means.
+TEST(Fidelity, UnknownPosesAreLeftOut) {
+  const int B = 8, C = 2, K = 2;
+  auto w = walks(B, C + K);
+  PoseProbe probe{w.latent.reshape({-1, 4}), w.pose.reshape({-1, 3}), 1};
+  auto truth = w.pose.clone();
+  truth[0][C + 1][0] = NAN;
+  auto start = w.latent.select(1, C - 1);
+  auto r = rowsFor({2});
+  scorePoses(probe, start, start.unsqueeze(1).expand({B, K, 4}).contiguous(), truth, C, r);
+  EXPECT_TRUE(std::isfinite(r.rows[0].pos_error));
+  EXPECT_TRUE(std::isfinite(r.rows[0].true_move));
+}
+
+// Held-out windows never contain an episode start after their first step.
+TEST(Fidelity, StartsAvoidEpisodeBoundaries) {
+  ReplayConfig rc;
+  rc.image_size = 4;
+  rc.action_dim = 2;
+  rc.capacity = 1000;
+  rc.chunk = 100;
+  ReplayBuffer rb(rc);
+  Image im(4, 4);
+  for (int g = 0; g < 100; ++g) rb.add(im, {0.f, 0.f}, g % 25 == 0, false);
+  auto starts = fidelityStarts({&rb, rb.begin(), rb.end()}, 10, 50);
+  ASSERT_FALSE(starts.empty());
+  for (auto s : starts)
+    for (std::uint64_t g = s + 1; g < s + 10; ++g) EXPECT_FALSE(rb.isFirst(g)) << "window at " << s;
+  EXPECT_TRUE(fidelityStarts({&rb, 0, 5}, 10, 4).empty());
+}
+
+// The whole measurement on a tiny model: finite rows for every horizon, the probe filled; with
+// no ground truth in the data, image errors only.
+TEST(Fidelity, MeasuresATinyModelWithAndWithoutPoses) {
+  auto cfg = test::tinyConfig();
+  ReplayConfig rc;
+  rc.capacity = 10000;
+  rc.image_size = 16;
+  rc.action_dim = 2;
+  rc.state_dim = 3;
+  ReplayBuffer data(rc);
+  test::fillSpriteWorld(data, 1200, 5);
+  WorldModelTrainer tr(cfg);
+  FidelitySpec spec;
+  spec.context = 3;
+  spec.horizons = {1, 5};
+  spec.sequences = 8;
+  spec.probe_states = 500;
+  auto r = measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, spec);
+  ASSERT_TRUE(r.has_pose);
+  EXPECT_EQ(r.rows.size(), 2u);
+  EXPECT_EQ(r.sequences, 8);
+  EXPECT_EQ(r.probe_states, 500);
+  EXPECT_EQ(r.strip.size(), static_cast<std::size_t>(2 * spec.strip_sequences * 8));
+  for (const auto& row : r.rows) {
+    EXPECT_TRUE(std::isfinite(row.mse_model) && std::isfinite(row.pos_error) && std::isfinite(row.share));
+    EXPECT_GT(row.mse_copy, 0.0);
+  }
+  EXPECT_NE(fidelityTable(r).find("probe floor"), std::string::npos);
+  EXPECT_NE(fidelityJson(r).find("\"pos_error\""), std::string::npos);
+  EXPECT_GT(fidelityPlot(r, "t").width, 0);
+
+  rc.state_dim = 0;
+  ReplayBuffer blind(rc);
+  test::fillSpriteWorld(blind, 300, 6);
+  auto r2 = measureFidelity(*tr.model(), {&blind, 0, 200}, {&blind, 200, 300}, spec);
+  EXPECT_FALSE(r2.has_pose);
+  EXPECT_EQ(r2.rows.size(), 2u);
+  EXPECT_EQ(fidelityJson(r2).find("\"pos_error\""), std::string::npos);
+}
+
+// After a short training the tiny model's imagined positions beat "nothing moves" (the copy-last
+// error) on held-out sprite walks, 5 steps ahead, by a margin.
+TEST(Fidelity, TrainingMakesImaginedPositionsBeatCopyingTheLastOne) {
+  auto cfg = test::tinyConfig();
+  ReplayConfig rc;
+  rc.capacity = 100000;
+  rc.image_size = 16;
+  rc.action_dim = 2;
+  rc.state_dim = 3;
+  ReplayBuffer train(rc), held(rc);
+  test::fillSpriteWorld(train, 4000, 11);
+  test::fillSpriteWorld(held, 800, 12345);
+  WorldModelTrainer tr(cfg);
+  FidelitySpec spec;
+  spec.context = 3;
+  spec.horizons = {5};
+  spec.sequences = 48;
+  spec.probe_states = 3000;
+  spec.probe_k = 3;
+  auto before = measureFidelity(*tr.model(), {&train, 0, train.end()}, {&held, 0, held.end()}, spec);
+  for (int i = 0; i < 400; ++i) ASSERT_TRUE(tr.update(train).applied);
+  auto after = measureFidelity(*tr.model(), {&train, 0, train.end()}, {&held, 0, held.end()}, spec);
+  std::cout << "before\n" << fidelityTable(before) << "after\n" << fidelityTable(after);
+  // Measured (400 updates, seed 0): floor 1.42 px, k = 5 error 2.59 px against a true move of
+  // 3.45 (share 25%); untrained: share -111%.
+  EXPECT_LT(after.floor_pos, 2.0) << "the probe reads the sprite's position to within two pixels";
+  EXPECT_LT(after.rows[0].pos_error, 0.85 * after.rows[0].true_move);
+  EXPECT_GT(after.rows[0].share, before.rows[0].share + 0.5);
+}
