@@ -31,6 +31,7 @@ catkin_package(
 
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 # Debian's per-module OpenCV -dev packages ship no CMake config (libopencv-dev pulls in all of
 # OpenCV): find the three modules we use directly.
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
@@ -51,6 +52,7 @@ set(DRS_WARN -Wall -Wextra -Wno-unused-parameter)
 # ---- core: types, Env interface, config helpers, images (no ROS, no torch) ----
 add_library(drs_core
   src/core/env.cpp
+  src/core/eval_report.cpp
   src/core/process.cpp
   src/core/image.cpp
   src/core/yaml_util.cpp
@@ -58,7 +60,8 @@ add_library(drs_core
   src/core/plot.cpp)
 target_include_directories(drs_core PUBLIC include)
 target_compile_options(drs_core PRIVATE ${DRS_WARN})
-target_link_libraries(drs_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)
+target_link_libraries(drs_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs
+  PRIVATE nlohmann_json::nlohmann_json)
 set_target_properties(drs_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---- sim: worlds, ODE physics, OSMesa rendering ----
@@ -161,7 +164,8 @@ if(CATKIN_ENABLE_TESTING)
       PROPERTIES ENVIRONMENT "DRS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endfunction()
 
-  drs_gtest(test_core test/core/test_image.cpp test/core/test_yaml_util.cpp test/core/test_progress.cpp)
+  drs_gtest(test_core test/core/test_image.cpp test/core/test_yaml_util.cpp test/core/test_progress.cpp
+    test/core/test_eval_report.cpp)
   target_link_libraries(test_core PRIVATE drs_core)
   drs_gtest(test_sim test/sim/test_world_spec.cpp test/sim/test_rooms.cpp test/sim/test_maze.cpp
             test/sim/test_renderer.cpp test/sim/test_kitchen.cpp)

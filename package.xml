@@ -27,6 +27,7 @@
   <depend>actionlib_msgs</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
+  <build_depend>nlohmann-json-dev</build_depend>
 
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>

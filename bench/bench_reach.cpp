@@ -22,6 +22,7 @@
 #include "dr_strategy/EvalGoals.h"
 #include "dr_strategy/ReachGoalImage.h"
 #include "dr_strategy/agent/agent.hpp"
+#include "dr_strategy/agent/episode_runner.hpp"
 #include "dr_strategy/agent/learner.hpp"
 #include "dr_strategy/core/atomic_file.hpp"
 #include "dr_strategy/core/process.hpp"
@@ -37,22 +38,23 @@ struct Result {
   double steps_per_s, act_ms_median, act_ms_p99, env_ms_median;
 };
 
+// `steps` steps of goal reaching in windows of 500 (each a reachGoal, so that the highway/achiever
+// switch happens in each); the trace times the agent's acts and the env's steps.
 Result runGoal(drs::agent::Agent& ag, drs::Env& env, const drs::Image& goal, int steps) {
   drs::Observation obs = env.reset(0);
-  ag.beginGoal(goal);
   std::vector<double> act, stp;
-  bool first = true;
   auto t0 = Clock::now();
-  for (int i = 0; i < steps; ++i) {
-    auto a0 = Clock::now();
-    auto a = ag.act(obs.image, first, false);
-    auto a1 = Clock::now();
-    first = false;
-    obs = env.step(a);
-    auto a2 = Clock::now();
-    act.push_back(secs(a0, a1) * 1e3);
-    stp.push_back(secs(a1, a2) * 1e3);
-    if (i % 500 == 499) ag.beginGoal(goal);  // the highway/achiever switch happens in each window
+  for (int done = 0; done < steps;) {
+    drs::agent::GoalLimits lim;
+    lim.max_steps = std::min(500, steps - done);
+    drs::agent::GoalTrace tr = drs::agent::reachGoal(env, ag, drs::agent::GoalTarget{goal, std::nullopt}, obs, lim,
+                                                     [&](const drs::agent::GoalStep& s) {
+                                                       obs = s.obs;
+                                                       return true;
+                                                     });
+    for (double s : tr.act_seconds) act.push_back(s * 1e3);
+    for (double s : tr.step_seconds) stp.push_back(s * 1e3);
+    done += tr.steps;
   }
   const double total = secs(t0, Clock::now());
   std::sort(act.begin(), act.end());

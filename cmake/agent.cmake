@@ -13,12 +13,15 @@ target_sources(drs_learn PRIVATE
 add_library(drs_agent
   ${PROJECT_SOURCE_DIR}/src/agent/config.cpp
   ${PROJECT_SOURCE_DIR}/src/agent/agent.cpp
+  ${PROJECT_SOURCE_DIR}/src/agent/episode_runner.cpp
+  ${PROJECT_SOURCE_DIR}/src/agent/goal_server.cpp
   ${PROJECT_SOURCE_DIR}/src/agent/train_loop.cpp)
 target_compile_options(drs_agent PRIVATE ${DRS_WARN})
 target_link_libraries(drs_agent PUBLIC drs_learn)
 set_target_properties(drs_agent PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_precompile_headers(drs_agent PRIVATE <torch/torch.h>)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/agent/config.cpp ${PROJECT_SOURCE_DIR}/src/agent/train_loop.cpp
+  ${PROJECT_SOURCE_DIR}/src/agent/episode_runner.cpp ${PROJECT_SOURCE_DIR}/src/agent/goal_server.cpp
   PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
 add_library(drs_train ${PROJECT_SOURCE_DIR}/src/agent/learner.cpp)
@@ -34,6 +37,8 @@ function(drs_agent_tests)
   drs_gtest(test_agent
     ${PROJECT_SOURCE_DIR}/test/agent/test_modules.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_agent.cpp
+    ${PROJECT_SOURCE_DIR}/test/agent/test_episode_runner.cpp
+    ${PROJECT_SOURCE_DIR}/test/agent/test_goal_server.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_learning.cpp)
   target_link_libraries(test_agent PRIVATE drs_train)
   target_precompile_headers(test_agent PRIVATE <torch/torch.h>)

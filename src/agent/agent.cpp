@@ -29,15 +29,6 @@ namespace drs::agent {
 using learn::RssmState;
 namespace F = torch::nn::functional;
 
-const char* phaseName(Phase p) {
-  switch (p) {
-    case Phase::Explorer: return "explorer";
-    case Phase::Highway: return "highway";
-    case Phase::Achiever: return "achiever";
-  }
-  return "?";
-}
-
 namespace {
 
 constexpr const char* kFormat = "dr_strategy agent checkpoint v1";

@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include "dr_strategy/agent/episode_runner.hpp"
 #include "dr_strategy/agent/learner.hpp"
 #include "dr_strategy/core/atomic_file.hpp"
 #include "dr_strategy/core/error.hpp"
@@ -184,8 +185,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
       cfg.train.fidelity_every > 0 ? (st.frames / cfg.train.fidelity_every + 1) * cfg.train.fidelity_every : ~0ull;
   std::uint64_t next_ckpt = st.frames + cfg.train.checkpoint_every;
   std::uint64_t next_eval = cfg.train.eval_every > 0 ? st.frames + cfg.train.eval_every : ~0ull;
-  std::uint64_t highway_picks = 0, highway_arrivals = 0;
-  Phase prev_phase = Phase::Explorer;
+  HighwayArrivals highway;
   auto checkpoint = [&] {
     st.seconds = wallSeconds();
     agent.save(ckpt);
@@ -203,12 +203,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
     const bool acting = st.frames >= static_cast<std::uint64_t>(cfg.train.seed_frames);
     if (acting) {
       action = agent.act(obs.image, obs.is_first);
-      const ActInfo& inf = agent.info();
-      if (prev_phase == Phase::Highway && inf.phase != Phase::Highway) {
-        ++highway_picks;
-        highway_arrivals += inf.highway_arrived;
-      }
-      prev_phase = inf.phase;
+      highway.observe(agent.info());
     } else {
       for (auto& a : action) a = uni(rng);
     }
@@ -227,7 +222,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
       x << "upd " << agent.updates() << " wm " << fmt(last["wm/loss"]) << " img " << fmt(last["wm/image"])
         << " kl " << fmt(last["wm/kl"]) << " | hw ret " << fmt(last["highway/return"]) << " ex ret "
         << fmt(last["explorer/return"]) << " ach ret " << fmt(last["achiever/return"]) << " | lm "
-        << static_cast<int>(last["landmarks/in_use"]) << " arrive " << highway_arrivals << "/" << highway_picks
+        << static_cast<int>(last["landmarks/in_use"]) << " arrive " << highway.arrivals << "/" << highway.picks
         << " phase " << phaseName(agent.info().phase);
       progress.update(st.frames, x.str());
     }
@@ -235,7 +230,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
       metrics << "{\"frames\": " << st.frames << ", \"updates\": " << agent.updates() << ", \"wall_s\": "
               << std::lround(wallSeconds());
       for (const auto& [k, v] : last) metrics << ", \"" << k << "\": " << (std::isfinite(v) ? v : -1e30);
-      metrics << ", \"highway_arrivals\": " << highway_arrivals << ", \"highway_picks\": " << highway_picks << "}\n";
+      metrics << ", \"highway_arrivals\": " << highway.arrivals << ", \"highway_picks\": " << highway.picks << "}\n";
       metrics.flush();
     }
     if (st.frames >= next_fidelity && acting) {
@@ -263,7 +258,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
         std::string dir = o.out + "/eval_" + std::to_string(st.frames);
         EvalReport r = hooks.evaluate(agent, dir);
         out << "eval at frame " << st.frames << ": success " << std::fixed << std::setprecision(1)
-            << 100 * r.success_rate << "%\n" << std::defaultfloat;
+            << 100 * r.successRate() << "%\n" << std::defaultfloat;
         agent.beginExplore();
       }
       next_eval += cfg.train.eval_every;
@@ -277,7 +272,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   progress.update(st.frames, "done", true);
   if (o.final_eval && hooks.evaluate) {
     EvalReport r = hooks.evaluate(agent, o.out + "/eval");
-    out << "final success rate " << std::fixed << std::setprecision(1) << 100 * r.success_rate << "% ("
+    out << "final success rate " << std::fixed << std::setprecision(1) << 100 * r.successRate() << "% ("
         << o.kind << ", " << env->name() << ", " << st.frames << " frames); details in " << o.out << "/eval\n"
         << std::defaultfloat;
   }

@@ -19,4 +19,16 @@ void checkAction(const std::vector<float>& action, int dim) {
   }
 }
 
+double wrapAngle(double a) {
+  a = std::fmod(a + M_PI, 2 * M_PI);
+  if (a <= 0) a += 2 * M_PI;
+  return a - M_PI;
+}
+
+bool poseSuccess(const Pose2& g, const Pose2& p, double position_l1, double heading_deg) {
+  if (std::abs(p.x - g.x) + std::abs(p.y - g.y) >= position_l1) return false;
+  if (heading_deg > 0 && std::abs(wrapAngle(p.yaw - g.yaw)) >= heading_deg * M_PI / 180.0) return false;
+  return true;
+}
+
 }  // namespace drs

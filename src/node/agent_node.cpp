@@ -24,14 +24,14 @@ namespace fs = std::filesystem;
 namespace {
 // The service response and the action result carry the same outcome fields.
 template <typename Msg>
-void copyOutcome(const GoalOutcome& o, Msg& m) {
-  m.reached = o.reached;
-  m.steps = o.steps;
-  m.landmark = o.landmark;
-  m.switch_step = o.switch_step;
-  m.distance = o.distance;
-  m.highway_arrived = o.highway_arrived;
-  m.message = o.message;
+void copyOutcome(const agent::GoalTrace& t, Msg& m) {
+  m.reached = t.end == agent::GoalEnd::Reached;
+  m.steps = t.steps;
+  m.landmark = t.landmark;
+  m.switch_step = t.switch_step;
+  m.distance = t.distance;
+  m.highway_arrived = t.highway_arrived;
+  m.message = t.message;
 }
 }  // namespace
 
@@ -301,15 +301,11 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh, const AgentNodePar
     std_msgs::String m;
     m.data = params_.run + "/checkpoint.pt (" + std::to_string(agent_->updates()) + " updates)";
     loaded_pub_.publish(m);
+    server_ = std::make_unique<agent::GoalServer>(
+        *env_, *agent_, [this] { return env_->observe(); }, [this](const std::string& p) { loadCheckpoint(p); });
     if (params_.reload) checkpoint_sub_ = nh_.subscribe("checkpoint", 1, &AgentNode::onCheckpoint, this);
   } else {
-    agent::TrainOptions o;
-    o.preset = params_.preset;
-    o.overrides = params_.overrides;
-    o.kind = params_.kind;
-    o.seed = params_.seed;
-    o.out = params_.run;
-    ep.image_size = agent::runConfigs(o).first.world_model.image_size;
+    ep.image_size = agent::runConfigs(trainOptions()).first.world_model.image_size;
     env_ = std::make_unique<RosEnv>(nh_, ep);
     experience_pub_ = nh_.advertise<dr_strategy::Experience>("experience", 100);
     checkpoint_pub_ = nh_.advertise<std_msgs::String>("checkpoint", 1, true);
@@ -334,126 +330,88 @@ Image AgentNode::goalImage(const sensor_msgs::Image& msg) const {
   }
 }
 
-GoalOutcome AgentNode::runGoal(const Image& goal, int max_steps, double reach_distance,
-                               const std::function<bool()>& preempt,
-                               const std::function<void(const agent::ActInfo&, int, const Pose2&)>& feedback) {
-  GoalOutcome out;
-  if (max_steps <= 0) max_steps = params_.max_steps > 0 ? params_.max_steps : env_->goalStepLimit();
-  if (reach_distance == 0) reach_distance = params_.reach_distance;
-  viz_->publishGoalImage(goal);
-  viz_->clearPath();
-  Observation obs = env_->observe();
-  agent_->beginGoal(goal);
-  viz_->publishGoal(agent_->info().landmark, true);
-  viz_->track(-1, obs.state.pose);
-  bool first = true;
-  for (;;) {
-    if (preempt && preempt()) {
-      out.preempted = true;
-      out.message = "preempted after " + std::to_string(out.steps) + " steps";
-      break;
-    }
-    std::vector<float> a = agent_->act(obs.image, first, /*sample=*/false);
-    first = false;
-    const agent::ActInfo& inf = agent_->info();
-    out.distance = inf.goal_distance;
-    viz_->track(agent_->currentLandmark(), obs.state.pose);
-    if (reach_distance > 0 && inf.goal_distance < reach_distance) {
-      out.reached = true;
-      out.message = "reached by the agent's estimate after " + std::to_string(out.steps) +
-                    " steps (predicted distance " + num(inf.goal_distance) + " < " + num(reach_distance) + ")";
-      break;
-    }
-    if (out.steps >= max_steps) {
-      out.message = "step limit " + std::to_string(max_steps) + " reached; predicted distance " +
-                    num(inf.goal_distance) + (reach_distance > 0 ? " >= " + num(reach_distance) : "");
-      break;
-    }
-    obs = env_->step(a);
-    ++out.steps;
-    if (feedback) feedback(agent_->info(), out.steps, obs.state.pose);
-    if (out.steps % params_.viz_every == 0) {
-      viz_->publishPath();
-      viz_->publishLandmarks(agent_->curiosity(), inf.phase == agent::Phase::Highway ? inf.landmark : -1);
-    }
-  }
-  const agent::ActInfo& inf = agent_->info();
-  out.landmark = agent_->config().strategy.strategic_achieve ? inf.landmark : -1;
-  out.switch_step = inf.switch_step;
-  out.highway_arrived = inf.highway_arrived;
+agent::GoalLimits AgentNode::limits(int max_steps, double reach_distance) const {
+  agent::GoalLimits l;
+  l.max_steps = max_steps > 0 ? max_steps : params_.max_steps;  // 0 (both): the world's
+  l.reach_distance = reach_distance == 0 ? params_.reach_distance : reach_distance;
+  return l;
+}
+
+agent::ServeResult AgentNode::serveGoal(agent::GoalCaller caller, const sensor_msgs::Image& msg, int max_steps,
+                                        double reach_distance, const std::function<bool()>& stop,
+                                        const std::function<void(const agent::ActInfo&, int, const Pose2&)>& feedback) {
+  const Image goal = goalImage(msg);
+  agent::ServeResult r = server_->serve(caller, agent::GoalTarget{goal, std::nullopt}, limits(max_steps, reach_distance), stop,
+                                        [&](const agent::GoalStep& s) {
+                                          std::lock_guard<std::mutex> l(viz_mutex_);
+                                          if (s.step == 0) {
+                                            viz_->publishGoalImage(goal);
+                                            viz_->clearPath();
+                                            viz_->publishGoal(s.info.landmark, true);
+                                            viz_->track(-1, s.obs.state.pose);
+                                            return true;
+                                          }
+                                          viz_->track(agent_->currentLandmark(), s.obs.state.pose);
+                                          if (feedback) feedback(s.info, s.step, s.obs.state.pose);
+                                          if (s.step % params_.viz_every == 0) {
+                                            viz_->publishPath();
+                                            viz_->publishLandmarks(agent_->curiosity(), s.info.phase == agent::Phase::Highway ? s.info.landmark : -1);
+                                          }
+                                          return true;
+                                        });
+  if (!r.accepted) return r;
+  const agent::GoalTrace& t = r.trace;
+  std::lock_guard<std::mutex> l(viz_mutex_);
   viz_->publishPath();
   viz_->publishLandmarks(agent_->curiosity(), -1);
   ++goals_served_;
-  goals_reached_ += out.reached;
-  viz_->publishDiagnostics("goals", out.message,
+  goals_reached_ += t.end == agent::GoalEnd::Reached;
+  viz_->publishDiagnostics("goals", t.message,
                            {{"goals served", std::to_string(goals_served_)},
                             {"reached (agent's estimate)", std::to_string(goals_reached_)},
-                            {"last steps", std::to_string(out.steps)},
-                            {"last landmark", std::to_string(out.landmark)},
-                            {"last switch step", std::to_string(out.switch_step)},
-                            {"last highway arrived", out.highway_arrived ? "yes" : "no"},
+                            {"last steps", std::to_string(t.steps)},
+                            {"last landmark", std::to_string(t.landmark)},
+                            {"last switch step", std::to_string(t.switch_step)},
+                            {"last highway arrived", t.highway_arrived ? "yes" : "no"},
                             {"landmarks visited", std::to_string(viz_->landmarksInUse())}});
-  return out;
+  return r;
 }
 
 bool AgentNode::onService(dr_strategy::ReachGoalImage::Request& req, dr_strategy::ReachGoalImage::Response& res) {
   res.success = false;
   res.landmark = res.switch_step = -1;
-  if (!agent_) {
+  if (!server_) {
     res.message = "train mode: reach_goal_image is served in serve mode (~mode:=serve)";
     return true;
   }
-  if (action_running_ || service_running_) {
-    res.message = "busy: another goal is running (a second service goal is refused; the action preempts)";
-    return true;
-  }
-  std::unique_lock<std::mutex> lock(agent_mutex_, std::try_to_lock);
-  if (!lock.owns_lock()) {
-    res.message = "busy: another goal is running (a second service goal is refused; the action preempts)";
-    return true;
-  }
-  service_running_ = true;
   try {
-    {
-      std::lock_guard<std::mutex> pl(pending_mutex_);
-      if (!pending_checkpoint_.empty()) loadCheckpoint(pending_checkpoint_), pending_checkpoint_.clear();
+    agent::ServeResult r = serveGoal(agent::GoalCaller::Service, req.goal, req.max_steps, req.reach_distance,
+                                     [] { return !ros::ok(); }, nullptr);
+    if (!r.accepted) {
+      res.message = r.refusal;
+      return true;
     }
-    Image goal = goalImage(req.goal);
-    GoalOutcome o = runGoal(goal, req.max_steps, req.reach_distance, [] { return !ros::ok(); }, nullptr);
     res.success = true;
-    copyOutcome(o, res);
+    copyOutcome(r.trace, res);
   } catch (const std::exception& e) {
     res.success = false;
     res.message = e.what();
     ROS_WARN("dr_strategy: reach_goal_image refused: %s", e.what());
   }
-  service_running_ = false;
   return true;
 }
 
 void AgentNode::onAction(const dr_strategy::ReachGoalImageGoalConstPtr& goal) {
   dr_strategy::ReachGoalImageResult result;
   result.landmark = result.switch_step = -1;
-  if (!agent_) {
+  if (!server_) {
     result.message = "train mode: reach_goal_image is served in serve mode (~mode:=serve)";
     action_->setAborted(result, result.message);
     return;
   }
-  if (service_running_) {
-    result.message = "busy: a service goal is running";
-    action_->setAborted(result, result.message);
-    return;
-  }
-  std::lock_guard<std::mutex> lock(agent_mutex_);
-  action_running_ = true;
   try {
-    {
-      std::lock_guard<std::mutex> pl(pending_mutex_);
-      if (!pending_checkpoint_.empty()) loadCheckpoint(pending_checkpoint_), pending_checkpoint_.clear();
-    }
-    Image img = goalImage(goal->goal);
-    GoalOutcome o = runGoal(
-        img, goal->max_steps, goal->reach_distance,
+    agent::ServeResult r = serveGoal(
+        agent::GoalCaller::Action, goal->goal, goal->max_steps, goal->reach_distance,
         [this] { return action_->isPreemptRequested() || !ros::ok(); },
         [this](const agent::ActInfo& inf, int step, const Pose2& pose) {
           dr_strategy::ReachGoalImageFeedback fb;
@@ -465,20 +423,25 @@ void AgentNode::onAction(const dr_strategy::ReachGoalImageGoalConstPtr& goal) {
           fb.pose = toPoseMsg(pose);
           action_->publishFeedback(fb);
         });
-    copyOutcome(o, result);
-    if (o.preempted) action_->setPreempted(result, o.message);
-    else action_->setSucceeded(result, o.message);
+    if (!r.accepted) {
+      result.message = r.refusal;
+      action_->setAborted(result, result.message);
+      return;
+    }
+    copyOutcome(r.trace, result);
+    if (r.trace.end == agent::GoalEnd::Stopped) action_->setPreempted(result, r.trace.message);
+    else action_->setSucceeded(result, r.trace.message);
   } catch (const std::exception& e) {
     result.message = e.what();
     ROS_WARN("dr_strategy: reach_goal_image goal aborted: %s", e.what());
     action_->setAborted(result, result.message);
   }
-  action_running_ = false;
 }
 
 void AgentNode::loadCheckpoint(const std::string& path) {
   try {
     agent_->load(path);
+    std::lock_guard<std::mutex> l(viz_mutex_);
     viz_->resetLandmarks(agent_->numLandmarks());
     viz_->publishLandmarkImages(agent_->landmarkImages());
     std_msgs::String m;
@@ -491,19 +454,13 @@ void AgentNode::loadCheckpoint(const std::string& path) {
 }
 
 void AgentNode::onCheckpoint(const std_msgs::StringConstPtr& msg) {
-  std::unique_lock<std::mutex> lock(agent_mutex_, std::try_to_lock);
-  if (!lock.owns_lock()) {
-    std::lock_guard<std::mutex> pl(pending_mutex_);
-    pending_checkpoint_ = msg->data;
+  if (!server_->announce(msg->data))
     ROS_INFO("dr_strategy: checkpoint %s announced during a goal; loading it before the next goal", msg->data.c_str());
-    return;
-  }
-  loadCheckpoint(msg->data);
 }
 
-int AgentNode::trainLoop() {
+agent::TrainOptions AgentNode::trainOptions() const {
   agent::TrainOptions o;
-  o.world = params_.world.empty() ? env_->name() : params_.world;
+  o.world = params_.world.empty() && env_ ? env_->name() : params_.world;
   o.preset = params_.preset;
   o.kind = params_.kind;
   o.frames = params_.frames;
@@ -512,6 +469,11 @@ int AgentNode::trainLoop() {
   o.overrides = params_.overrides;
   o.threads = params_.threads;
   o.final_eval = false;
+  return o;
+}
+
+int AgentNode::trainLoop() {
+  const agent::TrainOptions o = trainOptions();
   agent::TrainHooks hooks;
   hooks.stop = [] { return !ros::ok(); };
   hooks.on_checkpoint = [this](const std::string& path) {
@@ -521,14 +483,14 @@ int AgentNode::trainLoop() {
   };
   auto t0 = std::chrono::steady_clock::now();
   auto last_diag = t0;
-  std::uint64_t frames0 = 0, frames_at_diag = 0, picks = 0, arrivals = 0;
+  std::uint64_t frames_at_diag = 0;
   bool have_frames0 = false, seeded = false;
-  agent::Phase prev = agent::Phase::Explorer;
+  agent::HighwayArrivals arrivals;
   agent::Metrics last;
   const std::string world = env_->name();
   hooks.on_step = [&](agent::Agent& ag, const agent::TrainStep& s) {
     if (!have_frames0) {
-      frames0 = frames_at_diag = s.frames;
+      frames_at_diag = s.frames;
       have_frames0 = true;
       viz_->resetLandmarks(ag.numLandmarks());
     }
@@ -548,11 +510,7 @@ int AgentNode::trainLoop() {
     const agent::ActInfo& inf = ag.info();
     if (s.acting) {
       seeded = true;
-      if (prev == agent::Phase::Highway && inf.phase != agent::Phase::Highway) {
-        ++picks;
-        arrivals += inf.highway_arrived;
-      }
-      prev = inf.phase;
+      arrivals.observe(inf);
     }
     viz_->track(s.acting ? ag.currentLandmark() : -1, s.obs.state.pose);
     if (s.frames % params_.viz_every == 0) {
@@ -568,8 +526,8 @@ int AgentNode::trainLoop() {
           {"frames/s", num((s.frames - frames_at_diag) / dt)},
           {"updates", std::to_string(ag.updates())},
           {"phase", seeded ? agent::phaseName(inf.phase) : "seed (random actions)"},
-          {"highway arrivals", std::to_string(arrivals) + "/" + std::to_string(picks)},
-          {"highway arrival rate", picks ? num(static_cast<double>(arrivals) / picks) : "n/a"},
+          {"highway arrivals", std::to_string(arrivals.arrivals) + "/" + std::to_string(arrivals.picks)},
+          {"highway arrival rate", arrivals.picks ? num(arrivals.rate()) : "n/a"},
           {"landmarks visited", std::to_string(viz_->landmarksInUse())}};
       for (const char* k : {"wm/loss", "wm/image", "wm/kl", "landmarks/in_use", "highway/return", "explorer/return",
                             "achiever/return", "temporal_distance/loss"})
@@ -587,7 +545,6 @@ int AgentNode::trainLoop() {
   const int rc = agent::trainOnEnv(o, *env_, std::cout, hooks);
   ROS_INFO("dr_strategy: training done after %.0f s; checkpoint %s/checkpoint.pt",
            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), params_.run.c_str());
-  (void)frames0;
   return rc;
 }
 

@@ -1,20 +1,17 @@
-// eval_goals: runs a world's goal set through the dr_strategy node's reach_goal_image action and
-// prints the success table. Ground truth comes from the simulator's observations (the feedback
-// carries the pose of every step); a trial succeeds at the first pose that meets the world's
-// rule (the goal is then cancelled), as `drs eval` does. Writes eval.json, map.png (trajectories
-// coloured by phase, end points by success), goals.png and landmarks.png to ~out.
+// eval_goals: runs a world's goal set through the dr_strategy node's reach_goal_image action (the
+// node runs each goal with agent::reachGoal) and prints the success table. Ground truth comes from
+// the simulator's observations (the feedback carries the pose of every step); a trial succeeds at
+// the first pose that meets the world's rule (the goal is then cancelled), as `drs eval` stops.
+// The table, eval.json and map.png (trajectories coloured by phase, end points by success) are
+// core's EvalReport, as drs eval's; goals.png and landmarks.png are written to ~out too.
 //
 // Params: ~out (dir, default eval), ~trials (0: the world's), ~seed, ~max_steps (0: the world's),
 // ~simulator (namespace, default simulator), ~action (default reach_goal_image), ~world (for the
 // map; default the simulator's world_name), ~landmark_images (topic, default
 // dr_strategy/landmark_images).
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <limits>
-#include <sstream>
+#include <mutex>
 
 #include <actionlib/client/simple_action_client.h>
 #include <ros/ros.h>
@@ -23,22 +20,12 @@
 #include "dr_strategy/EvalGoals.h"
 #include "dr_strategy/ReachGoalImageAction.h"
 #include "dr_strategy/Reset.h"
-#include "dr_strategy/core/atomic_file.hpp"
+#include "dr_strategy/core/eval_report.hpp"
 #include "dr_strategy/core/image.hpp"
 #include "dr_strategy/node/conversions.hpp"
-#include "dr_strategy/node/ros_env.hpp"
+#include "dr_strategy/core/env.hpp"
 #include "dr_strategy/sim/make_env.hpp"
 #include "dr_strategy/sim/map.hpp"
-
-namespace {
-
-struct Track {
-  std::vector<drs::Pose2> poses;
-  std::vector<char> phase;  // 'h' highway, 'a' achiever
-  bool success = false;
-};
-
-}  // namespace
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "eval_goals");
@@ -69,27 +56,26 @@ int main(int argc, char** argv) {
       std::lock_guard<std::mutex> l(lm_mutex);
       lm_img = m;
     });
+    std::string world;
+    ros::NodeHandle simnh(nh.resolveName(sim));
+    if (!pnh.getParam("world", world) && !simnh.getParam("world", world)) simnh.getParam("world_name", world);
     std::printf("evaluating %zu goals x %d trials, %d steps each (through %s)\n", R.goals.size(), trials, max_steps,
                 nh.resolveName(action).c_str());
     std::fflush(stdout);
-    std::vector<Track> tracks;
-    std::ostringstream json;
-    json << "{\n  \"goals\": [\n";
-    int total = 0, wins = 0;
-    double closest_sum = 0;  // over goals, of the per-goal mean closest approach
+    std::string world_name;
+    simnh.getParam("world_name", world_name);
+    drs::EvalReport report(world_name);
     for (size_t gi = 0; gi < R.goals.size() && ros::ok(); ++gi) {
       const auto& g = R.goals[gi];
       const drs::Pose2 gp = drs::fromPoseMsg(g.pose);
-      int succ = 0, arrivals = 0;
-      double steps_sum = 0, closest = 0;  // closest: sum over trials of the closest L1 approach
       for (int t = 0; t < trials && ros::ok(); ++t) {
         dr_strategy::Reset rs;
         rs.request.seed = static_cast<std::uint64_t>(seed + t);
         if (!ros::service::call(reset_srv, rs) || !rs.response.success)
           throw std::runtime_error(reset_srv + " failed: " + rs.response.message);
-        Track tr;
-        tr.poses.push_back(drs::fromPoseMsg(rs.response.observation.pose));
-        tr.phase.push_back('h');
+        drs::TrialRecord tr;
+        tr.states.push_back(drs::WorldState{drs::fromPoseMsg(rs.response.observation.pose), {}});
+        tr.phases.push_back(drs::Phase::Highway);
         std::mutex m;
         int success_step = -1;
         dr_strategy::ReachGoalImageGoal goal;
@@ -100,8 +86,8 @@ int main(int argc, char** argv) {
           std::lock_guard<std::mutex> l(m);
           if (success_step >= 0) return;
           const drs::Pose2 p = drs::fromPoseMsg(fb->pose);
-          tr.poses.push_back(p);
-          tr.phase.push_back(fb->phase == "highway" ? 'h' : 'a');
+          tr.states.push_back(drs::WorldState{p, {}});
+          tr.phases.push_back(fb->phase == "highway" ? drs::Phase::Highway : drs::Phase::Achiever);
           if (drs::poseSuccess(gp, p, R.position_l1, R.heading_deg)) {
             success_step = fb->step;
             ac.cancelGoal();
@@ -114,48 +100,24 @@ int main(int argc, char** argv) {
           throw std::runtime_error("goal " + g.name + " aborted: " + (res ? res->message : state.getText()));
         std::lock_guard<std::mutex> l(m);
         tr.success = success_step >= 0;
-        if (tr.success) {
-          ++succ;
-          steps_sum += success_step;
-        }
-        arrivals += res && res->highway_arrived;
-        double best = std::numeric_limits<double>::infinity();
-        for (const auto& p : tr.poses) best = std::min(best, std::abs(p.x - gp.x) + std::abs(p.y - gp.y));
-        closest += best;
-        tracks.push_back(tr);
+        tr.steps = tr.success ? success_step : res ? res->steps : static_cast<int>(tr.states.size()) - 1;
+        tr.highway_arrived = res && res->highway_arrived;
+        tr.switch_step = res ? res->switch_step : -1;
+        if (tr.switch_step == 0) tr.phases[0] = drs::Phase::Achiever;
+        report.add(g.name, gp, tr);
       }
-      total += trials;
-      wins += succ;
-      const double mean_steps = succ ? steps_sum / succ : 0, mean_closest = trials ? closest / trials : 0;
-      closest_sum += mean_closest;
-      std::printf("  %-16s %d/%d  mean steps %6.1f  highway arrived %3.0f%%  closest %6.2f\n", g.name.c_str(), succ,
-                  trials, mean_steps, 100.0 * arrivals / trials, mean_closest);
+      if (!report.goals().empty()) std::printf("%s", report.goalLine(report.goals().size() - 1).c_str());
       std::fflush(stdout);
-      json << "    {\"name\": \"" << g.name << "\", \"trials\": " << trials << ", \"successes\": " << succ
-           << ", \"mean_steps\": " << mean_steps << ", \"highway_arrivals\": " << static_cast<double>(arrivals) / trials
-           << ", \"mean_closest\": " << mean_closest << "}" << (gi + 1 < R.goals.size() ? "," : "") << "\n";
     }
-    const double rate = total ? static_cast<double>(wins) / total : 0;
-    const double mean_closest = R.goals.empty() ? 0 : closest_sum / R.goals.size();
-    std::printf("  success rate %.1f%% (%d/%d), mean closest approach %.2f\n", 100 * rate, wins, total, mean_closest);
+    std::printf("%s", report.summaryLine().c_str());
     std::fflush(stdout);
-    json << "  ],\n  \"success_rate\": " << rate << ",\n  \"mean_closest\": " << mean_closest << "\n}\n";
 
     std::filesystem::create_directories(out);
-    drs::atomicWriteText(out + "/eval.json", json.str());
-    std::string world;
-    ros::NodeHandle simnh(nh.resolveName(sim));
-    if (!pnh.getParam("world", world) && !simnh.getParam("world", world)) simnh.getParam("world_name", world);
+    report.writeJson(out + "/eval.json");
     try {
       drs::WorldSpec spec = drs::WorldSpec::load(drs::resolveWorldPath(world));
       drs::WorldMap map = drs::renderMap(spec, 1024);
-      const std::uint8_t hw[3] = {40, 120, 255}, ach[3] = {255, 150, 0}, ok[3] = {0, 230, 0}, bad[3] = {230, 0, 0};
-      for (const Track& tr : tracks) {
-        for (size_t k = 1; k < tr.poses.size(); ++k)
-          drs::drawLine(map.image, map.px(tr.poses[k - 1].x), map.py(tr.poses[k - 1].y), map.px(tr.poses[k].x),
-                        map.py(tr.poses[k].y), tr.phase[k] == 'h' ? hw : ach, 2);
-        drs::drawDisc(map.image, map.px(tr.poses.back().x), map.py(tr.poses.back().y), 5, tr.success ? ok : bad);
-      }
+      report.drawTrajectories(map.image, [&](const drs::Pose2& p) { return std::make_pair(map.px(p.x), map.py(p.y)); });
       drs::savePng(map.image, out + "/map.png");
     } catch (const std::exception& e) {
       ROS_WARN("eval_goals: no map.png for world '%s': %s", world.c_str(), e.what());

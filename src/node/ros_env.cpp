@@ -48,13 +48,6 @@ Observation fromObsMsg(const dr_strategy::Observation& m, int size) {
 }
 }  // namespace
 
-bool poseSuccess(const Pose2& g, const Pose2& p, double position_l1, double heading_deg) {
-  if (std::abs(g.x - p.x) + std::abs(g.y - p.y) >= position_l1) return false;
-  if (heading_deg > 0 && std::abs(std::remainder(g.yaw - p.yaw, 2 * M_PI)) * 180.0 / M_PI >= heading_deg)
-    return false;
-  return true;
-}
-
 RosEnv::RosEnv(ros::NodeHandle nh, const RosEnvParams& params) : params_(params), clients_(new Clients) {
   std::string ns = params.simulator;
   if (ns.empty() || ns[0] != '/') ns = nh.resolveName(ns);

@@ -8,12 +8,6 @@
 
 namespace drs {
 
-double wrapAngle(double a) {
-  a = std::fmod(a + M_PI, 2 * M_PI);
-  if (a <= 0) a += 2 * M_PI;
-  return a - M_PI;
-}
-
 WorldEnv::WorldEnv(WorldSpec spec, int image_size) : spec_(std::move(spec)), image_size_(image_size) {
   if (image_size < 8 || image_size > 1024)
     throw InvalidInput("image size " + std::to_string(image_size) + " outside 8..1024");
@@ -22,12 +16,7 @@ WorldEnv::WorldEnv(WorldSpec spec, int image_size) : spec_(std::move(spec)), ima
 WorldEnv::~WorldEnv() = default;
 
 bool WorldEnv::success(const Goal& goal, const WorldState& s) const {
-  const Pose2& g = goal.state.pose;
-  if (std::abs(s.pose.x - g.x) + std::abs(s.pose.y - g.y) >= spec_.success.position_l1) return false;
-  if (spec_.success.heading_deg > 0 &&
-      std::abs(wrapAngle(s.pose.yaw - g.yaw)) >= spec_.success.heading_deg * M_PI / 180.0)
-    return false;
-  return true;
+  return poseSuccess(goal.state.pose, s.pose, spec_.success.position_l1, spec_.success.heading_deg);
 }
 
 Observation WorldEnv::observe(bool is_first, bool is_last) {

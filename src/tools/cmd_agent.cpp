@@ -43,7 +43,7 @@ int cmdEval(const std::vector<std::string>& argv) {
   agent::EvalReport r = agent::evaluate(*ag, *env, static_cast<int>(a.integer("trials", 0)),
                                         a.str("out", run + "/eval"), std::cout,
                                         static_cast<std::uint64_t>(a.integer("seed", 0)));
-  std::cout << "success_rate=" << r.success_rate << std::endl;
+  std::cout << "success_rate=" << r.successRate() << std::endl;
   return 0;
 }
 

@@ -56,8 +56,8 @@ TEST(Learning, DISABLED_AchieverGetsCloserToNearbyGoalsAfterTraining) {
   ASSERT_EQ(train(o, log), 0) << log.str();
   EvalReport after = evalRun(o.out, o.world);
   // Start: 1.5 (the four axis goals) to 2.0 (the diagonal ones) from every goal.
-  EXPECT_LT(after.mean_closest, before.mean_closest - 0.2)
-      << "closest approach before " << before.mean_closest << ", after " << after.mean_closest;
-  EXPECT_GE(after.success_rate, before.success_rate);
+  EXPECT_LT(after.meanClosest(), before.meanClosest() - 0.2)
+      << "closest approach before " << before.meanClosest() << ", after " << after.meanClosest();
+  EXPECT_GE(after.successRate(), before.successRate());
   fs::remove_all(o.out);
 }

@@ -16,10 +16,9 @@
 
 namespace drs::agent {
 
-/// Which policy is driving.
-enum class Phase { Explorer, Highway, Achiever };
-/// Name of a phase ("explorer", "highway", "achiever").
-const char* phaseName(Phase p);
+/// Which policy is driving (core's Phase, used by the evaluation report too).
+using drs::Phase;
+using drs::phaseName;
 
 /// What the agent is doing, after the last act().
 struct ActInfo {

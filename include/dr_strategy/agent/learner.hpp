@@ -14,6 +14,7 @@
 
 #include "dr_strategy/agent/agent.hpp"
 #include "dr_strategy/core/env.hpp"
+#include "dr_strategy/core/eval_report.hpp"
 
 namespace drs::agent {
 
@@ -30,22 +31,8 @@ struct TrainOptions {
   bool final_eval = true;              ///< evaluate at the end
 };
 
-/// One goal's evaluation outcome.
-struct GoalResult {
-  std::string name;
-  int trials = 0, successes = 0;
-  double mean_steps = 0;        ///< mean steps of the successful trials
-  double highway_arrivals = 0;  ///< fraction of trials whose highway phase arrived
-  double mean_closest = 0;      ///< closest L1 approach to the goal position, mean over trials
-};
-
-/// A whole evaluation.
-struct EvalReport {
-  std::string world;
-  std::vector<GoalResult> goals;
-  double success_rate = 0;  ///< successes / trials over all goals
-  double mean_closest = 0;  ///< GoalResult::mean_closest averaged over goals
-};
+/// The evaluation report (core's, shared with eval_goals).
+using drs::EvalReport;
 
 /// What the training loop reports after every env step (and for the first observation).
 struct TrainStep {
@@ -95,9 +82,10 @@ int train(const TrainOptions& o, std::ostream& out);
 /// Loads the agent of a run directory (its config.yaml and checkpoint.pt).
 std::unique_ptr<Agent> loadRun(const std::string& run_dir, int threads = 0);
 
-/// Every goal of `env`, `trials` times each (0 = the world's), from the world's start; success by
-/// the world's rule on the simulator's ground truth. Writes eval.json, map.png (trajectories by
-/// phase) and landmarks.png to `out_dir` if not empty. Prints a per-goal table.
+/// Every goal of `env`, `trials` times each (0 = the world's), from the world's start (reset with
+/// seed + trial), each trial a reachGoal with the world's rule and step limit. Writes eval.json,
+/// map.png (trajectories by phase) and landmarks.png to `out_dir` if not empty. Prints a per-goal
+/// table.
 EvalReport evaluate(Agent& agent, Env& env, int trials, const std::string& out_dir, std::ostream& out,
                     std::uint64_t seed = 0);
 

@@ -60,4 +60,11 @@ namespace drs {
 /// Throws InvalidInput unless `action` has `dim` finite values in [-1, 1]; names the bad entry.
 void checkAction(const std::vector<float>& action, int dim);
 
+/// Wraps an angle to (-pi, pi].
+double wrapAngle(double a);
+
+/// The worlds' pose rule (rooms, mazes; WorldEnv::success and the ROS simulator's): |dx| + |dy| <
+/// position_l1 and, if heading_deg > 0, the heading error below heading_deg.
+bool poseSuccess(const Pose2& goal, const Pose2& pose, double position_l1, double heading_deg);
+
 }  // namespace drs

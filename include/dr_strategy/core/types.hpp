@@ -48,6 +48,18 @@ struct Observation {
   std::uint64_t step = 0;  ///< steps since reset
 };
 
+/// Which of the agent's policies chooses the actions (the agent's strategy switches between them).
+enum class Phase { Explorer, Highway, Achiever };
+/// Name of a phase ("explorer", "highway", "achiever").
+inline const char* phaseName(Phase p) {
+  switch (p) {
+    case Phase::Explorer: return "explorer";
+    case Phase::Highway: return "highway";
+    case Phase::Achiever: return "achiever";
+  }
+  return "?";
+}
+
 /// A goal of a world's evaluation set.
 struct Goal {
   std::string name;  ///< e.g. "room3_a"

@@ -2,7 +2,6 @@
 // AgentNode: the dr_strategy node. Serve mode answers reach_goal_image (service and action) by
 // driving the simulator through RosEnv; train mode runs the learner's loop (trainOnEnv) over
 // RosEnv and publishes the experience. Both publish diagnostics and rviz markers.
-#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -17,6 +16,8 @@
 #include "dr_strategy/ReachGoalImage.h"
 #include "dr_strategy/ReachGoalImageAction.h"
 #include "dr_strategy/agent/agent.hpp"
+#include "dr_strategy/agent/goal_server.hpp"
+#include "dr_strategy/agent/learner.hpp"
 #include "dr_strategy/node/ros_env.hpp"
 
 namespace drs {
@@ -47,21 +48,12 @@ struct AgentNodeParams {
   static AgentNodeParams fromParams(const ros::NodeHandle& pnh);
 };
 
-/// What one goal run came to.
-struct GoalOutcome {
-  bool reached = false;       ///< predicted distance fell below the reach distance
-  bool preempted = false;     ///< stopped by a cancel or a newer goal
-  int steps = 0, landmark = -1, switch_step = -1;
-  double distance = 0.0;
-  bool highway_arrived = false;
-  std::string message;
-};
-
 /// The dr_strategy node. Contract:
-/// - serve: one goal at a time. A service request while a goal runs is refused (success=false);
-///   a new action goal preempts the running action goal; a service request during an action goal
-///   and an action goal during a service request are refused. Bad goal images are refused with
-///   the reason and the node keeps serving.
+/// - serve: one goal at a time, by agent::GoalServer's rules (tested there without a roscore). A
+///   service request while a goal runs is refused (success=false); a new action goal preempts the
+///   running action goal; a service request during an action goal and an action goal during a
+///   service request are refused. Bad goal images are refused with the reason and the node keeps
+///   serving. Each goal is an agent::reachGoal from the simulator's current state.
 /// - train: reach_goal_image refuses (success=false, "train mode"); the loop stops on shutdown
 ///   with a checkpoint.
 class AgentNode {
@@ -74,36 +66,39 @@ class AgentNode {
   /// shutdown unless ~exit_when_done).
   int run();
 
-  /// Drives the simulator to `goal` (the model's image size), one step at a time; `preempt` is
-  /// polled every step, `feedback` called after every step. Caller holds the agent lock.
-  GoalOutcome runGoal(const Image& goal, int max_steps, double reach_distance, const std::function<bool()>& preempt,
-                      const std::function<void(const agent::ActInfo&, int, const Pose2&)>& feedback);
-
  private:
   struct Viz;
+  /// The request's limits: 0 takes the node's ~max_steps / ~reach_distance.
+  agent::GoalLimits limits(int max_steps, double reach_distance) const;
+  /// Serves one goal request through the GoalServer, with markers, feedback after every step
+  /// and diagnostics; throws InvalidInput for a bad goal image.
+  agent::ServeResult serveGoal(agent::GoalCaller caller, const sensor_msgs::Image& goal, int max_steps,
+                               double reach_distance, const std::function<bool()>& stop,
+                               const std::function<void(const agent::ActInfo&, int, const Pose2&)>& feedback);
   bool onService(dr_strategy::ReachGoalImage::Request& req, dr_strategy::ReachGoalImage::Response& res);
   void onAction(const dr_strategy::ReachGoalImageGoalConstPtr& goal);
   void onCheckpoint(const std_msgs::StringConstPtr& msg);
-  /// Loads a checkpoint into the serving agent (lock held); logs and keeps the old one on error.
+  /// Loads a checkpoint into the serving agent (the GoalServer's loader: no goal runs); logs and
+  /// keeps the old one on error.
   void loadCheckpoint(const std::string& path);
   /// Converts and checks a goal request; throws InvalidInput with the reason.
   Image goalImage(const sensor_msgs::Image& msg) const;
+  /// Train mode's options from the params (the world: ~world, else the simulator's once connected).
+  agent::TrainOptions trainOptions() const;
   int trainLoop();
 
   AgentNodeParams params_;
   ros::NodeHandle nh_, pnh_;
   std::unique_ptr<RosEnv> env_;
   std::unique_ptr<agent::Agent> agent_;  ///< serve mode
+  std::unique_ptr<agent::GoalServer> server_;  ///< serve mode: one goal at a time
   std::unique_ptr<Viz> viz_;
-  std::mutex agent_mutex_;                ///< held for a whole goal (or a reload)
-  std::atomic<bool> service_running_{false}, action_running_{false};
-  std::string pending_checkpoint_;        ///< announced while busy; loaded before the next goal
-  std::mutex pending_mutex_;
+  std::mutex viz_mutex_;                  ///< markers are published from the goal's and the callbacks' threads
   ros::ServiceServer service_;
   std::unique_ptr<actionlib::SimpleActionServer<dr_strategy::ReachGoalImageAction>> action_;
   ros::Subscriber checkpoint_sub_;
   ros::Publisher experience_pub_, checkpoint_pub_, loaded_pub_;
-  std::uint64_t goals_served_ = 0, goals_reached_ = 0;
+  std::uint64_t goals_served_ = 0, goals_reached_ = 0;  ///< under viz_mutex_
 };
 
 }  // namespace drs

@@ -62,8 +62,4 @@ class RosEnv : public Env {
   WorldState state_;
 };
 
-/// Pose rule of the worlds: |dx| + |dy| < position_l1 and, if heading_deg > 0, the heading
-/// error below heading_deg.
-bool poseSuccess(const Pose2& goal, const Pose2& pose, double position_l1, double heading_deg);
-
 }  // namespace drs

@@ -93,7 +93,4 @@ class MazeEnv : public WorldEnv {
   std::unique_ptr<OdeBall> ball_;
 };
 
-/// Wraps an angle to (-pi, pi].
-double wrapAngle(double a);
-
 }  // namespace drs

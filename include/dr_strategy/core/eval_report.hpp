@@ -1,0 +1,83 @@
+#pragma once
+// The evaluation report of a world's goal set: per-goal table, eval.json and the trajectories for
+// map.png, from ground-truth trials. Torch-free and ROS-free, so that drs eval (in-process) and
+// eval_goals (through the ROS action) build the same report.
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "dr_strategy/core/types.hpp"
+
+namespace drs {
+
+/// One goal trial as the report sees it: ground truth and the strategy's hand-over.
+struct TrialRecord {
+  /// Ground truth at the start, then after every step (steps + 1 entries).
+  std::vector<WorldState> states;
+  /// Per entry of `states`: the phase that chose the step into it (the start: the first phase).
+  std::vector<Phase> phases;
+  int steps = 0;                 ///< steps taken
+  bool success = false;          ///< the world's rule held at the last state (the trial stopped there)
+  bool highway_arrived = false;  ///< the highway handed over by arriving at its landmark (not by its step limit)
+  int switch_step = -1;          ///< step at which the achiever took over (0: achiever only; -1: never)
+};
+
+/// One goal's row of the report.
+struct GoalResult {
+  std::string name;
+  Pose2 pose;                   ///< the goal's pose
+  int trials = 0, successes = 0;
+  double mean_steps = 0;        ///< mean steps of the successful trials
+  double highway_arrivals = 0;  ///< fraction of trials whose highway phase arrived
+  double mean_closest = 0;      ///< closest L1 approach to the goal position, mean over trials
+  /// Trials whose closest L1 approach came below each of EvalReport::radii(); a looser view
+  /// beside the world's rule, never the success rate.
+  std::vector<int> within;
+};
+
+/// The report of an evaluation: add every trial, then print, write eval.json and draw the map.
+class EvalReport {
+ public:
+  /// A report for world `world` (named in eval.json).
+  explicit EvalReport(std::string world = "");
+
+  /// Radii (world units, L1 like the worlds' rule) of the `within` columns: 0.5 and 1.0.
+  static const std::vector<double>& radii();
+
+  /// Adds a trial of goal `name` at `goal`; a name other than the last row's starts a new row.
+  void add(const std::string& name, const Pose2& goal, const TrialRecord& trial);
+
+  /// The world's name.
+  const std::string& world() const { return world_; }
+  /// The per-goal rows, in the order added.
+  const std::vector<GoalResult>& goals() const { return goals_; }
+  /// Every trial added, in order.
+  const std::vector<TrialRecord>& trials() const { return trials_; }
+  /// Successes / trials over all goals, by the world's rule.
+  double successRate() const;
+  /// GoalResult::mean_closest averaged over goals.
+  double meanClosest() const;
+
+  /// The printed line of row `i` (ends in a newline).
+  std::string goalLine(size_t i) const;
+  /// The printed summary line (ends in a newline).
+  std::string summaryLine() const;
+  /// eval.json: world, success_rate, mean_closest, radii, within, goals.
+  std::string json() const;
+  /// Writes json() to `path` atomically.
+  void writeJson(const std::string& path) const;
+  /// Draws every trial onto `map` (a picture of the world): segments coloured by phase (blue
+  /// highway, orange achiever, grey explorer), the end point green on success, red otherwise.
+  /// `to_pixel` maps a world pose to the picture's (column, row).
+  void drawTrajectories(Image& map, const std::function<std::pair<double, double>(const Pose2&)>& to_pixel) const;
+
+ private:
+  std::string world_;
+  std::vector<GoalResult> goals_;
+  std::vector<TrialRecord> trials_;
+  std::vector<double> closest_sum_, steps_sum_;  // per row
+  std::vector<int> arrivals_;                    // per row
+};
+
+}  // namespace drs

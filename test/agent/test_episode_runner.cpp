@@ -1,0 +1,167 @@
+// The episode runner's stop rule, observer and trace over FakeEnv with an untrained tiny agent
+// (what stops a trial and what the trace holds, not skill).
+#include <gtest/gtest.h>
+
+#include "dr_strategy/agent/episode_runner.hpp"
+#include "fake_env.hpp"
+
+using namespace drs;
+using namespace drs::agent;
+using drs::test::FakeEnv;
+
+namespace {
+
+std::unique_ptr<Agent> tinyAgent(std::vector<std::string> overrides = {}) {
+  learn::RunConfig run = learn::loadRunConfig("tiny", overrides);
+  run.world_model.action_dim = 2;
+  return std::make_unique<Agent>(run, parseAgent(YamlField(run.root["agent"], "tiny", "agent")));
+}
+
+GoalTarget target(FakeEnv& env, int goal, bool truth) {
+  GoalTarget t{env.renderState(env.goals()[goal].state), std::nullopt};
+  if (truth) t.truth = env.goals()[goal];
+  return t;
+}
+
+}  // namespace
+
+TEST(EpisodeRunner, TheStepLimitStopsAfterExactlyThatManyActsAndSteps) {
+  FakeEnv env;
+  auto agent = tinyAgent();
+  GoalLimits lim;
+  lim.max_steps = 7;
+  GoalTrace t = reachGoal(env, *agent, target(env, 1, false), env.reset(0), lim);
+  EXPECT_EQ(t.end, GoalEnd::StepLimit) << t.message;
+  EXPECT_EQ(t.steps, 7);
+  EXPECT_EQ(env.steps(), 7);
+  EXPECT_EQ(t.distances.size(), 7u);
+  EXPECT_EQ(t.states.size(), 8u);
+  EXPECT_EQ(t.phases.size(), 8u);
+  EXPECT_FALSE(t.success);
+  EXPECT_DOUBLE_EQ(t.distance, t.distances.back());
+}
+
+TEST(EpisodeRunner, ZeroStepsMeansTheWorldsLimit) {
+  FakeEnv env(16, 5);
+  auto agent = tinyAgent();
+  GoalTrace t = reachGoal(env, *agent, target(env, 1, false), env.reset(0), GoalLimits{});
+  EXPECT_EQ(t.steps, 5);
+}
+
+TEST(EpisodeRunner, TheWorldsRuleEndsTheTrialBeforeTheAgentActsAgain) {
+  FakeEnv env;
+  auto agent = tinyAgent();
+  // A start within the rule's 0.5 of the goal: success at step 0, no act, no step.
+  const Pose2 g = env.goals()[0].state.pose;
+  GoalTrace t = reachGoal(env, *agent, target(env, 0, true), env.place({g.x + 0.2, g.y, 0}), GoalLimits{});
+  EXPECT_EQ(t.end, GoalEnd::Success);
+  EXPECT_TRUE(t.success);
+  EXPECT_EQ(t.steps, 0);
+  EXPECT_TRUE(t.distances.empty());
+  EXPECT_EQ(env.steps(), 0);
+  // Without the truth the same start runs to the limit.
+  GoalLimits lim;
+  lim.max_steps = 3;
+  GoalTrace u = reachGoal(env, *agent, target(env, 0, false), env.place({g.x + 0.2, g.y, 0}), lim);
+  EXPECT_EQ(u.end, GoalEnd::StepLimit);
+  EXPECT_EQ(u.steps, 3);
+}
+
+TEST(EpisodeRunner, ATrialStartsWhereTheCallerPutTheAgent) {
+  FakeEnv env;
+  auto agent = tinyAgent();
+  GoalLimits lim;
+  lim.max_steps = 2;
+  GoalTrace t = reachGoal(env, *agent, target(env, 1, false), env.place({2, 3, 0}), lim);
+  EXPECT_DOUBLE_EQ(t.states[0].pose.x, 2);
+  EXPECT_DOUBLE_EQ(t.states[0].pose.y, 3);
+  EXPECT_EQ(env.resets(), 0);
+}
+
+TEST(EpisodeRunner, TheReachDistanceIsCheckedAfterTheAct) {
+  FakeEnv env;
+  auto agent = tinyAgent();
+  GoalLimits lim;
+  lim.reach_distance = 1e9;  // any prediction is below it
+  GoalTrace t = reachGoal(env, *agent, target(env, 1, false), env.reset(0), lim);
+  EXPECT_EQ(t.end, GoalEnd::Reached) << t.message;
+  EXPECT_EQ(t.steps, 0);
+  EXPECT_EQ(t.distances.size(), 1u);
+  EXPECT_EQ(env.steps(), 0);
+}
+
+TEST(EpisodeRunner, TheObserverSeesTheStartAndEveryStepAndCanStop) {
+  FakeEnv env;
+  auto agent = tinyAgent();
+  std::vector<int> seen;
+  std::vector<double> xs;
+  GoalTrace t = reachGoal(env, *agent, target(env, 1, false), env.reset(0), GoalLimits{}, [&](const GoalStep& s) {
+    seen.push_back(s.step);
+    xs.push_back(s.obs.state.pose.x);
+    return s.step < 3;
+  });
+  EXPECT_EQ(t.end, GoalEnd::Stopped);
+  EXPECT_EQ(t.steps, 3);
+  EXPECT_EQ(seen, (std::vector<int>{0, 1, 2, 3}));
+  for (size_t k = 0; k < xs.size(); ++k) EXPECT_DOUBLE_EQ(xs[k], t.states[k].pose.x);
+}
+
+TEST(EpisodeRunner, TheTraceSeparatesTheHighwayFromTheAchiever) {
+  FakeEnv env;
+  // An untrained highway rarely arrives: it hands over at its step limit.
+  auto agent = tinyAgent({"agent.strategy.highway_steps_eval=4"});
+  GoalLimits lim;
+  lim.max_steps = 10;
+  GoalTrace t = reachGoal(env, *agent, target(env, 1, false), env.reset(0), lim);
+  ASSERT_GE(t.switch_step, 0);
+  ASSERT_LE(t.switch_step, 4);
+  EXPECT_GE(t.landmark, 0);
+  if (t.switch_step < 4) {
+    EXPECT_TRUE(t.highway_arrived);
+  }
+  for (int k = 0; k <= t.steps; ++k)
+    EXPECT_EQ(t.phases[k], k <= t.switch_step ? Phase::Highway : Phase::Achiever) << "state " << k;
+
+  // Achiever only: the achiever drives from the start, no landmark.
+  auto solo = tinyAgent({"agent.strategy.strategic_achieve=false"});
+  GoalTrace u = reachGoal(env, *solo, target(env, 1, false), env.reset(0), lim);
+  EXPECT_EQ(u.switch_step, 0);
+  EXPECT_EQ(u.landmark, -1);
+  for (Phase p : u.phases) EXPECT_EQ(p, Phase::Achiever);
+}
+
+TEST(EpisodeRunner, SameSeedSameTrace) {
+  // Agents share torch's generator (seeded at construction): one agent at a time.
+  GoalLimits lim;
+  lim.max_steps = 12;
+  auto run = [&] {
+    FakeEnv env;
+    auto agent = tinyAgent();
+    return reachGoal(env, *agent, target(env, 1, true), env.reset(0), lim);
+  };
+  GoalTrace s = run(), t = run();
+  ASSERT_EQ(s.steps, t.steps);
+  for (int k = 0; k <= s.steps; ++k) {
+    EXPECT_EQ(s.states[k].pose.x, t.states[k].pose.x);
+    EXPECT_EQ(s.states[k].pose.y, t.states[k].pose.y);
+  }
+  EXPECT_EQ(s.distances, t.distances);
+}
+
+TEST(HighwayArrivals, CountsEveryEndOfAHighwayPhaseAndItsArrivals) {
+  HighwayArrivals h;
+  EXPECT_LT(h.rate(), 0);
+  auto info = [](Phase p, bool arrived) {
+    ActInfo i;
+    i.phase = p;
+    i.highway_arrived = arrived;
+    return i;
+  };
+  for (const ActInfo& i : {info(Phase::Explorer, false), info(Phase::Highway, false), info(Phase::Highway, false),
+                           info(Phase::Explorer, true), info(Phase::Explorer, true), info(Phase::Highway, true),
+                           info(Phase::Explorer, false)})
+    h.observe(i);
+  EXPECT_EQ(h.picks, 2u);
+  EXPECT_EQ(h.arrivals, 1u);
+  EXPECT_DOUBLE_EQ(h.rate(), 0.5);
+}
