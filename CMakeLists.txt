@@ -128,7 +128,8 @@ target_link_libraries(eval_goals PRIVATE drs_node_common drs_sim)
 list(APPEND DRS_NODE_TARGETS simulator save_goals eval_goals)
 
 if(TARGET drs_agent)
-  add_library(drs_node_agent src/node/agent_node.cpp src/node/trainer_node.cpp src/node/bag_reader.cpp)
+  add_library(drs_node_agent src/node/agent_node.cpp src/node/agent_node_params.cpp src/node/agent_viz.cpp
+    src/node/trainer_node.cpp src/node/bag_reader.cpp)
   target_compile_options(drs_node_agent PRIVATE ${DRS_WARN})
   target_link_libraries(drs_node_agent PUBLIC drs_node_common drs_agent)
   add_executable(dr_strategy_node src/node/agent_main.cpp)

@@ -13,6 +13,10 @@ target_sources(drs_learn PRIVATE
 add_library(drs_agent
   ${PROJECT_SOURCE_DIR}/src/agent/config.cpp
   ${PROJECT_SOURCE_DIR}/src/agent/agent.cpp
+  ${PROJECT_SOURCE_DIR}/src/agent/highway.cpp
+  ${PROJECT_SOURCE_DIR}/src/agent/explorer.cpp
+  ${PROJECT_SOURCE_DIR}/src/agent/achiever.cpp
+  ${PROJECT_SOURCE_DIR}/src/agent/strategy.cpp
   ${PROJECT_SOURCE_DIR}/src/agent/episode_runner.cpp
   ${PROJECT_SOURCE_DIR}/src/agent/goal_server.cpp
   ${PROJECT_SOURCE_DIR}/src/agent/train_loop.cpp)
@@ -39,6 +43,7 @@ function(drs_agent_tests)
     ${PROJECT_SOURCE_DIR}/test/agent/test_agent.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_episode_runner.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_goal_server.cpp
+    ${PROJECT_SOURCE_DIR}/test/agent/test_strategy.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_learning.cpp)
   target_link_libraries(test_agent PRIVATE drs_train)
   target_precompile_headers(test_agent PRIVATE <torch/torch.h>)

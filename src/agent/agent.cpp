@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
-#include <optional>
 #include <random>
 
 #include <torch/csrc/autograd/profiler_legacy.h>
@@ -15,9 +14,11 @@
 
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/image.hpp"
-#include "dr_strategy/learn/actor_critic.hpp"
+#include "dr_strategy/agent/achiever.hpp"
+#include "dr_strategy/agent/explorer.hpp"
+#include "dr_strategy/agent/highway.hpp"
+#include "dr_strategy/agent/strategy.hpp"
 #include "dr_strategy/learn/checkpoint.hpp"
-#include "dr_strategy/learn/explore.hpp"
 #include "dr_strategy/learn/landmarks.hpp"
 #include "dr_strategy/learn/random.hpp"
 #include "dr_strategy/learn/fidelity_torch.hpp"
@@ -56,6 +57,9 @@ std::vector<std::string> agentArchitectureDiff(const AgentConfig& a, const Agent
 
 }  // namespace
 
+// The agent: the world model and the landmarks it learns, the three policies (highway.cpp,
+// explorer.cpp, achiever.cpp) and the strategy that drives them (strategy.cpp). This file
+// orders the update (which module learns when, from which random numbers) and the act.
 struct Agent::Impl {
   learn::RunConfig run;
   AgentConfig cfg;
@@ -64,10 +68,11 @@ struct Agent::Impl {
   int S = 0, A = 0, E = 0, Fd = 0, D = 0, N = 0;
 
   learn::Landmarks landmarks{nullptr};
-  learn::Ensemble ensemble{nullptr};
-  learn::TemporalDistance td{nullptr};
-  std::unique_ptr<learn::ModelOptimizer> lm_opt, ens_opt, td_opt;
-  std::unique_ptr<learn::ActorCritic> highway, explorer, achiever;
+  std::unique_ptr<learn::ModelOptimizer> lm_opt;
+  std::unique_ptr<Highway> highway;
+  std::unique_ptr<Explorer> explorer;
+  std::unique_ptr<Achiever> achiever;
+  Strategy strategy;
   std::mt19937_64 rng;
   std::int64_t updates = 0;
 
@@ -75,17 +80,11 @@ struct Agent::Impl {
   bool has_latent = false;
   RssmState latent;
   torch::Tensor prev_action;   // [1, A]
-  bool goal_mode = false;
   torch::Tensor goal_embed;    // [1, E]
   torch::Tensor goal_cond;     // [1, C] the achiever's goal input (embedding or G-landmark deter)
   torch::Tensor lm_deters;     // [N, D] decoded landmarks, refreshed at picks and goals
   torch::Tensor recent_goals;  // [M, C] goal inputs of the last batch's states (lexa_explore)
-  ActInfo info;
-  std::int64_t steps_since_pick = -1;
-  std::vector<double> curiosity;
-  std::string trace_path;  // profile the next update into this chrome trace
-
-  bool deterGoals() const { return cfg.achiever.condition == "deter"; }
+  std::string trace_path;      // profile the next update into this chrome trace
 
   // Run the policy phases on two lanes (CPU, two or more threads). Not while torch's profiler
   // records this thread: it would miss the other lane's ops.
@@ -94,7 +93,25 @@ struct Agent::Impl {
            !torch::autograd::profiler::profilerEnabled();
   }
 
-  Impl(const learn::RunConfig& r, const AgentConfig& c) : run(r), cfg(c) {
+  learn::ActorCriticSpec policySpec(int input) const {
+    learn::ActorCriticSpec s;
+    s.input = input;
+    s.action_dim = A;
+    s.layers = cfg.ac.layers;
+    s.units = cfg.ac.units;
+    s.min_std = cfg.ac.min_std;
+    s.entropy = cfg.ac.entropy;
+    s.mean_bound = cfg.ac.mean_bound;
+    s.value_grad = cfg.ac.value_grad;
+    s.slow_every = cfg.ac.slow_every;
+    s.discount = cfg.imagine.discount;
+    s.lambda = cfg.imagine.lambda;
+    s.actor_opt = cfg.ac.actor_opt;
+    s.critic_opt = cfg.ac.critic_opt;
+    return s;
+  }
+
+  Impl(const learn::RunConfig& r, const AgentConfig& c) : run(r), cfg(c), strategy(c) {
     wm = std::make_unique<learn::WorldModelTrainer>(run);
     device = wm->device();
     const auto& w = run.world_model;
@@ -119,38 +136,17 @@ struct Agent::Impl {
     landmarks->to(device);
     lm_opt = std::make_unique<learn::ModelOptimizer>(landmarks->parameters(), cfg.landmarks.opt, "landmarks");
 
+    // Parameters are initialised from torch's generator in this fixed order: landmarks, ensemble,
+    // temporal distance, then the highway's, explorer's and achiever's actor-critics.
     const int hidden = cfg.explorer.hidden > 0 ? cfg.explorer.hidden : E;
-    ensemble = learn::Ensemble(cfg.explorer.members, Fd + A, hidden, E);
+    learn::Ensemble ensemble(cfg.explorer.members, Fd + A, hidden, E);
     ensemble->to(device);
-    ens_opt = std::make_unique<learn::ModelOptimizer>(ensemble->parameters(), cfg.explorer.opt, "ensemble");
-
-    td = learn::TemporalDistance(E, cfg.achiever.td_layers, cfg.achiever.td_units);
+    learn::TemporalDistance td(E, cfg.achiever.td_layers, cfg.achiever.td_units);
     td->to(device);
-    td_opt = std::make_unique<learn::ModelOptimizer>(td->parameters(), cfg.achiever.td_opt, "temporal_distance");
-
-    auto spec = [&](int input) {
-      learn::ActorCriticSpec s;
-      s.input = input;
-      s.action_dim = A;
-      s.layers = cfg.ac.layers;
-      s.units = cfg.ac.units;
-      s.min_std = cfg.ac.min_std;
-      s.entropy = cfg.ac.entropy;
-      s.mean_bound = cfg.ac.mean_bound;
-      s.value_grad = cfg.ac.value_grad;
-      s.slow_every = cfg.ac.slow_every;
-      s.discount = cfg.imagine.discount;
-      s.lambda = cfg.imagine.lambda;
-      s.actor_opt = cfg.ac.actor_opt;
-      s.critic_opt = cfg.ac.critic_opt;
-      return s;
-    };
-    highway = std::make_unique<learn::ActorCritic>("highway", spec(Fd + N), device);
-    explorer = std::make_unique<learn::ActorCritic>("explorer", spec(Fd), device);
-    learn::ActorCriticSpec ach = spec(Fd + (deterGoals() ? D : E));
-    ach.value_grad = ach.value_grad && cfg.achiever.value_grad;
-    ach.reinforce = cfg.achiever.reinforce;
-    achiever = std::make_unique<learn::ActorCritic>("achiever", ach, device);
+    highway = std::make_unique<Highway>(cfg, policySpec(Fd + N), N, device);
+    explorer = std::make_unique<Explorer>(cfg, policySpec(Fd), std::move(ensemble), Fd, A, device);
+    const bool deter_goals = cfg.achiever.condition == "deter";
+    achiever = std::make_unique<Achiever>(cfg, policySpec(Fd + (deter_goals ? D : E)), std::move(td), device);
   }
 
   learn::RssmImpl& rssm() { return *wm->model()->rssm; }
@@ -202,25 +198,17 @@ struct Agent::Impl {
     }
     lap("landmarks");
 
-    // Ensemble: predict the next embedding from (feature, next action).
-    {
-      auto x = torch::cat({feat.slice(1, 0, T - 1), in.action.slice(1, 1, T)}, -1).reshape({-1, Fd + A});
-      auto target = embed.slice(1, 1, T).reshape({-1, E});
-      auto r = ens_opt->step(ensemble->loss(x, target));
-      m["ensemble/loss"] = r.loss;
-    }
+    m["ensemble/loss"] = explorer->learnEnsemble(feat, in.action, embed);
     lap("ensemble");
 
-    torch::Tensor td_traj;  // achiever's predicted embeddings, for the temporal-distance model
     {
       // The policies learn through the frozen models. The three phases are independent: each
       // draws from its own generator (seeded here, in a fixed order), so they give the same
       // result whether they run one after the other or side by side.
-      learn::FreezeGuard freeze({wm->model().get(), landmarks.get(), ensemble.get(), td.get()});
-      const int H = cfg.imagine.horizon;
+      learn::FreezeGuard freeze({wm->model().get(), landmarks.get(), explorer->ensemble(), achiever->temporalDistance()});
       auto sel = subsetIndex(B * T, cfg.imagine.starts);
       RssmState start = select(flat, sel);
-      const int64_t n = sel.size(0);
+      const ImagineBatch batch{rssm(), flat, embed, in.action, start, sel, B, T, cfg.imagine.horizon};
       auto lm_all = landmarks->landmarkDeters();  // [N, D]
       auto lm_starts = subsetIndex(N, cfg.explorer.landmark_starts);
       const std::uint64_t seed_hw = rng(), seed_ex = rng(), seed_ach = rng();
@@ -231,101 +219,9 @@ struct Agent::Impl {
         body();
         mm[std::string("time/") + name] = std::chrono::duration<double>(Clock::now() - t0).count();
       };
-
-      // Highway: target = landmark 15 steps later; where that is the current one, a random
-      // landmark from the batch's assignments.
-      auto highwayPhase = [&] {
-        learn::GeneratorScope gen(seed_hw);
-        auto idx = lo.index.reshape({B, T});
-        auto target = learn::shiftTime(idx, cfg.highway.target_offset).reshape({-1});
-        auto same = target == lo.index;
-        auto pick = learn::randomIndex(B * T, B * T, device);
-        target = torch::where(same, lo.index.index_select(0, pick), target).index_select(0, sel);
-        auto cond = F::one_hot(target, N).to(torch::kFloat);
-        auto traj = rssm().imagine(start, [&](const torch::Tensor& f) {
-          return highway->act(torch::cat({f, cond}, -1));
-        }, H);
-        auto goal = lm_all.index_select(0, target);                    // [n, D]
-        auto deters = traj.state.deter.slice(0, 1, H + 1);            // [H, n, D]
-        auto reach = -(deters - goal.unsqueeze(0)).norm(2, -1);        // [H, n]
-        auto knn = learn::particleReward(deters.reshape({H * n, D}), cfg.highway.knn).reshape({H, n});
-        auto reward = reach + cfg.highway.knn_scale * knn;
-        auto input = torch::cat({traj.feat, cond.unsqueeze(0).expand({H + 1, n, N})}, -1);
-        m_hw = highway->update(input, reward);
-        m_hw["highway/reach"] = reach.mean().item<double>();
-        m_hw["highway/knn"] = knn.mean().item<double>();
-      };
-
-      // Explorer: from every landmark and the replay states; disagreement reward.
-      auto explorerPhase = [&] {
-        learn::GeneratorScope gen(seed_ex);
-        // Landmark states: decoded deter plus a prior sample of the stochastic part.
-        RssmState lstart = select(rssm().priorFromDeter(lm_all, true), lm_starts);
-        RssmState both{torch::cat({lstart.logits, start.logits}), torch::cat({lstart.stoch, start.stoch}),
-                       torch::cat({lstart.deter, start.deter})};
-        auto traj = rssm().imagine(both, [&](const torch::Tensor& f) { return explorer->act(f); }, H);
-        auto x = torch::cat({traj.feat.slice(0, 0, H), traj.action.slice(0, 1, H + 1)}, -1);
-        auto reward = ensemble->disagreement(x);  // [H, n + N]
-        m_ex = explorer->update(traj.feat, reward);
-      };
-
-      // Achiever: goal = the replay state goal_offset steps later in the same sequence (focused;
-      // wrapping round to its start) or any state of the batch.
-      auto achieverPhase = [&] {
-        learn::GeneratorScope gen(seed_ach);
-        torch::Tensor gidx;  // [n] indices into the flattened batch
-        if (cfg.achiever.focused)
-          gidx = sel.div(T, "floor") * T + (sel.remainder(T) + cfg.achiever.goal_offset).remainder(T);
-        else
-          gidx = learn::randomIndex(B * T, n, device);
-        auto goals = embed.reshape({-1, E}).index_select(0, gidx);
-        auto goal_deter = flat.deter.index_select(0, gidx);  // [n, D]
-        auto cond = deterGoals() ? goal_deter : goals;        // the actor's and critic's goal input
-        // Pure REINFORCE needs no gradient through the imagination.
-        std::optional<torch::NoGradGuard> no_grad;
-        if (cfg.achiever.reinforce >= 1) no_grad.emplace();
-        auto traj = rssm().imagine(start, [&](const torch::Tensor& f) {
-          return achiever->act(torch::cat({f, cond}, -1));
-        }, H);
-        const bool td_reward = cfg.achiever.reward == "temporal_distance";
-        torch::Tensor reward, pred;
-        // L2 distance of the imagined deters to the goal's deter; progress = how much closer a
-        // trajectory ends than it starts.
-        auto to_goal = (traj.state.deter - goal_deter.unsqueeze(0)).norm(2, -1);  // [H + 1, n]
-        m_ach["achiever/progress"] = (to_goal[0] - to_goal[H]).mean().item<double>();
-        m_ach["achiever/goal_distance"] = to_goal[0].mean().item<double>();
-        if (cfg.achiever.focused && H == cfg.achiever.goal_offset) {
-          // The same measure for the replay's own actions, imagined from the same starts (those
-          // whose goal does not wrap round): how far the world model lets a perfect achiever get.
-          torch::NoGradGuard ng;
-          auto t = sel.remainder(T);
-          auto keep = (t + H < T).nonzero().squeeze(1);
-          if (keep.numel() > 0) {
-            auto rows = sel.index_select(0, keep);
-            auto steps = torch::arange(1, H + 1, rows.options());
-            auto aidx = (rows.unsqueeze(1) + steps.unsqueeze(0)).reshape({-1});  // [k H]
-            auto acts = in.action.reshape({B * T, -1}).index_select(0, aidx).view({rows.size(0), H, -1});
-            auto end = rssm().imagineActions(select(start, keep), acts, true).deter.select(1, H - 1);
-            auto g = goal_deter.index_select(0, keep);
-            m_ach["achiever/replay_progress"] =
-                (to_goal[0].index_select(0, keep) - (end - g).norm(2, -1)).mean().item<double>();
-          }
-        }
-        if (cfg.achiever.reward == "deter") {
-          reward = -to_goal.slice(0, 1, H + 1);
-          torch::NoGradGuard ng;  // the embeddings only feed the temporal-distance model
-          pred = wm->model()->embed_head->forward(traj.feat);
-        } else {
-          pred = wm->model()->embed_head->forward(traj.feat);  // [H + 1, n, E]
-          auto later = pred.slice(0, 1, H + 1), goal = goals.unsqueeze(0).expand({H, n, E});
-          reward = td_reward ? -td->forward(later, goal)
-                             : F::cosine_similarity(later, goal, F::CosineSimilarityFuncOptions().dim(-1));
-        }
-        auto input = torch::cat({traj.feat, cond.unsqueeze(0).expand({H + 1, n, cond.size(1)})}, -1);
-        no_grad.reset();
-        for (const auto& [k, v] : achiever->update(input, reward, traj.action)) m_ach[k] = v;
-        td_traj = pred.detach();
-      };
+      auto highwayPhase = [&] { m_hw = highway->learn(batch, lo.index, lm_all, seed_hw); };
+      auto explorerPhase = [&] { m_ex = explorer->learn(batch, lm_all, lm_starts, seed_ex); };
+      auto achieverPhase = [&] { m_ach = achiever->learn(batch, *wm->model(), seed_ach); };
 
       const bool side_by_side = sideBySide();
       m["policies/side_by_side"] = side_by_side;  // 1: the policy phases ran on two threads at once
@@ -352,19 +248,9 @@ struct Agent::Impl {
     }
 
     // Temporal distance on the achiever's own imagined rollouts.
-    {
-      learn::TdPairs p = learn::temporalDistancePairs(td_traj, cfg.achiever.positives, cfg.achiever.negatives, rng);
-      auto loss = (td->forward(p.a, p.b) - p.label).pow(2).mean();
-      if (cfg.achiever.td_replay) {
-        learn::TdPairs q = learn::sequenceTdPairs(embed, cfg.achiever.goal_offset, cfg.achiever.positives,
-                                                  cfg.achiever.negatives, rng);
-        loss = loss + (td->forward(q.a, q.b) - q.label).pow(2).mean();
-      }
-      auto r = td_opt->step(loss);
-      m["temporal_distance/loss"] = r.loss;
-    }
+    m["temporal_distance/loss"] = achiever->learnTemporalDistance(embed, rng);
     lap("temporal_distance");
-    recent_goals = deterGoals() ? flat.deter : embed.reshape({-1, E});
+    recent_goals = achiever->deterGoals() ? flat.deter : embed.reshape({-1, E});
     ++updates;
     return m;
   }
@@ -376,29 +262,6 @@ struct Agent::Impl {
     Image x = resize(img, S, S);
     auto t = torch::from_blob(const_cast<std::uint8_t*>(x.data.data()), {1, 1, S, S, 3}, torch::kUInt8).clone().to(device);
     return wm->model()->encode(t).reshape({1, E});
-  }
-
-  void pickLandmark() {
-    torch::NoGradGuard ng;
-    const int H = cfg.imagine.horizon;
-    lm_deters = landmarks->landmarkDeters();
-    RssmState st = rssm().priorFromDeter(lm_deters, true);
-    auto traj = rssm().imagine(st, [&](const torch::Tensor& f) { return explorer->act(f); }, H);
-    auto x = torch::cat({traj.feat.slice(0, 0, H), traj.action.slice(0, 1, H + 1)}, -1);
-    auto ret = explorer->meanReturn(traj.feat, ensemble->disagreement(x)).to(torch::kCPU).to(torch::kDouble);
-    std::vector<double> c(ret.data_ptr<double>(), ret.data_ptr<double>() + N);
-    double lo = *std::min_element(c.begin(), c.end()), sum = 0;
-    for (double& v : c) sum += (v -= lo);
-    if (!(sum > 0) || !std::isfinite(sum)) std::fill(c.begin(), c.end(), 1.0 / N);
-    else for (double& v : c) v /= sum;
-    curiosity = c;
-    std::discrete_distribution<int> d(c.begin(), c.end());
-    info.landmark = d(rng);
-  }
-
-  void setPhase(Phase p) {
-    info.phase = p;
-    info.phase_steps = 0;
   }
 
   std::vector<float> act(const Image& obs, bool is_first, bool sample) {
@@ -415,53 +278,26 @@ struct Agent::Impl {
     // (eval_state_mean off): trials of one goal differ; `sample` only picks mean actions.
     latent = rssm().obsStep(latent, prev_action, embed, first, /*sample=*/true).post;
     auto feat = rssm().feat(latent);
-    const StrategyConfig& st = cfg.strategy;
-    torch::Tensor action;
-    // The highway runs until the latent is within arrive_mse of its landmark or for `limit`
-    // steps; returns true on the step it hands over.
-    auto highwayDone = [&](int limit) {
-      info.landmark_mse = (latent.deter[0] - lm_deters[info.landmark]).pow(2).mean().item<double>();
-      if (info.landmark_mse >= st.arrive_mse && info.phase_steps < limit) return false;
-      info.highway_arrived = info.landmark_mse < st.arrive_mse;
-      return true;
+    StrategyInputs in;
+    in.landmark_mse = [&](int l) { return (latent.deter[0] - lm_deters[l]).pow(2).mean().item<double>(); };
+    in.curiosity = [&] {
+      lm_deters = landmarks->landmarkDeters();
+      return explorer->curiosity(rssm(), lm_deters, cfg.imagine.horizon);
     };
-
-    if (goal_mode) {
-      if (info.phase == Phase::Highway && highwayDone(st.highway_steps_eval)) {
-        info.switch_step = info.phase_steps;
-        setPhase(Phase::Achiever);
-      }
-      info.goal_distance = td->forward(wm->model()->embed_head->forward(feat), goal_embed).item<double>();
-    } else {
-      const bool lexa_explore = cfg.kind == "lexa_explore" && recent_goals.defined();
-      if ((st.strategic_explore || lexa_explore) &&
-          (steps_since_pick < 0 || steps_since_pick >= st.curious_every)) {
-        steps_since_pick = 0;
-        if (st.strategic_explore) {
-          pickLandmark();
-          setPhase(Phase::Highway);
-        } else {
-          std::uniform_int_distribution<int64_t> u(0, recent_goals.size(0) - 1);
-          goal_cond = recent_goals[u(rng)].unsqueeze(0);
-          setPhase(Phase::Achiever);
-        }
-      }
-      if (steps_since_pick >= 0) ++steps_since_pick;
-      if (info.phase == Phase::Highway && highwayDone(st.highway_steps_train)) setPhase(Phase::Explorer);
-      if (info.phase == Phase::Achiever && info.phase_steps >= st.highway_steps_train) setPhase(Phase::Explorer);
-    }
-    switch (info.phase) {
-      case Phase::Highway: {
-        auto l = torch::full({1}, info.landmark, torch::TensorOptions().dtype(torch::kInt64).device(device));
-        action = highway->act(torch::cat({feat, F::one_hot(l, N).to(torch::kFloat)}, -1), sample);
-        break;
-      }
-      case Phase::Achiever: action = achiever->act(torch::cat({feat, goal_cond}, -1), sample); break;
+    in.lexa_goals = [&] { return recent_goals.defined() ? recent_goals.size(0) : std::int64_t{0}; };
+    std::int64_t lexa_goal = -1;
+    const Phase phase = strategy.next(in, rng, lexa_goal);
+    if (lexa_goal >= 0) goal_cond = recent_goals[lexa_goal].unsqueeze(0);
+    if (strategy.goalMode()) strategy.info().goal_distance = achiever->goalDistance(*wm->model(), feat, goal_embed);
+    torch::Tensor action;
+    switch (phase) {
+      case Phase::Highway: action = highway->act(feat, strategy.info().landmark, sample); break;
+      case Phase::Achiever: action = achiever->act(feat, goal_cond, sample); break;
       case Phase::Explorer: action = explorer->act(feat, sample); break;
     }
-    if (!goal_mode && st.explore_noise > 0)
-      action = (action + st.explore_noise * torch::randn_like(action)).clamp(-1, 1);
-    ++info.phase_steps;
+    if (!strategy.goalMode() && cfg.strategy.explore_noise > 0)
+      action = (action + cfg.strategy.explore_noise * torch::randn_like(action)).clamp(-1, 1);
+    strategy.acted();
     prev_action = action;
     auto cpu = action.to(torch::kCPU).contiguous();
     return std::vector<float>(cpu.data_ptr<float>(), cpu.data_ptr<float>() + A);
@@ -478,12 +314,8 @@ struct Agent::Impl {
       auto first = torch::full({1}, k == 0 ? 1.0f : 0.0f, torch::TensorOptions().device(device));
       s = rssm().obsStep(s, zero, goal_embed, first, false).post;
     }
-    info = ActInfo{};
-    info.landmark = static_cast<int>(landmarks->assign(s.deter).item<int64_t>());
-    goal_cond = deterGoals() ? s.deter : goal_embed;
-    goal_mode = true;
-    setPhase(cfg.strategy.strategic_achieve ? Phase::Highway : Phase::Achiever);
-    if (!cfg.strategy.strategic_achieve) info.switch_step = 0;
+    goal_cond = achiever->deterGoals() ? s.deter : goal_embed;
+    strategy.beginGoal(static_cast<int>(landmarks->assign(s.deter).item<int64_t>()));
   }
 
   std::string configText() const {
@@ -504,10 +336,6 @@ struct Agent::Impl {
     w.rng("wm_rng", wm->rng());
     w.module("landmarks", *landmarks);
     w.optimizer("landmarks", *lm_opt);
-    w.module("ensemble", *ensemble);
-    w.optimizer("ensemble", *ens_opt);
-    w.module("temporal_distance", *td);
-    w.optimizer("temporal_distance", *td_opt);
     highway->save(w);
     explorer->save(w);
     achiever->save(w);
@@ -533,17 +361,13 @@ struct Agent::Impl {
     r.rng("wm_rng", wm->rng());
     r.module("landmarks", *landmarks);
     r.optimizer("landmarks", *lm_opt);
-    r.module("ensemble", *ensemble);
-    r.optimizer("ensemble", *ens_opt);
-    r.module("temporal_distance", *td);
-    r.optimizer("temporal_distance", *td_opt);
     highway->load(r);
     explorer->load(r);
     achiever->load(r);
     updates = r.integer("updates");
     r.rng("agent_rng", rng);
     has_latent = false;
-    steps_since_pick = -1;
+    strategy.resetSchedule();
   }
 };
 
@@ -560,12 +384,7 @@ Metrics Agent::update(const ReplayBuffer& replay) {
 void Agent::traceNextUpdate(const std::string& path) { impl_->trace_path = path; }
 std::int64_t Agent::updates() const { return impl_->updates; }
 
-void Agent::beginExplore() {
-  impl_->goal_mode = false;
-  impl_->info = ActInfo{};
-  impl_->steps_since_pick = -1;
-  impl_->info.phase = Phase::Explorer;
-}
+void Agent::beginExplore() { impl_->strategy.beginExplore(); }
 
 void Agent::beginGoal(const Image& goal) { impl_->beginGoal(goal); }
 
@@ -573,8 +392,8 @@ std::vector<float> Agent::act(const Image& obs, bool is_first, bool sample) {
   return impl_->act(obs, is_first, sample);
 }
 
-const ActInfo& Agent::info() const { return impl_->info; }
-std::vector<double> Agent::curiosity() const { return impl_->curiosity; }
+const ActInfo& Agent::info() const { return impl_->strategy.info(); }
+std::vector<double> Agent::curiosity() const { return impl_->strategy.curiosity(); }
 
 std::vector<Image> Agent::landmarkImages() {
   torch::NoGradGuard ng;

@@ -67,4 +67,19 @@ dr_strategy::Observation toObservationMsg(const Observation& o, const std_msgs::
   return m;
 }
 
+dr_strategy::Experience toExperienceMsg(const Observation& o, const std::vector<float>& action, std::uint64_t frame,
+                                        const std::string& world, const std_msgs::Header& header) {
+  dr_strategy::Experience e;
+  e.header = header;
+  e.image = toImageMsg(o.image, header);
+  e.action = action;
+  e.is_first = o.is_first;
+  e.is_last = o.is_last;
+  e.pose = toPoseMsg(o.state.pose);
+  e.joints = o.state.joints;
+  e.frame = frame;
+  e.world = world;
+  return e;
+}
+
 }  // namespace drs

@@ -13,31 +13,16 @@
 #include "dr_strategy/core/progress.hpp"
 #include "dr_strategy/node/bag_reader.hpp"
 #include "dr_strategy/node/conversions.hpp"
+#include "dr_strategy/node/params.hpp"
 
 namespace drs {
 
 namespace fs = std::filesystem;
 
-namespace {
-std::vector<std::string> words(const std::string& s) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : s + " ")
-    if (c == ' ' || c == '\n' || c == '\t') {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  return out;
-}
-}  // namespace
-
 TrainerParams TrainerParams::fromParams(const ros::NodeHandle& pnh) {
   TrainerParams p;
-  std::string s;
-  if (!pnh.getParam("bags", p.bags) && pnh.getParam("bags", s)) p.bags = words(s);
-  if (!pnh.getParam("set", p.overrides) && pnh.getParam("set", s)) p.overrides = words(s);
+  p.bags = stringList(pnh, "bags");
+  p.overrides = stringList(pnh, "set");
   pnh.param("topic", p.topic, p.topic);
   pnh.param("live", p.live, p.live);
   pnh.param("out", p.out, p.out);

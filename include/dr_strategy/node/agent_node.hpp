@@ -18,6 +18,7 @@
 #include "dr_strategy/agent/agent.hpp"
 #include "dr_strategy/agent/goal_server.hpp"
 #include "dr_strategy/agent/learner.hpp"
+#include "dr_strategy/node/agent_viz.hpp"
 #include "dr_strategy/node/ros_env.hpp"
 
 namespace drs {
@@ -67,7 +68,6 @@ class AgentNode {
   int run();
 
  private:
-  struct Viz;
   /// The request's limits: 0 takes the node's ~max_steps / ~reach_distance.
   agent::GoalLimits limits(int max_steps, double reach_distance) const;
   /// Serves one goal request through the GoalServer, with markers, feedback after every step
@@ -92,7 +92,7 @@ class AgentNode {
   std::unique_ptr<RosEnv> env_;
   std::unique_ptr<agent::Agent> agent_;  ///< serve mode
   std::unique_ptr<agent::GoalServer> server_;  ///< serve mode: one goal at a time
-  std::unique_ptr<Viz> viz_;
+  std::unique_ptr<AgentVizPublishers> viz_;
   std::mutex viz_mutex_;                  ///< markers are published from the goal's and the callbacks' threads
   ros::ServiceServer service_;
   std::unique_ptr<actionlib::SimpleActionServer<dr_strategy::ReachGoalImageAction>> action_;

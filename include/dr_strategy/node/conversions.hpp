@@ -4,6 +4,7 @@
 #include <sensor_msgs/Image.h>
 #include <std_msgs/Header.h>
 
+#include "dr_strategy/Experience.h"
 #include "dr_strategy/Observation.h"
 #include "dr_strategy/core/types.hpp"
 
@@ -21,5 +22,9 @@ geometry_msgs::Pose2D toPoseMsg(const Pose2& p);
 Pose2 fromPoseMsg(const geometry_msgs::Pose2D& p);
 /// The Observation message of an observation (image stamped with `header`).
 dr_strategy::Observation toObservationMsg(const Observation& o, const std_msgs::Header& header);
+/// The Experience message of a training step: `o`, the `action` that led to it, the run's
+/// `frame` count and `world` name (image stamped with `header`).
+dr_strategy::Experience toExperienceMsg(const Observation& o, const std::vector<float>& action, std::uint64_t frame,
+                                        const std::string& world, const std_msgs::Header& header);
 
 }  // namespace drs

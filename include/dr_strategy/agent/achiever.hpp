@@ -1,0 +1,59 @@
+#pragma once
+// The achiever: the goal-conditioned policy and its temporal-distance reward model. It learns in
+// imagination towards goals drawn from the replay (the state goal_offset steps later in the same
+// sequence when focused, any state of the batch otherwise); the reward is minus the predicted
+// temporal distance (or the cosine / deter alternatives of docs/options.md). A new achiever
+// variant is a change to this file.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "dr_strategy/agent/config.hpp"
+#include "dr_strategy/agent/imagination.hpp"
+#include "dr_strategy/learn/actor_critic.hpp"
+#include "dr_strategy/learn/explore.hpp"
+#include "dr_strategy/learn/optim.hpp"
+#include "dr_strategy/learn/world_model.hpp"
+
+namespace drs::agent {
+
+/// The achiever's actor-critic, the temporal-distance model and its optimizer.
+class Achiever {
+ public:
+  /// `td` is made by the caller, before the policies (the agent's fixed initialisation order);
+  /// `spec` the shared actor-critic spec with the achiever's input size.
+  Achiever(const AgentConfig& cfg, learn::ActorCriticSpec spec, learn::TemporalDistance td, torch::Device device);
+  /// True if the goal input is the goal's deter (achiever.condition: deter), else its embedding.
+  bool deterGoals() const { return cfg_.condition == "deter"; }
+  /// One actor-critic update from `b`'s starts; `model` gives the embedding head. Draws from a
+  /// generator seeded with `seed`. Keeps the imagined embeddings for learnTemporalDistance().
+  /// Metrics "achiever/...".
+  std::map<std::string, double> learn(const ImagineBatch& b, learn::WorldModelImpl& model, std::uint64_t seed);
+  /// One temporal-distance update on the last learn()'s imagined rollouts (and on replay pairs of
+  /// `embed` [B, T, E] if achiever.td_replay). Returns the loss.
+  double learnTemporalDistance(const torch::Tensor& embed, std::mt19937_64& rng);
+  /// Predicted temporal distance (in horizons) from features [1, F] to the goal embedding [1, E].
+  double goalDistance(learn::WorldModelImpl& model, const torch::Tensor& feat, const torch::Tensor& goal_embed);
+  /// Action [1, A] from features [1, F] towards the goal input `goal` [1, C].
+  torch::Tensor act(const torch::Tensor& feat, const torch::Tensor& goal, bool sample = true) {
+    return ac_.act(torch::cat({feat, goal}, -1), sample);
+  }
+  /// The temporal-distance model (frozen while the policies learn).
+  learn::TemporalDistanceImpl* temporalDistance() { return td_.get(); }
+  /// Adds the temporal-distance model, its optimizer and the actor-critic to a checkpoint.
+  void save(learn::CheckpointWriter& w) const;
+  /// Restores what save() wrote.
+  void load(learn::CheckpointReader& r);
+
+ private:
+  AchieverConfig cfg_;
+  torch::Device device_;
+  learn::TemporalDistance td_;
+  std::unique_ptr<learn::ModelOptimizer> td_opt_;
+  learn::ActorCritic ac_;
+  torch::Tensor imagined_;  // [H + 1, n, E] embeddings of the last learn()'s rollouts
+};
+
+}  // namespace drs::agent

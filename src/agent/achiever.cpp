@@ -1,0 +1,119 @@
+#include "dr_strategy/agent/achiever.hpp"
+
+#include <optional>
+
+#include "dr_strategy/learn/checkpoint.hpp"
+#include "dr_strategy/learn/random.hpp"
+
+namespace drs::agent {
+
+using learn::RssmState;
+namespace F = torch::nn::functional;
+
+namespace {
+RssmState select(const RssmState& s, const torch::Tensor& idx) {
+  return {s.logits.index_select(0, idx), s.stoch.index_select(0, idx), s.deter.index_select(0, idx)};
+}
+
+// The shared actor-critic spec with the achiever's own options.
+learn::ActorCriticSpec achieverSpec(learn::ActorCriticSpec s, const AchieverConfig& c) {
+  s.value_grad = s.value_grad && c.value_grad;
+  s.reinforce = c.reinforce;
+  return s;
+}
+}  // namespace
+
+Achiever::Achiever(const AgentConfig& cfg, learn::ActorCriticSpec spec, learn::TemporalDistance td,
+                   torch::Device device)
+    : cfg_(cfg.achiever),
+      device_(device),
+      td_(std::move(td)),
+      td_opt_(std::make_unique<learn::ModelOptimizer>(td_->parameters(), cfg.achiever.td_opt, "temporal_distance")),
+      ac_("achiever", achieverSpec(std::move(spec), cfg.achiever), device) {}
+
+std::map<std::string, double> Achiever::learn(const ImagineBatch& b, learn::WorldModelImpl& model,
+                                              std::uint64_t seed) {
+  learn::GeneratorScope gen(seed);
+  std::map<std::string, double> m;
+  const int H = b.horizon;
+  const std::int64_t B = b.B, T = b.T, E = b.embed.size(2), n = b.sel.size(0);
+  const auto& sel = b.sel;
+  torch::Tensor gidx;  // [n] indices into the flattened batch
+  if (cfg_.focused)
+    gidx = sel.div(T, "floor") * T + (sel.remainder(T) + cfg_.goal_offset).remainder(T);
+  else
+    gidx = learn::randomIndex(B * T, n, device_);
+  auto goals = b.embed.reshape({-1, E}).index_select(0, gidx);
+  auto goal_deter = b.flat.deter.index_select(0, gidx);  // [n, D]
+  auto cond = deterGoals() ? goal_deter : goals;          // the actor's and critic's goal input
+  // Pure REINFORCE needs no gradient through the imagination.
+  std::optional<torch::NoGradGuard> no_grad;
+  if (cfg_.reinforce >= 1) no_grad.emplace();
+  auto traj = b.rssm.imagine(b.start, [&](const torch::Tensor& f) { return act(f, cond); }, H);
+  const bool td_reward = cfg_.reward == "temporal_distance";
+  torch::Tensor reward, pred;
+  // L2 distance of the imagined deters to the goal's deter; progress = how much closer a
+  // trajectory ends than it starts.
+  auto to_goal = (traj.state.deter - goal_deter.unsqueeze(0)).norm(2, -1);  // [H + 1, n]
+  m["achiever/progress"] = (to_goal[0] - to_goal[H]).mean().item<double>();
+  m["achiever/goal_distance"] = to_goal[0].mean().item<double>();
+  if (cfg_.focused && H == cfg_.goal_offset) {
+    // The same measure for the replay's own actions, imagined from the same starts (those
+    // whose goal does not wrap round): how far the world model lets a perfect achiever get.
+    torch::NoGradGuard ng;
+    auto t = sel.remainder(T);
+    auto keep = (t + H < T).nonzero().squeeze(1);
+    if (keep.numel() > 0) {
+      auto rows = sel.index_select(0, keep);
+      auto steps = torch::arange(1, H + 1, rows.options());
+      auto aidx = (rows.unsqueeze(1) + steps.unsqueeze(0)).reshape({-1});  // [k H]
+      auto acts = b.action.reshape({B * T, -1}).index_select(0, aidx).view({rows.size(0), H, -1});
+      auto end = b.rssm.imagineActions(select(b.start, keep), acts, true).deter.select(1, H - 1);
+      auto g = goal_deter.index_select(0, keep);
+      m["achiever/replay_progress"] = (to_goal[0].index_select(0, keep) - (end - g).norm(2, -1)).mean().item<double>();
+    }
+  }
+  if (cfg_.reward == "deter") {
+    reward = -to_goal.slice(0, 1, H + 1);
+    torch::NoGradGuard ng;  // the embeddings only feed the temporal-distance model
+    pred = model.embed_head->forward(traj.feat);
+  } else {
+    pred = model.embed_head->forward(traj.feat);  // [H + 1, n, E]
+    auto later = pred.slice(0, 1, H + 1), goal = goals.unsqueeze(0).expand({H, n, E});
+    reward = td_reward ? -td_->forward(later, goal)
+                       : F::cosine_similarity(later, goal, F::CosineSimilarityFuncOptions().dim(-1));
+  }
+  auto input = torch::cat({traj.feat, cond.unsqueeze(0).expand({H + 1, n, cond.size(1)})}, -1);
+  no_grad.reset();
+  for (const auto& [k, v] : ac_.update(input, reward, traj.action)) m[k] = v;
+  imagined_ = pred.detach();
+  return m;
+}
+
+double Achiever::learnTemporalDistance(const torch::Tensor& embed, std::mt19937_64& rng) {
+  learn::TdPairs p = learn::temporalDistancePairs(imagined_, cfg_.positives, cfg_.negatives, rng);
+  auto loss = (td_->forward(p.a, p.b) - p.label).pow(2).mean();
+  if (cfg_.td_replay) {
+    learn::TdPairs q = learn::sequenceTdPairs(embed, cfg_.goal_offset, cfg_.positives, cfg_.negatives, rng);
+    loss = loss + (td_->forward(q.a, q.b) - q.label).pow(2).mean();
+  }
+  return td_opt_->step(loss).loss;
+}
+
+double Achiever::goalDistance(learn::WorldModelImpl& model, const torch::Tensor& feat, const torch::Tensor& goal_embed) {
+  return td_->forward(model.embed_head->forward(feat), goal_embed).item<double>();
+}
+
+void Achiever::save(learn::CheckpointWriter& w) const {
+  w.module("temporal_distance", *td_);
+  w.optimizer("temporal_distance", *td_opt_);
+  ac_.save(w);
+}
+
+void Achiever::load(learn::CheckpointReader& r) {
+  r.module("temporal_distance", *td_);
+  r.optimizer("temporal_distance", *td_opt_);
+  ac_.load(r);
+}
+
+}  // namespace drs::agent
