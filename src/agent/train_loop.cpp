@@ -77,6 +77,7 @@ Metrics replayFidelity(Agent& agent, const ReplayBuffer& replay) {
   spec.horizons = {1, 5, 15};
   spec.sequences = 32;
   spec.probe_states = 10000;
+  spec.probe = "knn";  // cheap enough for every few thousand frames (the MLP probe adds ~30 s)
   spec.strip_sequences = 0;
   learn::FidelityResult r;
   try {

@@ -133,7 +133,7 @@ Image fidelityPlot(const FidelityResult& r, const std::string& title) {
   }
   std::vector<Image> parts{hconcat(charts)};
   if (!r.strip.empty()) {
-    const int up = std::max(1, 48 / std::max(1, r.strip.front().width));
+    const int up = std::max(1, 96 / std::max(1, r.strip.front().width));
     std::vector<Image> tiles;
     for (const auto& im : r.strip) tiles.push_back(upscaleNearest(im, up));
     parts.push_back(tile(tiles, r.strip_cols));

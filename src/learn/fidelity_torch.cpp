@@ -1,9 +1,13 @@
+#include "dr_strategy/learn/fidelity_torch.hpp"
+
+#include <ATen/CPUGeneratorImpl.h>
+
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <random>
 
 #include "dr_strategy/core/error.hpp"
-#include "dr_strategy/learn/fidelity_torch.hpp"
 
 namespace drs::learn {
 
@@ -37,7 +41,48 @@ torch::Tensor headingError(const torch::Tensor& a, const torch::Tensor& b) {
 
 }  // namespace
 
+void PoseProbe::fit(int steps, std::uint64_t seed) {
+  auto gen = at::detail::getDefaultCPUGenerator();
+  torch::Tensor saved;
+  {
+    std::lock_guard<std::mutex> lock(gen.mutex());
+    saved = gen.get_state();
+  }
+  torch::manual_seed(seed);
+  const int64_t N = keys.size(0), D = keys.size(1);
+  auto mean = keys.mean(0, true), std = keys.std(0, true, true).clamp_min(1e-3);
+  auto xy = poses.narrow(1, 0, 2);
+  auto xy_mean = xy.mean(0, true), xy_std = xy.std(0, true, true).clamp_min(1e-3);
+  auto target = torch::cat({(xy - xy_mean) / xy_std, poses.select(1, 2).cos().unsqueeze(1),
+                            poses.select(1, 2).sin().unsqueeze(1)}, 1);
+  auto x = (keys - mean) / std;
+  Mlp net(static_cast<int>(D), 4, 2, 256);
+  net->to(keys.device());
+  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(1e-3));
+  {
+    torch::AutoGradMode grad(true);
+    for (int i = 0; i < steps; ++i) {
+      auto idx = torch::randint(N, {std::min<int64_t>(256, N)}, torch::TensorOptions().dtype(torch::kLong).device(keys.device()));
+      auto loss = (net->forward(x.index_select(0, idx)) - target.index_select(0, idx)).square().mean();
+      opt.zero_grad();
+      loss.backward();
+      opt.step();
+    }
+  }
+  net->eval();
+  holder_ = net.ptr();
+  mlp_ = [net, mean, std, xy_mean, xy_std](const torch::Tensor& q) mutable {
+    torch::NoGradGuard ng;
+    auto out = net->forward((q - mean) / std);
+    auto pos = out.narrow(1, 0, 2) * xy_std + xy_mean;
+    return torch::cat({pos, torch::atan2(out.select(1, 3), out.select(1, 2)).unsqueeze(1)}, 1);
+  };
+  std::lock_guard<std::mutex> lock(gen.mutex());
+  gen.set_state(saved);
+}
+
 torch::Tensor PoseProbe::predict(const torch::Tensor& q) const {
+  if (mlp_) return mlp_(q);
   auto d = (q.square().sum(-1, true) + keys.square().sum(-1).unsqueeze(0)) - 2.0 * torch::mm(q, keys.t());
   auto idx = std::get<1>(d.topk(std::min<int64_t>(k, keys.size(0)), -1, /*largest=*/false));  // [M, k]
   auto nb = poses.index_select(0, idx.flatten()).view({q.size(0), idx.size(1), 3});
@@ -79,6 +124,8 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
   const int K = *std::max_element(spec.horizons.begin(), spec.horizons.end());
   if (*std::min_element(spec.horizons.begin(), spec.horizons.end()) < 1)
     throw InvalidInput("fidelity: horizons must be >= 1");
+  if (spec.probe != "mlp" && spec.probe != "knn")
+    throw InvalidInput("fidelity: probe must be mlp or knn, got '" + spec.probe + "'");
   if (spec.probe_input != "deter" && spec.probe_input != "feat")
     throw InvalidInput("fidelity: probe input must be deter or feat, got '" + spec.probe_input + "'");
   const int C = spec.context, L = C + K;
@@ -160,6 +207,7 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
   pr.keys = torch::cat(keys).narrow(0, 0, std::min<int64_t>(have, spec.probe_states)).contiguous();
   pr.poses = torch::cat(kp).narrow(0, 0, pr.keys.size(0)).contiguous();
   pr.k = spec.probe_k;
+  if (spec.probe == "mlp") pr.fit(1500, spec.seed);
   r.probe_states = static_cast<int>(pr.keys.size(0));
   scorePoses(pr, latent(rssm, start, spec.probe_input), latent(rssm, prior, spec.probe_input), hp, C, r);
   if (was_training) model.train();

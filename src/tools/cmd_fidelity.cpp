@@ -36,11 +36,12 @@ int cmdFidelity(const std::vector<std::string>& args) {
   const std::string usage =
       "usage: drs fidelity --run RUN [--data DIR] [--probe-data DIR] [--out DIR] [--context 5]\n"
       "                    [--sequences 64] [--probe-states 20000] [--probe-k 5]\n"
-      "                    [--probe-input deter|feat] [--sample] [--threads T]\n"
+      "                    [--probe mlp|knn] [--probe-input deter|feat] [--sample] [--threads T]\n"
       "Observes --context frames of held-out sequences, imagines 1, 3, 5, 10, 15 steps under the\n"
       "recorded actions and reports image MSE (and copying the last frame), the pose error of the\n"
-      "imagined latents in world units (a k-nearest-neighbour probe over posterior latents of the\n"
-      "probe data, with their ground-truth poses; k = 0 is the probe's own error) and the share of\n"
+      "imagined latents in world units (a probe fitted on posterior latents of the probe data with\n"
+      "their ground-truth poses: an MLP regressor, or k-NN; k = 0 is the probe's own error on the\n"
+      "held-out posteriors, its floor) and the share of\n"
       "the true displacement reproduced. RUN: a drs train or drs train-wm run. Held-out data:\n"
       "--data DIR (never trained on); default for a train-wm run its held-out tail, for a drs train\n"
       "run the newest 10% of its replay (trained on: say --data for a fair measure). Probe data:\n"
@@ -48,7 +49,7 @@ int cmdFidelity(const std::vector<std::string>& args) {
       "Writes OUT (default RUN/fidelity)/fidelity.json and fidelity.png.";
   auto a = tool::Args::parse(args,
                              {"run", "data", "probe-data", "out", "context", "sequences", "probe-states",
-                              "probe-k", "probe-input", "threads"},
+                              "probe-k", "probe-input", "probe", "threads"},
                              {"sample"}, usage);
   const std::string run = a.str("run", usage);
   if (!fs::is_directory(run)) throw InvalidInput("--run: no such directory: " + run);
@@ -58,6 +59,7 @@ int cmdFidelity(const std::vector<std::string>& args) {
   spec.probe_states = static_cast<int>(a.integer("probe-states", spec.probe_states));
   spec.probe_k = static_cast<int>(a.integer("probe-k", spec.probe_k));
   if (a.has("probe-input")) spec.probe_input = a.str("probe-input", usage);
+  if (a.has("probe")) spec.probe = a.str("probe", usage);
   spec.sample = a.flag("sample");
   if (spec.context < 1 || spec.sequences < 1 || spec.probe_states < 1 || spec.probe_k < 1)
     throw InvalidInput("--context, --sequences, --probe-states and --probe-k must be >= 1\n" + usage);
@@ -112,7 +114,8 @@ int cmdFidelity(const std::vector<std::string>& args) {
     std::cout << "  no ground-truth poses in the data (replay written before poses were kept, or no probe data):"
                  " image errors only" << std::endl;
   std::cout << r.sequences << " held-out sequences, context " << spec.context << ", probe of " << r.probe_states
-            << " " << spec.probe_input << " latents (k = " << spec.probe_k << "), "
+            << " " << spec.probe_input << " latents ("
+            << (spec.probe == "mlp" ? std::string("MLP") : "k-NN, k = " + std::to_string(spec.probe_k)) << "), "
             << (spec.sample ? "sampled" : "mode") << " prior\n"
             << learn::fidelityTable(r);
   fs::create_directories(out);

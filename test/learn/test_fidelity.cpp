@@ -27,6 +27,14 @@ Walks walks(int B, int L) {
   return w;
 }
 
+PoseProbe knnProbe(const torch::Tensor& keys, const torch::Tensor& poses, int k) {
+  PoseProbe p;
+  p.keys = keys;
+  p.poses = poses;
+  p.k = k;
+  return p;
+}
+
 FidelityResult rowsFor(std::vector<int> ks) {
   FidelityResult r;
   for (int k : ks) {
@@ -44,10 +52,7 @@ FidelityResult rowsFor(std::vector<int> ks) {
 TEST(Fidelity, CopyModelHasZeroFloorAndTheCopyLastErrorBeyond) {
   const int B = 16, C = 3, K = 6;
   auto w = walks(B, C + K);
-  PoseProbe probe;
-  probe.keys = w.latent.reshape({-1, 4});
-  probe.poses = w.pose.reshape({-1, 3});
-  probe.k = 1;
+  auto probe = knnProbe(w.latent.reshape({-1, 4}), w.pose.reshape({-1, 3}), 1);
   auto start = w.latent.select(1, C - 1);
   auto copy = start.unsqueeze(1).expand({B, K, 4}).contiguous();
   auto r = rowsFor({1, 3, 6});
@@ -73,11 +78,31 @@ TEST(Fidelity, CopyModelHasZeroFloorAndTheCopyLastErrorBeyond) {
   }
 }
 
+// The MLP probe, fitted on latents that hold the pose, reads it back (the walks' positions span
+// about 10 units), and leaves torch's default generator as it found it.
+TEST(Fidelity, MlpProbeReadsThePoseAndKeepsTheGenerator) {
+  auto w = walks(64, 40);
+  auto probe = knnProbe(w.latent.reshape({-1, 4}), w.pose.reshape({-1, 3}), 1);
+  torch::manual_seed(42);
+  const auto expected = torch::rand({3});
+  torch::manual_seed(42);
+  probe.fit(800, 0);
+  EXPECT_TRUE(torch::equal(torch::rand({3}), expected)) << "fit() drew from the default generator";
+  auto est = probe.predict(w.latent.reshape({-1, 4}));
+  auto truth = w.pose.reshape({-1, 3});
+  const double pos = (est.narrow(1, 0, 2) - truth.narrow(1, 0, 2)).norm(2, 1).mean().item<double>();
+  const double spread = (truth.narrow(1, 0, 2) - truth.narrow(1, 0, 2).mean(0)).norm(2, 1).mean().item<double>();
+  auto dyaw = est.select(1, 2) - truth.select(1, 2);
+  const double yaw = torch::atan2(dyaw.sin(), dyaw.cos()).abs().mean().item<double>();
+  EXPECT_LT(pos, 0.1 * spread) << "mean error " << pos << " against a spread of " << spread;
+  EXPECT_LT(yaw, 0.2);
+}
+
 // Unknown ground truth (NaN) is left out of the means.
 TEST(Fidelity, UnknownPosesAreLeftOut) {
   const int B = 8, C = 2, K = 2;
   auto w = walks(B, C + K);
-  PoseProbe probe{w.latent.reshape({-1, 4}), w.pose.reshape({-1, 3}), 1};
+  auto probe = knnProbe(w.latent.reshape({-1, 4}), w.pose.reshape({-1, 3}), 1);
   auto truth = w.pose.clone();
   truth[0][C + 1][0] = NAN;
   auto start = w.latent.select(1, C - 1);
@@ -121,6 +146,7 @@ TEST(Fidelity, MeasuresATinyModelWithAndWithoutPoses) {
   spec.horizons = {1, 5};
   spec.sequences = 8;
   spec.probe_states = 500;
+  spec.probe = "knn";
   auto r = measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, spec);
   ASSERT_TRUE(r.has_pose);
   EXPECT_EQ(r.rows.size(), 2u);
@@ -162,6 +188,7 @@ TEST(Fidelity, TrainingMakesImaginedPositionsBeatCopyingTheLastOne) {
   spec.horizons = {5};
   spec.sequences = 48;
   spec.probe_states = 3000;
+  spec.probe = "knn";  // the numbers below were measured with it
   spec.probe_k = 3;
   auto before = measureFidelity(*tr.model(), {&train, 0, train.end()}, {&held, 0, held.end()}, spec);
   for (int i = 0; i < 400; ++i) ASSERT_TRUE(tr.update(train).applied);

@@ -1,7 +1,8 @@
 #pragma once
 // How faithfully a world model imagines, in world units: after C observed steps it imagines k
-// steps under the recorded actions; a probe (k-nearest neighbours over posterior latents of
-// training data, with their ground-truth poses) reads a pose off each imagined latent.
+// steps under the recorded actions; a probe fitted on posterior latents of training data with
+// their ground-truth poses (an MLP regressor, or k nearest neighbours) reads a pose off each
+// imagined latent.
 // Torch-free: the types, the report and the plot; measureFidelity() is in fidelity_torch.hpp.
 #include <cstdint>
 #include <map>
@@ -19,7 +20,8 @@ struct FidelitySpec {
   std::vector<int> horizons{1, 3, 5, 10, 15};  ///< imagined steps k reported (max = rollout length)
   int sequences = 64;                      ///< held-out sequences, spread evenly over the held range
   int probe_states = 20000;                ///< posterior latents the probe holds (from the probe range)
-  int probe_k = 5;                         ///< neighbours averaged by the probe
+  int probe_k = 5;                         ///< neighbours averaged by the k-NN probe
+  std::string probe = "mlp";               ///< "mlp" (a regressor fitted on the probe latents) or "knn"
   std::string probe_input = "deter";       ///< "deter" (the GRU state) or "feat" (stoch ++ deter)
   bool sample = false;                     ///< sample the prior while imagining (false: its mode)
   int strip_sequences = 4;                 ///< sequences drawn in the frame strip
