@@ -142,7 +142,7 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
   // Held-out windows: observe the context, then imagine K steps under the recorded actions.
   ReplayBatch hb = held.buffer->gather(starts, L);
   auto in = toInputs(hb, dev);
-  const int64_t B = hb.batch, S = model.config().image_size;
+  const int64_t B = hb.batch;
   auto embed = model.encode(in.image.narrow(1, 0, C));
   auto obs = rssm.observe(embed, in.action.narrow(1, 0, C), in.is_first.narrow(1, 0, C), nullptr, /*sample=*/false);
   auto start = obs.post.at(C - 1);
