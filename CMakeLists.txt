@@ -51,13 +51,15 @@ set(DRS_WARN -Wall -Wextra -Wno-unused-parameter)
 
 # ---- core: types, Env interface, config helpers, images (no ROS, no torch) ----
 add_library(drs_core
+  src/core/atomic_file.cpp
   src/core/env.cpp
   src/core/eval_report.cpp
   src/core/process.cpp
   src/core/image.cpp
   src/core/yaml_util.cpp
   src/core/progress.cpp
-  src/core/plot.cpp)
+  src/core/plot.cpp
+  src/core/replay.cpp)
 target_include_directories(drs_core PUBLIC include)
 target_compile_options(drs_core PRIVATE ${DRS_WARN})
 target_link_libraries(drs_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs

@@ -1,14 +1,9 @@
-# agent layer (libtorch): the policies' modules (added to drs_learn), the agent (drs_agent: learn
-# + core, no sim, so the agent node never links ODE or OSMesa) and the training loop and
-# evaluation over simulated worlds (drs_train: agent + sim, for the drs tool).
+# agent layer (libtorch): the agent (drs_agent: learn + core, no sim, so the agent node never
+# links ODE or OSMesa) and the training loop and evaluation over simulated worlds (drs_train:
+# agent + sim, for the drs tool).
 if(NOT TARGET drs_learn)
   return()
 endif()
-
-target_sources(drs_learn PRIVATE
-  ${PROJECT_SOURCE_DIR}/src/learn/actor_critic.cpp
-  ${PROJECT_SOURCE_DIR}/src/learn/landmarks.cpp
-  ${PROJECT_SOURCE_DIR}/src/learn/explore.cpp)
 
 add_library(drs_agent
   ${PROJECT_SOURCE_DIR}/src/agent/config.cpp

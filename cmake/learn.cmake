@@ -2,10 +2,6 @@
 # drs_core and drs_sim exist. Defines drs_learn, DRS_TOOL_EXTRA_SOURCES / _LIBS for the drs tool
 # and drs_learn_tests() for the gtests.
 
-# The replay buffer is core (no torch).
-target_sources(drs_core PRIVATE ${PROJECT_SOURCE_DIR}/src/core/replay.cpp
-  ${PROJECT_SOURCE_DIR}/src/core/atomic_file.cpp)
-
 # Debian's libtorch-dev installs TorchConfig.cmake; it appends flags we do not want globally.
 find_package(Torch REQUIRED)
 
@@ -21,23 +17,10 @@ set(DRS_LEARN_TORCH_SOURCES
   ${PROJECT_SOURCE_DIR}/src/learn/checkpoint.cpp
   ${PROJECT_SOURCE_DIR}/src/learn/wm_trainer.cpp
   ${PROJECT_SOURCE_DIR}/src/learn/wm_tools.cpp
-  ${PROJECT_SOURCE_DIR}/src/learn/fidelity_torch.cpp)
-
-# While the learn layer is being written, build only what exists (replay and its test).
-set(DRS_LEARN_COMPLETE ON)
-foreach(f ${DRS_LEARN_SOURCES} ${DRS_LEARN_TORCH_SOURCES} ${PROJECT_SOURCE_DIR}/src/tools/cmd_train_wm.cpp)
-  if(NOT EXISTS ${f})
-    set(DRS_LEARN_COMPLETE OFF)
-  endif()
-endforeach()
-if(NOT DRS_LEARN_COMPLETE)
-  message(STATUS "dr_strategy: learn layer incomplete, building replay only")
-  function(drs_learn_tests)
-    drs_gtest(test_replay ${PROJECT_SOURCE_DIR}/test/core/test_replay.cpp)
-    target_link_libraries(test_replay PRIVATE drs_core)
-  endfunction()
-  return()
-endif()
+  ${PROJECT_SOURCE_DIR}/src/learn/fidelity_torch.cpp
+  ${PROJECT_SOURCE_DIR}/src/learn/actor_critic.cpp
+  ${PROJECT_SOURCE_DIR}/src/learn/landmarks.cpp
+  ${PROJECT_SOURCE_DIR}/src/learn/explore.cpp)
 
 add_library(drs_learn ${DRS_LEARN_SOURCES} ${DRS_LEARN_TORCH_SOURCES})
 target_include_directories(drs_learn PUBLIC ${PROJECT_SOURCE_DIR}/include)

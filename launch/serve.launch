@@ -22,5 +22,7 @@
     <param name="max_steps" value="$(arg max_steps)"/>
     <param name="reach_distance" value="$(arg reach_distance)"/>
   </node>
-  <include if="$(arg rviz)" file="$(find dr_strategy)/launch/rviz.launch"/>
+  <include if="$(arg rviz)" file="$(find dr_strategy)/launch/rviz.launch">
+    <arg name="world" value="$(arg world)"/>
+  </include>
 </launch>

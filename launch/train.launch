@@ -35,5 +35,7 @@
   <node if="$(arg record)" pkg="rosbag" type="record" name="record_experience" output="log"
         args="-O $(arg bag) experience"
         launch-prefix="bash -c 'mkdir -p $(arg bag_dir) &amp;&amp; exec &quot;$0&quot; &quot;$@&quot;'"/>
-  <include if="$(arg rviz)" file="$(find dr_strategy)/launch/rviz.launch"/>
+  <include if="$(arg rviz)" file="$(find dr_strategy)/launch/rviz.launch">
+    <arg name="world" value="$(arg world)"/>
+  </include>
 </launch>

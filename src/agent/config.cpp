@@ -2,6 +2,8 @@
 
 #include <set>
 
+#include "dr_strategy/core/yaml_checks.hpp"
+
 namespace drs::agent {
 
 namespace {
@@ -12,8 +14,7 @@ void read(const YamlField& f, const char* key, T& v) {
 }
 void readPos(const YamlField& f, const char* key, int& v) {
   if (!f.has(key)) return;
-  v = f[key].as<int>();
-  if (v <= 0) f[key].fail("expected a positive integer");
+  v = positiveInt(f[key]);
 }
 void readNonNeg(const YamlField& f, const char* key, int& v) {
   if (!f.has(key)) return;

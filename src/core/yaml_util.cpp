@@ -1,4 +1,7 @@
 #include "dr_strategy/core/yaml_util.hpp"
+#include "dr_strategy/core/yaml_checks.hpp"
+
+#include <cmath>
 
 #include <sstream>
 
@@ -119,6 +122,18 @@ template <> std::vector<double> YamlField::as<std::vector<double>>() const {
 }
 template <> std::vector<std::string> YamlField::as<std::vector<std::string>>() const {
   return vectorAs<std::string>(*this);
+}
+
+int positiveInt(const YamlField& f) {
+  const int v = f.as<int>();
+  if (v <= 0) f.fail("expected a positive integer");
+  return v;
+}
+
+double positiveNumber(const YamlField& f) {
+  const double v = f.as<double>();
+  if (!(v > 0) || !std::isfinite(v)) f.fail("expected a positive number");
+  return v;
 }
 
 }  // namespace drs

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "dr_strategy/core/error.hpp"
+#include "dr_strategy/core/yaml_checks.hpp"
 
 #ifndef DRS_CONFIG_DIR
 #define DRS_CONFIG_DIR "config"
@@ -16,12 +17,6 @@ namespace drs::learn {
 namespace fs = std::filesystem;
 
 namespace {
-
-int positive(const YamlField& f) {
-  int v = f.as<int>();
-  if (v <= 0) f.fail("expected a positive integer");
-  return v;
-}
 
 double nonNegative(const YamlField& f) {
   double v = f.as<double>();
@@ -115,28 +110,28 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
   f.onlyKeys({"image_size", "action_dim", "encoder", "decoder", "rssm", "embed_head", "kl",
                "loss_scales", "opt", "batch", "length"});
   WorldModelConfig c;
-  c.image_size = positive(f["image_size"]);
+  c.image_size = positiveInt(f["image_size"]);
   if (f.has("action_dim")) c.action_dim = f["action_dim"].as<int>();
   {
     auto e = f["encoder"];
     e.onlyKeys({"depth", "kernels"});
-    c.encoder.depth = positive(e["depth"]);
+    c.encoder.depth = positiveInt(e["depth"]);
     c.encoder.kernels = kernelList(e["kernels"]);
   }
   {
     auto d = f["decoder"];
     d.onlyKeys({"depth", "kernels", "kind"});
-    c.decoder.depth = positive(d["depth"]);
+    c.decoder.depth = positiveInt(d["depth"]);
     c.decoder.kernels = kernelList(d["kernels"]);
     c.decoder.kind = d["kind"].as<std::string>();
   }
   {
     auto r = f["rssm"];
     r.onlyKeys({"deter", "hidden", "stoch", "classes", "update_bias"});
-    c.rssm.deter = positive(r["deter"]);
-    c.rssm.hidden = positive(r["hidden"]);
-    c.rssm.stoch = positive(r["stoch"]);
-    c.rssm.classes = positive(r["classes"]);
+    c.rssm.deter = positiveInt(r["deter"]);
+    c.rssm.hidden = positiveInt(r["hidden"]);
+    c.rssm.stoch = positiveInt(r["stoch"]);
+    c.rssm.classes = positiveInt(r["classes"]);
     c.rssm.update_bias = r["update_bias"].as<double>();
   }
   {
@@ -144,7 +139,7 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
     h.onlyKeys({"layers", "units", "grad"});
     c.embed_head.layers = h["layers"].as<int>();
     if (c.embed_head.layers < 0) h["layers"].fail("expected an integer >= 0");
-    c.embed_head.units = positive(h["units"]);
+    c.embed_head.units = positiveInt(h["units"]);
     c.embed_head_grad = h["grad"].as<bool>();
   }
   {
@@ -172,8 +167,8 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
     c.opt.wd = nonNegative(o["wd"]);
     if (c.opt.wd >= 1) o["wd"].fail("expected a number in [0, 1)");
   }
-  c.batch = positive(f["batch"]);
-  c.length = positive(f["length"]);
+  c.batch = positiveInt(f["batch"]);
+  c.length = positiveInt(f["length"]);
   if (c.length < 2) f["length"].fail("expected at least 2 steps");
   c.validate(f.file());
   return c;
@@ -229,6 +224,13 @@ RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::
   const std::string path = resolvePresetPath(name_or_path);
   YamlField file = YamlField::loadFile(path);
   YAML::Node root = YAML::Clone(file.node());
+  // The package's presets hold only their differences from defaults.yaml beside them.
+  const fs::path dir = fs::path(DRS_CONFIG_DIR), base = dir / "defaults.yaml";
+  std::error_code ec;  // equivalent() is false (not a throw) for a path that does not exist
+  if (fs::equivalent(fs::absolute(path).parent_path(), dir, ec) && !fs::equivalent(path, base, ec)) {
+    if (!root.IsMap()) file.fail("expected a map of fields (an empty preset is {})");
+    fillMissing(root, YamlField::loadFile(base.string()).node());
+  }
   fillMissing(root, defaults);
   for (const auto& o : overrides) {
     auto eq = o.find('=');
@@ -255,7 +257,7 @@ RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::
   c.device = f["device"].as<std::string>();
   if (c.device.rfind("cpu", 0) != 0 && c.device.rfind("cuda", 0) != 0)
     f["device"].fail("expected cpu or cuda[:index]");
-  c.threads = positive(f["threads"]);
+  c.threads = positiveInt(f["threads"]);
   c.seed = static_cast<std::uint64_t>(f["seed"].as<int>());
   c.world_model = parseWorldModel(f["world_model"]);
   {
@@ -263,18 +265,18 @@ RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::
     r.onlyKeys({"capacity", "chunk"});
     c.replay.capacity = static_cast<std::uint64_t>(r["capacity"].as<double>());
     if (c.replay.capacity < 1) r["capacity"].fail("expected a positive number");
-    c.replay.chunk = static_cast<std::uint64_t>(positive(r["chunk"]));
+    c.replay.chunk = static_cast<std::uint64_t>(positiveInt(r["chunk"]));
     if (c.replay.chunk > c.replay.capacity) r["chunk"].fail("must not exceed replay.capacity");
   }
   {
     auto t = f["train_wm"];
     t.onlyKeys({"log_every", "checkpoint_every", "eval_sequences", "eval_context", "eval_horizon", "holdout",
                 "fidelity_every"});
-    c.train_wm.log_every = positive(t["log_every"]);
-    c.train_wm.checkpoint_every = positive(t["checkpoint_every"]);
-    c.train_wm.eval_sequences = positive(t["eval_sequences"]);
-    c.train_wm.eval_context = positive(t["eval_context"]);
-    c.train_wm.eval_horizon = positive(t["eval_horizon"]);
+    c.train_wm.log_every = positiveInt(t["log_every"]);
+    c.train_wm.checkpoint_every = positiveInt(t["checkpoint_every"]);
+    c.train_wm.eval_sequences = positiveInt(t["eval_sequences"]);
+    c.train_wm.eval_context = positiveInt(t["eval_context"]);
+    c.train_wm.eval_horizon = positiveInt(t["eval_horizon"]);
     c.train_wm.holdout = t["holdout"].as<double>();
     if (!(c.train_wm.holdout > 0 && c.train_wm.holdout < 1)) t["holdout"].fail("expected a number in (0, 1)");
     if (t.has("fidelity_every")) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <set>
 
+#include "dr_strategy/core/yaml_checks.hpp"
 #include "dr_strategy/core/yaml_util.hpp"
 
 namespace drs {
@@ -23,9 +24,7 @@ Color parseColor(const YamlField& f) {
 }
 
 double positive(const YamlField& parent, const std::string& key, double fallback) {
-  double v = parent.get<double>(key, fallback);
-  if (!(v > 0) || !std::isfinite(v)) parent[key].fail("expected a positive number");
-  return v;
+  return parent.has(key) ? positiveNumber(parent[key]) : fallback;
 }
 
 template <size_t N>

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
 
 #include <yaml-cpp/yaml.h>
 
@@ -42,6 +43,34 @@ TEST(Config, AllPresetsLoadAndFit) {
   }
 }
 
+namespace {
+// Every leaf of a YAML map as "a.b.c".
+void leaves(const YAML::Node& n, const std::string& prefix, std::set<std::string>& out) {
+  for (const auto& kv : n) {
+    const std::string k = prefix + kv.first.as<std::string>();
+    if (kv.second.IsMap()) leaves(kv.second, k + ".", out);
+    else out.insert(k);
+  }
+}
+}  // namespace
+
+TEST(Config, PresetsHoldOnlyDifferencesFromTheDefaultsWhichHaveEveryField) {
+  std::set<std::string> all;
+  leaves(YAML::LoadFile(test::presetPath("defaults")), "", all);
+  for (const char* p : {"paper", "cpu", "tiny"}) {
+    std::set<std::string> own, merged;
+    leaves(YAML::LoadFile(test::presetPath(p)), "", own);
+    for (const auto& k : own) EXPECT_TRUE(all.count(k)) << p << ": " << k << " is not in defaults.yaml";
+    leaves(loadRunConfig(test::presetPath(p)).root, "", merged);
+    EXPECT_EQ(merged, all) << p;
+  }
+  // A field a preset does not set takes the default; one it sets keeps the preset's value.
+  auto cpu = loadRunConfig(test::presetPath("cpu")), paper = loadRunConfig(test::presetPath("paper"));
+  EXPECT_DOUBLE_EQ(cpu.world_model.kl.free, paper.world_model.kl.free);
+  EXPECT_EQ(cpu.world_model.image_size, 32);
+  EXPECT_EQ(paper.world_model.image_size, 64);
+}
+
 TEST(Config, OverridesApplyAndTyposAreRefused) {
   auto c = loadRunConfig(test::presetPath("tiny"), {"world_model.rssm.deter=48", "threads=1"});
   EXPECT_EQ(c.world_model.rssm.deter, 48);
@@ -62,7 +91,7 @@ TEST(Config, OverridesApplyAndTyposAreRefused) {
 TEST(Config, DefaultsFillFieldsAStoredConfigLacks) {
   // A run's config.yaml written before a field existed: the field can still be overridden when
   // the defaults supply it, and is refused (as a typo would be) when they do not.
-  YAML::Node doc = YAML::LoadFile(test::presetPath("tiny"));
+  YAML::Node doc = YAML::Clone(loadRunConfig(test::presetPath("tiny")).root);  // complete, as runs store it
   doc["world_model"]["embed_head"].remove("grad");
   const std::string path = ::testing::TempDir() + "/old_config.yaml";
   {

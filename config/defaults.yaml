@@ -1,0 +1,94 @@
+# Every field of a run config with its default: the paper's sizes and choices (DreamerV2 world
+# model as in Dr. Strategy's official code; reference.md). The presets in this folder (cpu,
+# paper, tiny) hold only their differences from this file; a preset or run config given as a path
+# elsewhere is read whole. --set a.b.c=value overrides any field.
+device: cpu          # cpu, or cuda / cuda:N with a CUDA build of libtorch
+threads: 2           # torch intra-op threads
+seed: 0
+
+world_model:
+  image_size: 64
+  encoder: {depth: 48, kernels: [4, 4, 4, 4]}        # 64 -> 31 -> 14 -> 6 -> 2: embed 2x2x384 = 1536
+  decoder: {depth: 48, kernels: [5, 5, 6, 6], kind: conv_transpose}   # 1 -> 5 -> 13 -> 30 -> 64
+  rssm: {deter: 200, hidden: 200, stoch: 32, classes: 32, update_bias: -1.0}
+  embed_head: {layers: 4, units: 400, grad: false}
+  kl: {free: 1.0, balance: 0.8, scale: 1.0, free_avg: true}
+  loss_scales: {image: 1.0, embed: 1.0}
+  opt: {lr: 3.0e-4, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}
+  batch: 50
+  length: 50
+
+replay:
+  capacity: 1000000
+  chunk: 1000
+
+train_wm:
+  log_every: 10
+  checkpoint_every: 1000
+  eval_sequences: 16
+  eval_context: 5
+  eval_horizon: 15
+  holdout: 0.1
+  fidelity_every: 1000      # updates between fidelity measurements (RUN/fidelity.jsonl; 0: none)
+
+# Dr. Strategy's agent with the paper's / official code's numbers (reference.md).
+agent:
+  kind: drstrategy
+  actor_critic:
+    layers: 4
+    units: 400
+    min_std: 0.1
+    entropy: 1.0e-4
+    mean_bound: 0.0      # > 0: penalise pre-tanh action means beyond it (0: off, the paper)
+    value_grad: true     # false: actor gradients through the rewards only, not the critic values
+    side_by_side: false  # the policies one after the other: side by side needs > 24 GB at these sizes
+    slow_every: 100
+    actor_opt: {lr: 8.0e-5, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}
+    critic_opt: {lr: 8.0e-5, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}
+  imagine: {horizon: 15, discount: 0.99, lambda: 0.95, starts: 0}   # 0: every B x T posterior state
+  landmarks:
+    codes: 64                  # 128 for 25-room, maze 15x15 and kitchen
+    code_dim: 16
+    layers: 4
+    units: 400
+    decay: 0.99
+    eps: 1.0e-5
+    commit: 1.0e-4
+    resample_every: 200
+    opt: {lr: 8.0e-5, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}
+  highway: {target_offset: 15, knn: 30, knn_scale: 1.0}
+  explorer:
+    members: 5
+    hidden: 0                  # 0: the embedding size (1536)
+    landmark_starts: 0         # 0: every landmark
+    opt: {lr: 3.0e-4, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}
+  achiever:
+    goal_offset: 15
+    focused: true
+    td_layers: 4
+    td_units: 400
+    positives: 256
+    negatives: 25
+    reward: temporal_distance    # or cosine (LEXA's alternative) or deter (-L2 to the goal's deter)
+    td_replay: false             # also fit the temporal distance on real replay pairs
+    condition: embed             # or deter: the goal input of the achiever (replay / G-landmark deter)
+    value_grad: true             # false: the achiever learns through its rewards only
+    reinforce: 0.0               # share of REINFORCE in its actor gradient (0: dynamics, the paper)
+    td_opt: {lr: 3.0e-4, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}
+  strategy:
+    strategic_explore: true
+    strategic_achieve: true
+    curious_every: 1000        # T_F (maze 7x7: 500, kitchen: 150)
+    highway_steps_train: 100   # T_L while exploring (maze 15x15: 200, kitchen: 25)
+    highway_steps_eval: 700    # T_L at test time (9-room 700, 25-room 500, maze 300/700)
+    arrive_mse: 0.07
+    goal_warmup: 3
+    explore_noise: 0.0
+  train:
+    seed_frames: 4000          # maze 1000, kitchen 2500
+    train_every: 10
+    eval_every: 0
+    checkpoint_every: 25000
+    eval_trials: 0             # 0: the world's (3; kitchen 10)
+    replay_chunk: 1000
+    fidelity_every: 25000     # frames between imagination-fidelity measurements (0: none)
