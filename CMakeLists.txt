@@ -180,6 +180,9 @@ if(CATKIN_ENABLE_TESTING)
     drs_agent_tests()
   endif()
 
+  # The message conversions, fuzzed (plain gtest: messages are structs, no roscore).
+  drs_gtest(test_conversions test/node/test_conversions.cpp)
+  target_link_libraries(test_conversions PRIVATE drs_node_common)
   # rostest nodes (gtest inside a ROS node) and their launch files.
   add_executable(test_simulator_node test/node/test_simulator_node.cpp)
   target_link_libraries(test_simulator_node PRIVATE drs_node_common GTest::gtest)

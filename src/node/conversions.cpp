@@ -28,16 +28,22 @@ Image fromImageMsg(const sensor_msgs::Image& m, int size) {
   else if (m.encoding == "mono8") { channels = 1; r = g = b = 0; }
   else
     throw InvalidInput("image encoding '" + m.encoding + "' is not supported (use rgb8, bgr8, rgba8, bgra8 or mono8)");
-  if (m.step < m.width * channels || m.data.size() < static_cast<size_t>(m.step) * m.height)
-    throw InvalidInput("image data (" + std::to_string(m.data.size()) + " bytes, step " +
-                       std::to_string(m.step) + ") does not match " + std::to_string(m.width) + "x" +
-                       std::to_string(m.height) + " " + m.encoding);
-  Image img(m.width, m.height);
-  for (unsigned y = 0; y < m.height; ++y) {
-    const std::uint8_t* row = m.data.data() + static_cast<size_t>(y) * m.step;
-    for (unsigned x = 0; x < m.width; ++x) {
-      const std::uint8_t* s = row + x * channels;
-      std::uint8_t* d = img.at(x, y);
+  // Every size in 64 bits: width, height and step are 32-bit fields whose products wrap round.
+  const std::uint64_t w = m.width, h = m.height, step = m.step, row = w * static_cast<std::uint64_t>(channels);
+  if (w * h > kMaxImagePixels)
+    throw InvalidInput("image of " + std::to_string(m.width) + "x" + std::to_string(m.height) + " pixels is above the " +
+                       std::to_string(kMaxImagePixels) + "-pixel limit");
+  // ROS rows may be padded (step > width x channels); the data is exactly step x height bytes.
+  if (step < row || m.data.size() != step * h)
+    throw InvalidInput("image data (" + std::to_string(m.data.size()) + " bytes, step " + std::to_string(m.step) +
+                       ") does not match " + std::to_string(m.width) + "x" + std::to_string(m.height) + " " +
+                       m.encoding + " (expected step >= " + std::to_string(row) + " and step x height bytes)");
+  Image img(static_cast<int>(w), static_cast<int>(h));
+  for (std::uint64_t y = 0; y < h; ++y) {
+    const std::uint8_t* src = m.data.data() + y * step;
+    for (std::uint64_t x = 0; x < w; ++x) {
+      const std::uint8_t* s = src + x * channels;
+      std::uint8_t* d = img.at(static_cast<int>(x), static_cast<int>(y));
       d[0] = s[r];
       d[1] = s[g];
       d[2] = s[b];

@@ -281,6 +281,7 @@ bool SimulatorNode::onRenderGoal(dr_strategy::RenderGoal::Request& req,
     } else {
       throw InvalidInput("goal_index must be >= 0, or -1 to render at pose");
     }
+    if (auto* w = dynamic_cast<WorldEnv*>(env_.get())) w->checkState(s);
     std_msgs::Header h;
     h.stamp = ros::Time(1.0 + ticks_ * env_->stepSeconds());
     h.frame_id = params_.camera_frame;

@@ -403,12 +403,16 @@ bool KitchenEnv::success(const Goal& goal, const WorldState& s) const {
   return true;
 }
 
-Image KitchenEnv::renderState(const WorldState& s) {
+void KitchenEnv::checkState(const WorldState& s) const {
   if (static_cast<int>(s.joints.size()) != state_size_)
     throw InvalidInput("kitchen state has " + std::to_string(s.joints.size()) + " joint values, expected " +
                        std::to_string(state_size_) + " (objects, then arm joints; see jointNames())");
   for (size_t i = 0; i < s.joints.size(); ++i)
     if (!std::isfinite(s.joints[i])) throw InvalidInput("kitchen state value " + joint_names_[i] + " is not finite");
+}
+
+Image KitchenEnv::renderState(const WorldState& s) {
+  checkState(s);
   std::vector<PrimitiveRenderer::Item> items;
   items.reserve(48);
   items.push_back({static_part_, Eigen::Isometry3d::Identity()});

@@ -19,6 +19,17 @@ bool WorldEnv::success(const Goal& goal, const WorldState& s) const {
   return poseSuccess(goal.state.pose, s.pose, spec_.success.position_l1, spec_.success.heading_deg);
 }
 
+void WorldEnv::checkState(const WorldState& s) const {
+  const Pose2& p = s.pose;
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.yaw))
+    throw InvalidInput("pose is not finite (x=" + std::to_string(p.x) + ", y=" + std::to_string(p.y) +
+                       ", yaw=" + std::to_string(p.yaw) + ")");
+  const double radius = spec_.type == WorldType::Rooms ? spec_.rooms.agent_radius : spec_.maze.ball_radius;
+  if (!isFree(spec_, p.x, p.y, radius))
+    throw InvalidInput("pose inside a wall or outside the world of " + spec_.name + " (x=" + std::to_string(p.x) +
+                       ", y=" + std::to_string(p.y) + ")");
+}
+
 Observation WorldEnv::observe(bool is_first, bool is_last) {
   Observation o;
   o.image = renderState(state_);

@@ -106,6 +106,21 @@ TEST(AgentNode, BadGoalImagesAreRefusedAndTheNodeKeepsServing) {
   auto c = reach(shortdata, 5);
   EXPECT_FALSE(c.response.success);
   EXPECT_FALSE(c.response.message.empty());
+  // A width whose row size wraps round in 32 bits (rgba8, 2^30 + 1 wide, step 4, 4 bytes).
+  sensor_msgs::Image wrap;
+  wrap.width = (1u << 30) + 1;
+  wrap.height = 1;
+  wrap.step = 4;
+  wrap.encoding = "rgba8";
+  wrap.data.assign(4, 0);
+  auto d = reach(wrap, 5);
+  EXPECT_FALSE(d.response.success);
+  EXPECT_NE(d.response.message.find("limit"), std::string::npos) << d.response.message;
+  auto padded_long = goalImage(0);
+  padded_long.data.resize(padded_long.data.size() + 928);
+  auto e = reach(padded_long, 5);
+  EXPECT_FALSE(e.response.success);
+  EXPECT_NE(e.response.message.find("does not match"), std::string::npos) << e.response.message;
   auto ok = reach(goalImage(0), 5, -1.0f);
   expectWellFormed(ok.response, 5);
 }

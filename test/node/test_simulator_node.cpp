@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <utility>
+#include <vector>
 
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -109,6 +112,51 @@ TEST(SimulatorNode, EvalGoalsAndRenderGoal) {
   r = call("/simulator/render_goal", r);
   ASSERT_TRUE(r.response.success);
   EXPECT_EQ(r.response.image.data, goals.response.goals[3].image.data);
+}
+
+TEST(SimulatorNode, RenderGoalRefusesPosesInsideWallsOrOutsideTheWorld) {
+  dr_strategy::RenderGoal r;
+  r.request.goal_index = -1;
+  for (auto [x, y] : std::vector<std::pair<double, double>>{{15.0, 2.5}, {-4.0, 2.5}, {2.5, 1000.0}}) {
+    r.request.pose.x = x;
+    r.request.pose.y = y;
+    r = call("/simulator/render_goal", r);
+    EXPECT_FALSE(r.response.success) << x << ", " << y;
+    EXPECT_NE(r.response.message.find("inside a wall or outside the world"), std::string::npos)
+        << r.response.message;
+    EXPECT_TRUE(r.response.image.data.empty());
+  }
+}
+
+// Random and adversarial requests to ~step and ~render_goal: each is answered (success or a
+// reason) and the node keeps serving.
+TEST(SimulatorNode, RandomRequestsAreAnsweredAndTheNodeKeepsServing) {
+  std::mt19937 rng(15);
+  const std::vector<float> specials = {NAN, INFINITY, -INFINITY, 1e30f, -1e30f, 0.0f, 1.0f, -1.0f, 1.0001f};
+  auto value = [&] {
+    return rng() % 2 ? specials[rng() % specials.size()] : std::uniform_real_distribution<float>(-40, 40)(rng);
+  };
+  for (int i = 0; i < 150; ++i) {
+    dr_strategy::Step s;
+    s.request.action.resize(rng() % 2 ? 2 : rng() % 6);
+    for (auto& a : s.request.action) a = value();
+    ASSERT_TRUE(ros::service::call("/simulator/step", s)) << "step call " << i;
+    if (!s.response.success) EXPECT_FALSE(s.response.message.empty());
+    dr_strategy::RenderGoal r;
+    r.request.goal_index = static_cast<int>(rng() % 12) - 3;
+    r.request.pose.x = value();
+    r.request.pose.y = value();
+    r.request.pose.theta = value();
+    r.request.joints.resize(rng() % 4);
+    for (auto& j : r.request.joints) j = value();
+    ASSERT_TRUE(ros::service::call("/simulator/render_goal", r)) << "render_goal call " << i;
+    if (r.response.success)
+      EXPECT_EQ(r.response.image.data.size(), 64u * 64u * 3u);
+    else
+      EXPECT_FALSE(r.response.message.empty());
+  }
+  call<dr_strategy::Reset>("/simulator/reset");
+  EXPECT_TRUE(step(0.0f, 0.0f).response.success);
 }
 
 int main(int argc, char** argv) {

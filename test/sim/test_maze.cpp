@@ -133,3 +133,13 @@ TEST(MazeEnv, BadActionsAreRefused) {
   EXPECT_THROW(env->step({}), InvalidInput);
   EXPECT_DOUBLE_EQ(env->state().pose.x, p.x);
 }
+
+TEST(MazeEnv, CheckStateRefusesPosesInsideWalls) {
+  auto env = maze();
+  WorldState s = env->reset(0).state;
+  EXPECT_NO_THROW(env->checkState(s));
+  s.pose.x = s.pose.y = 1.0;  // cell (row max, col 0) is the outer wall of the 7x7 layout
+  EXPECT_THROW(env->checkState(s), InvalidInput);
+  s.pose.x = -50;
+  EXPECT_THROW(env->checkState(s), InvalidInput);
+}

@@ -207,3 +207,23 @@ TEST(RoomsEnv, ViewIsAWorldAlignedFiveUnitWindowAroundTheAgent) {
   Image edge = env->renderState(s);
   EXPECT_LT(edge.at(1, 32)[0] + edge.at(1, 32)[1], 20);  // outside the world: black
 }
+
+TEST(RoomsEnv, CheckStateRefusesPosesInsideWallsOrOutsideTheWorld) {
+  auto env = rooms();
+  WorldState free_pose;
+  free_pose.pose = {2.5, 2.5, 0.0};
+  EXPECT_NO_THROW(env->checkState(free_pose));
+  for (Pose2 bad : {Pose2{15.0, 2.5, 0.0}, Pose2{-3.0, 2.5, 0.0}, Pose2{2.5, 100.0, 0.0}, Pose2{NAN, 2.5, 0.0},
+                    Pose2{2.5, 2.5, INFINITY}}) {
+    WorldState s;
+    s.pose = bad;
+    try {
+      env->checkState(s);
+      ADD_FAILURE() << "accepted x=" << bad.x << " y=" << bad.y << " yaw=" << bad.yaw;
+    } catch (const InvalidInput& e) {
+      const std::string m = e.what();
+      EXPECT_TRUE(m.find("wall") != std::string::npos || m.find("not finite") != std::string::npos) << m;
+    }
+  }
+  for (const Goal& g : env->goals()) EXPECT_NO_THROW(env->checkState(g.state)) << g.name;
+}

@@ -1,5 +1,7 @@
 #pragma once
 // Conversions between ROS messages and the ROS-free core types.
+#include <cstdint>
+
 #include <geometry_msgs/Pose2D.h>
 #include <sensor_msgs/Image.h>
 #include <std_msgs/Header.h>
@@ -10,11 +12,17 @@
 
 namespace drs {
 
+/// Largest image (width x height) fromImageMsg accepts: 4096 x 4096. Larger ones are refused
+/// before anything is allocated.
+constexpr std::uint64_t kMaxImagePixels = 4096ull * 4096ull;
+
 /// An rgb8 sensor_msgs/Image of `img` with `header`.
 sensor_msgs::Image toImageMsg(const Image& img, const std_msgs::Header& header);
 /// Converts an rgb8, bgr8, rgba8, bgra8 or mono8 image message to rgb8 and resizes it to
-/// size x size (size <= 0 keeps the size). Throws InvalidInput for an empty image, another
-/// encoding, or a data length that does not match width, height and step.
+/// size x size (size <= 0 keeps the size). Rows may be padded (step >= width x channels, as
+/// ROS allows); the data must be exactly step x height bytes. Throws InvalidInput for an empty
+/// image, another encoding, more than kMaxImagePixels pixels, a step below a row, or a data
+/// length other than step x height.
 Image fromImageMsg(const sensor_msgs::Image& msg, int size = 0);
 /// Pose2D of a Pose2.
 geometry_msgs::Pose2D toPoseMsg(const Pose2& p);

@@ -31,6 +31,9 @@ class WorldEnv : public Env {
   Observation step(const std::vector<float>& action) override;
   WorldState state() const override { return state_; }
 
+  /// Throws InvalidInput naming the value if the agent cannot be in `state`: rooms and mazes
+  /// refuse a pose that is not finite, inside a wall or outside the world (as world files do).
+  virtual void checkState(const WorldState& state) const;
   /// The spec this env was made from.
   const WorldSpec& spec() const { return spec_; }
   /// Times the physics produced an invalid state that was reported and undone.

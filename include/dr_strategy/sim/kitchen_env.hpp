@@ -41,6 +41,8 @@ class KitchenEnv : public WorldEnv {
   int actionDim() const override { return 7; }
   double stepSeconds() const override;
   Image renderState(const WorldState& state) override;
+  /// Throws InvalidInput unless `state` has one finite value per jointNames() entry.
+  void checkState(const WorldState& state) const override;
   /// All objects match the goal (reference.md): thresholds on the same side, tolerances, kettle xy.
   bool success(const Goal& goal, const WorldState& state) const override;
   Observation step(const std::vector<float>& action) override;
