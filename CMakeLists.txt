@@ -59,7 +59,9 @@ add_library(drs_core
   src/core/yaml_util.cpp
   src/core/progress.cpp
   src/core/plot.cpp
-  src/core/replay.cpp)
+  src/core/replay.cpp
+  src/core/run_dir.cpp
+  src/core/stop_signals.cpp)
 target_include_directories(drs_core PUBLIC include)
 target_compile_options(drs_core PRIVATE ${DRS_WARN})
 target_link_libraries(drs_core PUBLIC Eigen3::Eigen yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs
@@ -180,6 +182,11 @@ if(CATKIN_ENABLE_TESTING)
     drs_agent_tests()
   endif()
 
+  if(TARGET drs_train)
+    # kill -9, SIGINT and SIGTERM of drs train (tiny preset): the run directory stays consistent.
+    add_test(NAME fault_injection COMMAND ${PROJECT_SOURCE_DIR}/test/agent/fault_injection.sh $<TARGET_FILE:drs>)
+    set_tests_properties(fault_injection PROPERTIES TIMEOUT 240)
+  endif()
   # The message conversions, fuzzed (plain gtest: messages are structs, no roscore).
   drs_gtest(test_conversions test/node/test_conversions.cpp)
   target_link_libraries(test_conversions PRIVATE drs_node_common)

@@ -14,6 +14,8 @@ add_library(drs_agent
   ${PROJECT_SOURCE_DIR}/src/agent/strategy.cpp
   ${PROJECT_SOURCE_DIR}/src/agent/episode_runner.cpp
   ${PROJECT_SOURCE_DIR}/src/agent/goal_server.cpp
+  ${PROJECT_SOURCE_DIR}/src/agent/landmark_poses.cpp
+  ${PROJECT_SOURCE_DIR}/src/agent/run_dir.cpp
   ${PROJECT_SOURCE_DIR}/src/agent/train_loop.cpp)
 target_compile_options(drs_agent PRIVATE ${DRS_WARN})
 target_link_libraries(drs_agent PUBLIC drs_learn)
@@ -21,6 +23,7 @@ set_target_properties(drs_agent PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_precompile_headers(drs_agent PRIVATE <torch/torch.h>)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/agent/config.cpp ${PROJECT_SOURCE_DIR}/src/agent/train_loop.cpp
   ${PROJECT_SOURCE_DIR}/src/agent/episode_runner.cpp ${PROJECT_SOURCE_DIR}/src/agent/goal_server.cpp
+  ${PROJECT_SOURCE_DIR}/src/agent/run_dir.cpp ${PROJECT_SOURCE_DIR}/src/agent/landmark_poses.cpp
   PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
 add_library(drs_train ${PROJECT_SOURCE_DIR}/src/agent/learner.cpp)

@@ -43,7 +43,7 @@ set(DRS_TOOL_EXTRA_LIBS drs_learn)
 
 # Tests: replay (core only) and the learn layer (one binary, sharing drs_learn's PCH flags).
 function(drs_learn_tests)
-  drs_gtest(test_replay ${PROJECT_SOURCE_DIR}/test/core/test_replay.cpp)
+  drs_gtest(test_replay ${PROJECT_SOURCE_DIR}/test/core/test_replay.cpp ${PROJECT_SOURCE_DIR}/test/core/test_run_dir.cpp)
   target_link_libraries(test_replay PRIVATE drs_core)
   drs_gtest(test_learn
     ${PROJECT_SOURCE_DIR}/test/learn/test_config.cpp

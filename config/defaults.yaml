@@ -89,6 +89,7 @@ agent:
     train_every: 10
     eval_every: 0
     checkpoint_every: 25000
+    checkpoint_seconds: 60     # also every minute of wall time: a kill -9 loses about a minute at most
     eval_trials: 0             # 0: the world's (3; kitchen 10)
     replay_chunk: 1000
     fidelity_every: 25000     # frames between imagination-fidelity measurements (0: none)

@@ -1,7 +1,7 @@
 <!-- Offline training from bags of dr_strategy/Experience (and/or the live topic): world model,
      landmarks and every policy; atomic checkpoints announced on `checkpoint`. -->
 <launch>
-  <arg name="bags" doc="space-separated bag files"/>
+  <arg name="bags" default="" doc="space-separated bag files (none: live:=true learns from the live topic alone)"/>
   <arg name="out" doc="run directory (resumed if it holds config.yaml and checkpoint.pt)"/>
   <arg name="preset" default="cpu"/>
   <arg name="agent" default="drstrategy"/>

@@ -1,6 +1,8 @@
 <!-- A training session: the simulator and the dr_strategy node in train mode (explores with
      strategic dreaming against ~step, learns in-process, publishes `experience`). Ends when the
-     frame budget is done (the run directory keeps the checkpoint; rerun to resume). -->
+     frame budget is done: dr_strategy then shuts the other nodes down, so every process
+     finishes cleanly (the run directory keeps the checkpoint; rerun to resume). Ctrl-C saves a
+     checkpoint first. -->
 <launch>
   <arg name="world" default="four_rooms" doc="world name (worlds/NAME.yaml) or path"/>
   <arg name="preset" default="cpu" doc="tiny | cpu | paper, or a preset file"/>
@@ -14,14 +16,16 @@
   <arg name="record" default="false" doc="rosbag record the experience topic to the bag arg"/>
   <arg name="bag" default="$(arg run)/experience.bag"/>
   <arg name="bag_dir" default="$(eval arg('bag').rsplit('/', 1)[0])"/>
+  <arg name="wait_for_subscribers" default="$(eval 1 if arg('record') else 0)" doc="wait (up to 30 s) for this many experience subscribers before the first frame: 1 for a separately started rosbag record"/>
   <arg name="rviz" default="false"/>
 
-  <node pkg="dr_strategy" type="simulator" name="simulator" output="log" required="true">
+  <!-- Not required: dr_strategy shuts the others down when it is done or fails. -->
+  <node pkg="dr_strategy" type="simulator" name="simulator" output="log">
     <param name="world" value="$(arg world)"/>
     <param name="image_size" value="$(arg image_size)"/>
     <param name="seed" value="$(arg seed)"/>
   </node>
-  <node pkg="dr_strategy" type="dr_strategy" name="dr_strategy" output="screen" required="true">
+  <node pkg="dr_strategy" type="dr_strategy" name="dr_strategy" output="screen">
     <param name="mode" value="train"/>
     <param name="run" value="$(arg run)"/>
     <param name="preset" value="$(arg preset)"/>
@@ -30,7 +34,8 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="threads" value="$(arg threads)"/>
     <param name="set" value="$(arg set)"/>
-    <param name="wait_for_subscribers" value="$(eval 1 if arg('record') else 0)"/>
+    <param name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
+    <param name="shutdown_when_done" value="$(eval 'simulator record_experience' + (' rviz' if arg('rviz') else ''))"/>
   </node>
   <node if="$(arg record)" pkg="rosbag" type="record" name="record_experience" output="log"
         args="-O $(arg bag) experience"

@@ -416,6 +416,13 @@ int Agent::currentLandmark() const {
   return static_cast<int>(impl_->landmarks->assign(impl_->latent.deter).item<int64_t>());
 }
 
+std::vector<double> Agent::computeCuriosity() {
+  // Its own generator: the agent's random streams (and so its runs) are not touched.
+  learn::GeneratorScope gen(0x6375726fULL);
+  torch::NoGradGuard ng;
+  return impl_->explorer->curiosity(impl_->rssm(), impl_->landmarks->landmarkDeters(), impl_->cfg.imagine.horizon);
+}
+
 int Agent::numLandmarks() const { return impl_->N; }
 void Agent::save(const std::string& path) const { impl_->save(path); }
 void Agent::load(const std::string& path) { impl_->load(path); }

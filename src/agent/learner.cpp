@@ -15,15 +15,14 @@ namespace drs::agent {
 
 namespace fs = std::filesystem;
 
-int train(const TrainOptions& o, std::ostream& out) {
+int train(const TrainOptions& o, std::ostream& out, TrainHooks hooks) {
   if (o.out.empty()) throw InvalidInput("train: --out RUN is required");
   const auto [run, cfg] = runConfigs(o);
   EnvOptions eo;
   eo.image_size = run.world_model.image_size;
   std::unique_ptr<Env> env = makeEnv(o.world, eo);
   const int trials = cfg.train.eval_trials;
-  TrainHooks hooks;
-  hooks.evaluate = [&](Agent& agent, const std::string& dir) {
+  if (!hooks.evaluate) hooks.evaluate = [&](Agent& agent, const std::string& dir) {
     auto eval_env = makeEnv(o.world, eo);
     return evaluate(agent, *eval_env, trials, dir, out, o.seed);
   };

@@ -10,8 +10,9 @@
 #include <sstream>
 
 #include "dr_strategy/agent/episode_runner.hpp"
+#include "dr_strategy/agent/landmark_poses.hpp"
 #include "dr_strategy/agent/learner.hpp"
-#include "dr_strategy/core/atomic_file.hpp"
+#include "dr_strategy/agent/run_dir.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/progress.hpp"
 #include "dr_strategy/core/replay.hpp"
@@ -22,51 +23,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct RunState {
-  std::string world, kind;
-  std::uint64_t seed = 0, frames = 0;
-  double seconds = 0;  ///< wall time spent in the loop over every resume
-};
-
-RunState readState(const std::string& path) {
-  YamlField f = YamlField::loadFile(path);
-  RunState s;
-  s.world = f["world"].as<std::string>();
-  s.kind = f["kind"].as<std::string>();
-  s.seed = static_cast<std::uint64_t>(f["seed"].as<double>());
-  s.frames = static_cast<std::uint64_t>(f["frames"].as<double>());
-  if (f.has("seconds")) s.seconds = f["seconds"].as<double>();  // runs from before it was kept: 0
-  return s;
-}
-
-std::string stateText(const RunState& s) {
-  std::ostringstream o;
-  o << "world: " << s.world << "\nkind: " << s.kind << "\nseed: " << s.seed << "\nframes: " << s.frames
-    << "\nseconds: " << s.seconds << "\n";
-  return o.str();
-}
-
-// Loads the run config: the stored config of a run, or a preset with overrides. `defaults` fills
-// fields a stored config lacks (see learn::loadRunConfig).
-std::pair<learn::RunConfig, AgentConfig> loadConfigs(const std::string& preset,
-                                                     const std::vector<std::string>& overrides,
-                                                     const YAML::Node& defaults = YAML::Node()) {
-  learn::RunConfig run = learn::loadRunConfig(preset, overrides, defaults);
-  AgentConfig cfg;
-  if (run.root["agent"]) cfg = parseAgent(YamlField(run.root["agent"], run.name, "agent"));
-  return {run, cfg};
-}
-
 std::string fmt(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.3g", v);
   return b;
 }
 
-bool resuming(const TrainOptions& o) {
-  return fs::exists(o.out + "/checkpoint.pt") && fs::exists(o.out + "/state.yaml") &&
-         fs::exists(o.out + "/config.yaml");
-}
+RunSpec specOf(const TrainOptions& o) { return RunSpec{o.preset, o.kind, o.seed, o.overrides}; }
 
 }  // namespace
 
@@ -91,50 +54,14 @@ Metrics replayFidelity(Agent& agent, const ReplayBuffer& replay) {
   return m;
 }
 
-std::pair<learn::RunConfig, AgentConfig> storedConfigs(const std::string& config_path,
-                                                       const std::vector<std::string>& overrides) {
-  // A field missing from the file parses as its default; filling it in with that default
-  // changes nothing and lets an override reach it.
-  YAML::Node defaults;
-  defaults["agent"] = toYaml(AgentConfig{});
-  return loadConfigs(config_path, overrides, defaults);
-}
-
-std::unique_ptr<Agent> loadRun(const std::string& run_dir, int threads) {
-  const std::string cfg_path = run_dir + "/config.yaml", ckpt = run_dir + "/checkpoint.pt";
-  if (!fs::exists(cfg_path)) throw DataError(run_dir + ": no config.yaml (not a run directory?)");
-  if (!fs::exists(ckpt)) throw DataError(run_dir + ": no checkpoint.pt yet");
-  auto [run, cfg] = storedConfigs(cfg_path);
-  if (threads > 0) run.threads = threads;
-  auto agent = std::make_unique<Agent>(run, cfg);
-  agent->load(ckpt);
-  return agent;
-}
-
 std::pair<learn::RunConfig, AgentConfig> runConfigs(const TrainOptions& o) {
-  if (!o.out.empty() && resuming(o)) return storedConfigs(o.out + "/config.yaml", o.overrides);
-  auto rc = loadConfigs(o.preset, o.overrides);
-  applyKind(rc.second, o.kind);
-  rc.first.seed = o.seed;
-  return rc;
+  return runDirConfigs(o.out, specOf(o));
 }
 
 int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const TrainHooks& hooks) {
   if (o.out.empty()) throw InvalidInput("train: --out RUN is required");
-  fs::create_directories(o.out);
-  const std::string cfg_path = o.out + "/config.yaml", ckpt = o.out + "/checkpoint.pt",
-                    state_path = o.out + "/state.yaml", replay_dir = o.out + "/replay";
-  const bool resume = resuming(o);
-  RunState st;
-  if (resume) {
-    st = readState(state_path);
-    if (st.world != o.world || st.kind != o.kind || st.seed != o.seed)
-      throw ConfigError(o.out, "the run was started with world=" + st.world + " agent=" + st.kind + " seed=" +
-                                   std::to_string(st.seed) + "; resume it with the same options or use another --out");
-  } else {
-    st = RunState{o.world, o.kind, o.seed, 0, 0.0};
-  }
-  auto [run, cfg] = runConfigs(o);
+  RunDir dir(o.out, out);
+  auto [run, cfg] = dir.configs(specOf(o));
   if (o.threads > 0) run.threads = o.threads;
 
   Env* env = &env_ref;
@@ -144,7 +71,6 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   run.world_model.action_dim = env->actionDim();
 
   Agent agent(run, cfg);
-  atomicWriteText(cfg_path, agent.configText());
   ReplayConfig rc;
   rc.capacity = run.replay.capacity;
   rc.image_size = run.world_model.image_size;
@@ -152,15 +78,12 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   rc.chunk = static_cast<std::uint64_t>(cfg.train.replay_chunk);
   rc.state_dim = static_cast<int>(stateVector(env->state()).size());
   ReplayBuffer replay(rc);
-  if (resume) {
-    agent.load(ckpt);
-    ReplayLoadReport rep = replay.load(replay_dir);
-    out << "resuming " << o.out << " at frame " << st.frames << " (" << agent.updates() << " updates, "
-        << rep.steps << " replay steps from " << rep.chunks_loaded << " chunks";
-    if (rep.chunks_skipped) out << ", " << rep.chunks_skipped << " damaged chunks skipped";
-    out << ")\n";
-  }
-  replay.setSaveDir(replay_dir);
+  RunState identity;
+  identity.world = o.world;
+  identity.kind = o.kind;
+  identity.seed = o.seed;
+  const bool resumed = dir.resuming();
+  RunState st = dir.start(&identity, agent, &replay, out);
 
   out << "training " << o.kind << " on " << env->name() << " for " << o.frames << " frames (preset "
       << run.name << ", " << run.world_model.image_size << "px, " << run.threads << " threads, seed " << o.seed
@@ -172,7 +95,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   replay.add(obs.image, zeros, true, false, stateVector(obs.state));
   if (hooks.on_step) hooks.on_step(agent, TrainStep{obs, zeros, st.frames, false, nullptr});
   agent.beginExplore();
-  std::ofstream metrics(o.out + "/metrics.jsonl", std::ios::app);
+  std::ofstream metrics(dir.files().metricsPath(), std::ios::app);
   const std::uint64_t start_frames = st.frames;
   Progress progress("train", o.frames, out, 10.0, start_frames);
   Metrics last;
@@ -187,11 +110,19 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   std::uint64_t next_ckpt = st.frames + cfg.train.checkpoint_every;
   std::uint64_t next_eval = cfg.train.eval_every > 0 ? st.frames + cfg.train.eval_every : ~0ull;
   HighwayArrivals highway;
+  // Where the landmarks lie (mean pose of the states nearest each), kept beside the checkpoint
+  // for displays (the serving node's rviz view); continued on resume.
+  const std::string places_path = RunDir::landmarkPosesPath(o.out);
+  LandmarkPoses places(agent.numLandmarks());
+  if (resumed && fs::exists(places_path)) {
+    LandmarkPoses stored = LandmarkPoses::load(places_path);
+    if (stored.size() == agent.numLandmarks()) places = stored;
+  }
+  const std::string ckpt = dir.files().checkpointPath();
   auto checkpoint = [&] {
     st.seconds = wallSeconds();
-    agent.save(ckpt);
-    replay.flush();
-    atomicWriteText(state_path, stateText(st));
+    places.save(places_path);
+    dir.checkpoint(agent, &replay, st);
     if (hooks.on_checkpoint) hooks.on_checkpoint(ckpt);
   };
 
@@ -210,6 +141,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
     }
     obs = env->step(action);
     ++st.frames;
+    if (acting) places.add(agent.currentLandmark(), obs.state.pose);
     const std::vector<float>& stored = obs.is_first ? zeros : action;
     replay.add(obs.image, stored, obs.is_first, obs.is_last, stateVector(obs.state));
     const bool updated = acting && st.frames % cfg.train.train_every == 0;
@@ -250,9 +182,9 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
               << std::defaultfloat << "\n";
       }
     }
-    if (st.frames >= next_ckpt) {
+    if (st.frames >= next_ckpt || dir.checkpointDue(cfg.train.checkpoint_seconds)) {
       checkpoint();
-      next_ckpt += cfg.train.checkpoint_every;
+      next_ckpt = st.frames + cfg.train.checkpoint_every;
     }
     if (st.frames >= next_eval && acting) {
       if (hooks.evaluate) {
@@ -267,8 +199,9 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   }
   checkpoint();
   if (stopped) {
-    out << "stopped at frame " << st.frames << "; checkpoint " << ckpt << " (resume with the same options)\n";
-    return 0;
+    out << "stopped at frame " << st.frames << "; checkpoint " << ckpt << " (resume with the same options)"
+        << std::endl;
+    return hooks.stopped_exit_code ? hooks.stopped_exit_code() : 0;
   }
   progress.update(st.frames, "done", true);
   if (o.final_eval && hooks.evaluate) {

@@ -277,9 +277,24 @@ void ReplayBuffer::setSaveDir(const std::string& dir) {
   chunk_origin_ = end_;
 }
 
-void ReplayBuffer::flush() {
-  if (save_dir_.empty() || end_ == chunk_origin_) return;
-  writeChunk(next_chunk_, chunk_origin_, end_ - chunk_origin_);
+ReplayMark ReplayBuffer::flush() {
+  if (!save_dir_.empty() && end_ > chunk_origin_) writeChunk(next_chunk_, chunk_origin_, end_ - chunk_origin_);
+  return ReplayMark{next_chunk_, end_ - chunk_origin_};
+}
+
+void ReplayBuffer::resumeSaving(const std::string& dir, const ReplayMark& mark) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw DataError(dir + ": cannot create replay directory: " + ec.message());
+  const std::uint64_t kept = last_loaded_chunk_ == mark.chunk ? std::min(last_loaded_steps_, size()) : 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::uint64_t k;
+    if (parseChunkName(e.path().filename().string(), &k) && (k > mark.chunk || (k == mark.chunk && kept == 0)))
+      fs::remove(e.path());
+  }
+  save_dir_ = dir;
+  next_chunk_ = mark.chunk;
+  chunk_origin_ = end_ - kept;
 }
 
 void ReplayBuffer::writeChunk(std::uint64_t k, std::uint64_t start, std::uint64_t count) const {
@@ -308,7 +323,7 @@ void ReplayBuffer::writeChunk(std::uint64_t k, std::uint64_t start, std::uint64_
   atomicWriteFile((fs::path(save_dir_) / chunkName(k)).string(), data.data(), data.size());
 }
 
-ReplayLoadReport ReplayBuffer::load(const std::string& dir) {
+ReplayLoadReport ReplayBuffer::load(const std::string& dir, const ReplayMark* upto) {
   ReplayLoadReport rep;
   if (!fs::is_directory(dir)) throw DataError(dir + ": not a replay directory");
   std::map<std::uint64_t, fs::path> files;  // by chunk index
@@ -325,7 +340,9 @@ ReplayLoadReport ReplayBuffer::load(const std::string& dir) {
   bool gap = false;
   bool have_prev = false;
   std::uint64_t prev_index = 0, prev_next = 0;
+  last_loaded_chunk_ = last_loaded_steps_ = 0;
   for (const auto& [k, path] : files) {
+    if (upto && k > upto->chunk) break;
     if (have_prev && k != prev_index + 1) gap = true;
     prev_index = k;
     have_prev = true;
@@ -376,13 +393,15 @@ ReplayLoadReport ReplayBuffer::load(const std::string& dir) {
                       " ground-truth values per step, the buffer expects " + std::to_string(config_.state_dim));
     if (rep.chunks_loaded > 0 && h.start != prev_next) gap = true;
     prev_next = h.start + h.count;
+    std::uint64_t count = h.count;
+    if (upto && k == upto->chunk) count = std::min(count, upto->steps);
     const std::uint8_t* frames = data.data() + sizeof h;
     const std::uint8_t* actions = frames + h.count * fb;
     const std::uint8_t* flags = actions + h.count * A * 4;
     const std::uint8_t* states = flags + h.count;
     const std::size_t D = h.state_dim;
     std::vector<float> act(A), st(D);
-    for (std::uint64_t i = 0; i < h.count; ++i) {
+    for (std::uint64_t i = 0; i < count; ++i) {
       std::memcpy(act.data(), actions + i * A * 4, A * sizeof(float));
       if (D > 0) std::memcpy(st.data(), states + i * D * 4, D * sizeof(float));
       bool first = (flags[i] & 1) || gap;
@@ -390,8 +409,20 @@ ReplayLoadReport ReplayBuffer::load(const std::string& dir) {
       appendStep(frames + i * fb, act.data(), first, flags[i] & 2, D > 0 ? st.data() : nullptr);
     }
     ++rep.chunks_loaded;
-    rep.steps += h.count;
+    rep.steps += count;
+    rep.steps_dropped += h.count - count;
+    last_loaded_chunk_ = k;
+    last_loaded_steps_ = count;
   }
+  // Steps of chunk files beyond the mark (not read: counted from their headers).
+  if (upto)
+    for (auto it = files.upper_bound(upto->chunk); it != files.end(); ++it) {
+      std::ifstream in(it->second, std::ios::binary);
+      ChunkHeader h;
+      if (in.read(reinterpret_cast<char*>(&h), sizeof h) && std::memcmp(h.magic, kMagic, 8) == 0 &&
+          h.count <= (1ull << 32))
+        rep.steps_dropped += h.count;
+    }
   if (!save_dir_.empty()) chunk_origin_ = end_;  // loaded steps are on disk already
   return rep;
 }

@@ -15,6 +15,7 @@
 #include "dr_strategy/core/image.hpp"
 #include "dr_strategy/core/progress.hpp"
 #include "dr_strategy/core/replay.hpp"
+#include "dr_strategy/core/run_dir.hpp"
 #include "dr_strategy/core/yaml_util.hpp"
 #include "dr_strategy/learn/fidelity_torch.hpp"
 #include "dr_strategy/learn/wm_trainer.hpp"
@@ -60,7 +61,11 @@ ReplayBuffer slice(const ReplayBuffer& src, std::uint64_t from, std::uint64_t to
 int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
   if (o.data_dir.empty() || o.out_dir.empty())
     throw InvalidInput("train-wm: --data DIR and --out RUN are required");
-  RunConfig cfg = loadRunConfig(o.preset, o.overrides);
+  const RunDirectory run_dir(o.out_dir);
+  run_dir.create();
+  run_dir.removeTemps(out);
+  const bool resume = std::filesystem::exists(run_dir.checkpointPath()) && std::filesystem::exists(run_dir.configPath());
+  RunConfig cfg = loadRunConfig(resume ? run_dir.configPath() : o.preset, o.overrides);
   if (o.threads > 0) cfg.threads = o.threads;
   int image_size = 0, action_dim = 0, state_dim = 0;
   if (!ReplayBuffer::probe(o.data_dir, &image_size, &action_dim, &state_dim))
@@ -96,20 +101,18 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
   ReplayBuffer held = slice(all, cut, all.end());
   out << "train: " << train.size() << " steps, held out: " << held.size() << " (newest)" << std::endl;
 
-  fs::create_directories(o.out_dir);
-  const std::string ckpt = (fs::path(o.out_dir) / "checkpoint.pt").string();
+  const std::string ckpt = run_dir.checkpointPath();
   WorldModelTrainer trainer(cfg);
-  if (fs::exists(ckpt)) {
+  if (resume) {
     trainer.load(ckpt);
-    out << "resuming " << ckpt << " at update " << trainer.updates() << std::endl;
+    out << "resuming " << ckpt << " at update " << trainer.updates() << " (its config.yaml)" << std::endl;
   }
   {
-    const std::string text = dumpRunConfig(trainer.config());
-    atomicWriteText((fs::path(o.out_dir) / "config.yaml").string(), text);
     std::ostringstream d;
     d << "data: " << fs::absolute(o.data_dir).string() << "\nholdout_begin: " << cut << "\n";
     atomicWriteText((fs::path(o.out_dir) / "train_wm.yaml").string(), d.str());
   }
+  run_dir.writeConfig(dumpRunConfig(trainer.config()));
   out << "model: " << countParameters(*trainer.model()) << " parameters, preset " << cfg.name << ", "
       << cfg.threads << " threads, device " << cfg.device << std::endl;
 
@@ -157,6 +160,12 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
   int consecutive_skips = 0;
   WmUpdate last;
   while (trainer.updates() < o.updates) {
+    if (o.stop && o.stop()) {
+      trainer.save(ckpt);
+      out << "stopped at update " << trainer.updates() << "; checkpoint " << ckpt
+          << " (rerun the same command to resume)" << std::endl;
+      return 0;
+    }
     const auto t_update = Clock::now();
     last = trainer.update(train);
     train_seconds += seconds(t_update);

@@ -4,6 +4,7 @@
 #include "dr_strategy/core/process.hpp"
 
 #include "dr_strategy/node/agent_node.hpp"
+#include "dr_strategy/node/params.hpp"
 
 int main(int argc, char** argv) {
   drs::preferPassiveOpenMp(argv);  // spinning OpenMP workers starve the simulator and other nodes
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
     return rc;
   } catch (const std::exception& e) {
     ROS_FATAL("dr_strategy: %s", e.what());
+    drs::shutdownNodes(drs::stringList(pnh, "shutdown_when_done"), std::string("dr_strategy failed: ") + e.what());
     ros::shutdown();
     return 1;
   }

@@ -1,12 +1,19 @@
 #include "dr_strategy/node/agent_node.hpp"
 
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 
+#include <ros/master.h>
+#include <ros/network.h>
+#include <xmlrpcpp/XmlRpcClient.h>
+
 #include "dr_strategy/Experience.h"
+#include "dr_strategy/agent/landmark_poses.hpp"
 #include "dr_strategy/agent/learner.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/image.hpp"
+#include "dr_strategy/core/stop_signals.hpp"
 #include "dr_strategy/node/agent_viz.hpp"
 #include "dr_strategy/node/conversions.hpp"
 
@@ -39,8 +46,7 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh, const AgentNodePar
       throw ConfigError(params_.run, "the run's agent acts in " + std::to_string(agent_->actionDim()) +
                                          " dimensions but simulator world '" + env_->name() + "' takes " +
                                          std::to_string(env_->actionDim()));
-    viz_->tracks.reset(agent_->numLandmarks());
-    viz_->publishLandmarkImages(agent_->landmarkImages());
+    showRun();
     loaded_pub_ = pnh_.advertise<std_msgs::String>("loaded_checkpoint", 1, true);
     std_msgs::String m;
     m.data = params_.run + "/checkpoint.pt (" + std::to_string(agent_->updates()) + " updates)";
@@ -99,7 +105,7 @@ agent::ServeResult AgentNode::serveGoal(agent::GoalCaller caller, const sensor_m
                                           if (feedback) feedback(s.info, s.step, s.obs.state.pose);
                                           if (s.step % params_.viz_every == 0) {
                                             viz_->publishPath();
-                                            viz_->publishLandmarks(agent_->curiosity(), s.info.phase == agent::Phase::Highway ? s.info.landmark : -1);
+                                            viz_->publishLandmarks(serve_curiosity_, s.info.phase == agent::Phase::Highway ? s.info.landmark : -1);
                                           }
                                           return true;
                                         });
@@ -107,7 +113,7 @@ agent::ServeResult AgentNode::serveGoal(agent::GoalCaller caller, const sensor_m
   const agent::GoalTrace& t = r.trace;
   std::lock_guard<std::mutex> l(viz_mutex_);
   viz_->publishPath();
-  viz_->publishLandmarks(agent_->curiosity(), -1);
+  viz_->publishLandmarks(serve_curiosity_, -1);
   ++goals_served_;
   goals_reached_ += t.end == agent::GoalEnd::Reached;
   viz_->publishDiagnostics("goals", t.message,
@@ -182,12 +188,34 @@ void AgentNode::onAction(const dr_strategy::ReachGoalImageGoalConstPtr& goal) {
   }
 }
 
+void AgentNode::showRun() {
+  // The landmarks where training placed them (the run's landmark_poses.yaml, if its landmarks
+  // are these), coloured by the loaded model's curiosity, as the train view shows them.
+  viz_->tracks.reset(agent_->numLandmarks());
+  const std::string places = agent::RunDir::landmarkPosesPath(params_.run);
+  if (std::filesystem::exists(places)) {
+    try {
+      const agent::LandmarkPoses p = agent::LandmarkPoses::load(places);
+      if (p.size() == agent_->numLandmarks())
+        for (int l = 0; l < p.size(); ++l) {
+          viz_->tracks.sx[l] = p.mean(l).x * static_cast<double>(p.count(l));
+          viz_->tracks.sy[l] = p.mean(l).y * static_cast<double>(p.count(l));
+          viz_->tracks.count[l] = p.count(l);
+        }
+    } catch (const std::exception& e) {
+      ROS_WARN("dr_strategy: %s not used: %s", places.c_str(), e.what());
+    }
+  }
+  serve_curiosity_ = agent_->computeCuriosity();
+  viz_->publishLandmarks(serve_curiosity_, -1);
+  viz_->publishLandmarkImages(agent_->landmarkImages());
+}
+
 void AgentNode::loadCheckpoint(const std::string& path) {
   try {
     agent_->load(path);
     std::lock_guard<std::mutex> l(viz_mutex_);
-    viz_->tracks.reset(agent_->numLandmarks());
-    viz_->publishLandmarkImages(agent_->landmarkImages());
+    showRun();
     std_msgs::String m;
     m.data = path + " (" + std::to_string(agent_->updates()) + " updates)";
     loaded_pub_.publish(m);
@@ -219,7 +247,9 @@ agent::TrainOptions AgentNode::trainOptions() const {
 int AgentNode::trainLoop() {
   const agent::TrainOptions o = trainOptions();
   agent::TrainHooks hooks;
-  hooks.stop = [] { return !ros::ok(); };
+  // SIGINT ends ros::ok(); SIGTERM stops here too: both end with a checkpoint.
+  StopSignals sigterm({SIGTERM});
+  hooks.stop = [] { return !ros::ok() || StopSignals::requested(); };
   hooks.on_checkpoint = [this](const std::string& path) {
     std_msgs::String m;
     m.data = path;
@@ -279,7 +309,33 @@ int AgentNode::run() {
   }
   const int rc = trainLoop();
   if (!params_.exit_when_done) ros::waitForShutdown();
+  // A recorder still holds the last experience messages in its queue: give it time to write
+  // them before it is asked to stop.
+  if (!params_.shutdown_when_done.empty() && ros::ok()) ros::WallDuration(2.0).sleep();
+  shutdownNodes(params_.shutdown_when_done, "training done");
   return rc;
+}
+
+// Through the slave API, as `rosnode kill` does: a launch file whose training is done ends with
+// every process finishing cleanly instead of roslaunch's "REQUIRED process has died" banner.
+void shutdownNodes(const std::vector<std::string>& names, const std::string& reason) {
+  for (const std::string& name : names) {
+    const std::string resolved = ros::names::resolve(name);
+    XmlRpc::XmlRpcValue args, result, payload;
+    args[0] = ros::this_node::getName();
+    args[1] = resolved;
+    if (!ros::master::execute("lookupNode", args, result, payload, false)) continue;
+    std::string host;
+    std::uint32_t port = 0;
+    if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) continue;
+    XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
+    XmlRpc::XmlRpcValue call, reply;
+    call[0] = ros::this_node::getName();
+    call[1] = reason;
+    if (client.execute("shutdown", call, reply))
+      ROS_INFO("dr_strategy: asked %s to shut down (%s)", resolved.c_str(), reason.c_str());
+    client.close();
+  }
 }
 
 }  // namespace drs

@@ -43,6 +43,7 @@ AgentNodeParams AgentNodeParams::fromParams(const ros::NodeHandle& pnh) {
   pnh.param("path_length", p.path_length, p.path_length);
   pnh.param("images_every", p.images_every, p.images_every);
   pnh.param("wait_for_subscribers", p.wait_for_subscribers, p.wait_for_subscribers);
+  p.shutdown_when_done = stringList(pnh, "shutdown_when_done");
   auto bad = [&](const char* n, const std::string& v, const char* want) {
     throw ConfigError(pnh.resolveName(n), std::string("expected ") + want + ", got " + v);
   };

@@ -122,10 +122,12 @@ visualization_msgs::MarkerArray AgentViz::goal(const LandmarkTracks& t, int land
   m.type = visualization_msgs::Marker::CYLINDER;
   m.pose.position.x = t.sx[landmark] / t.count[landmark];
   m.pose.position.y = t.sy[landmark] / t.count[landmark];
-  m.pose.position.z = 1.0;
+  // Wider than a small landmark and taller than any (their tops stay below 1.7), so that the
+  // top-down view shows it above the goal landmark's sphere.
+  m.pose.position.z = 1.5;
   m.pose.orientation.w = 1;
-  m.scale.x = m.scale.y = 0.6;
-  m.scale.z = 2.0;
+  m.scale.x = m.scale.y = 1.0;
+  m.scale.z = 3.0;
   m.color.g = 1.0f;
   m.color.a = 0.7f;
   arr.markers.push_back(m);
@@ -133,7 +135,8 @@ visualization_msgs::MarkerArray AgentViz::goal(const LandmarkTracks& t, int land
   label.ns = "goal_label";
   label.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
   label.text = "goal (landmark " + std::to_string(landmark) + ")";
-  label.pose.position.z = 2.5;
+  label.pose.position.y += 1.2;  // beside the column, not over it
+  label.pose.position.z = 3.5;
   label.scale.z = 0.6;
   label.color.r = label.color.b = 1.0f;
   arr.markers.push_back(label);

@@ -3,14 +3,16 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include <std_msgs/String.h>
 
 #include "dr_strategy/agent/learner.hpp"
-#include "dr_strategy/core/atomic_file.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/progress.hpp"
+#include "dr_strategy/core/stop_signals.hpp"
 #include "dr_strategy/node/bag_reader.hpp"
 #include "dr_strategy/node/conversions.hpp"
 #include "dr_strategy/node/params.hpp"
@@ -63,48 +65,45 @@ void TrainerNode::onExperience(const dr_strategy::ExperienceConstPtr& msg) {
   queue_.push_back(msg);
 }
 
+void TrainerNode::open(int action_dim, int state_dim, const std::string& world) {
+  run_dir_ = std::make_unique<agent::RunDir>(params_.out, std::cout);
+  auto [run, ac] = run_dir_->configs(agent::RunSpec{params_.preset, params_.kind, params_.seed, params_.overrides});
+  if (params_.threads > 0) run.threads = params_.threads;
+  const bool resume = run_dir_->resuming();
+  if (!resume) run.world_model.action_dim = action_dim;
+  agent_ = std::make_unique<agent::Agent>(run, ac);
+  ReplayConfig rc;
+  rc.capacity = run.replay.capacity;
+  rc.image_size = run.world_model.image_size;
+  rc.action_dim = run.world_model.action_dim;
+  rc.chunk = std::min<std::uint64_t>(rc.capacity, static_cast<std::uint64_t>(ac.train.replay_chunk));
+  // Ground truth (diagnostics only): as the run's replay chunks keep it, else as the messages do.
+  int image_size = 0, chunk_action_dim = 0, chunk_state_dim = 0;
+  rc.state_dim = resume && ReplayBuffer::probe(run_dir_->files().replayDir(), &image_size, &chunk_action_dim,
+                                               &chunk_state_dim) && chunk_state_dim > 0
+                     ? chunk_state_dim
+                     : state_dim;
+  replay_ = std::make_unique<ReplayBuffer>(rc);
+  RunState identity;
+  identity.world = world;
+  identity.kind = ac.kind;
+  identity.seed = params_.seed;
+  std::ostringstream log;
+  state_ = run_dir_->start(resume ? nullptr : &identity, *agent_, replay_.get(), log);
+  checkpointed_frames_ = state_.frames;
+  if (resume) ROS_INFO("trainer: %s", log.str().c_str());
+  image_size_ = run.world_model.image_size;
+  train_every_ = params_.train_every > 0 ? params_.train_every : ac.train.train_every;
+  checkpoint_seconds_ = ac.train.checkpoint_seconds;
+  length_ = run.world_model.length;
+  ROS_INFO("trainer: %s agent, preset %s, %dpx, action dim %d, %d threads; run directory %s", ac.kind.c_str(),
+           run.name.c_str(), image_size_, rc.action_dim, run.threads, params_.out.c_str());
+}
+
 bool TrainerNode::add(const dr_strategy::Experience& m, bool force_first) {
-  if (!agent_) {
-    // The first message fixes the action dimension; a run directory with a checkpoint resumes.
-    const std::string cfg = params_.out + "/config.yaml", ckpt = params_.out + "/checkpoint.pt";
-    learn::RunConfig run;
-    agent::AgentConfig ac;
-    const bool resume = fs::exists(cfg) && fs::exists(ckpt);
-    if (resume) {
-      std::tie(run, ac) = agent::storedConfigs(cfg, params_.overrides);
-    } else {
-      agent::TrainOptions o;
-      o.preset = params_.preset;
-      o.overrides = params_.overrides;
-      o.kind = params_.kind;
-      o.seed = params_.seed;
-      std::tie(run, ac) = agent::runConfigs(o);
-    }
-    if (params_.threads > 0) run.threads = params_.threads;
-    if (resume && run.world_model.action_dim != static_cast<int>(m.action.size()))
-      throw ConfigError(cfg, "the run acts in " + std::to_string(run.world_model.action_dim) +
-                                 " dimensions but the experience has " + std::to_string(m.action.size()));
-    run.world_model.action_dim = static_cast<int>(m.action.size());
-    agent_ = std::make_unique<agent::Agent>(run, ac);
-    if (resume) {
-      agent_->load(ckpt);
-      ROS_INFO("trainer: resuming %s (%lld updates)", params_.out.c_str(), static_cast<long long>(agent_->updates()));
-    }
-    fs::create_directories(params_.out);
-    atomicWriteText(cfg, agent_->configText());
-    ReplayConfig rc;
-    rc.capacity = run.replay.capacity;
-    rc.image_size = run.world_model.image_size;
-    rc.action_dim = run.world_model.action_dim;
-    rc.chunk = std::min<std::uint64_t>(rc.capacity, static_cast<std::uint64_t>(ac.train.replay_chunk));
-    rc.state_dim = 3 + static_cast<int>(m.joints.size());  // ground truth, for diagnostics only
-    replay_ = std::make_unique<ReplayBuffer>(rc);
-    image_size_ = run.world_model.image_size;
-    train_every_ = params_.train_every > 0 ? params_.train_every : ac.train.train_every;
-    length_ = run.world_model.length;
-    ROS_INFO("trainer: %s agent, preset %s, %dpx, action dim %d, %d threads; run directory %s", ac.kind.c_str(),
-             run.name.c_str(), image_size_, rc.action_dim, run.threads, params_.out.c_str());
-  }
+  // A new run takes its action dimension, ground-truth size and world name from the first message.
+  if (!agent_)
+    open(static_cast<int>(m.action.size()), 3 + static_cast<int>(m.joints.size()), m.world.empty() ? "experience" : m.world);
   try {
     if (static_cast<int>(m.action.size()) != replay_->config().action_dim)
       throw InvalidInput("action of " + std::to_string(m.action.size()) + " values, expected " +
@@ -112,6 +111,7 @@ bool TrainerNode::add(const dr_strategy::Experience& m, bool force_first) {
     Image img = fromImageMsg(m.image, image_size_);
     WorldState truth{{m.pose.x, m.pose.y, m.pose.theta}, m.joints};
     replay_->add(img, m.action, m.is_first || force_first, m.is_last, stateVector(truth));
+    ++state_.frames;
     return true;
   } catch (const InvalidInput& e) {
     ++refused_;
@@ -122,18 +122,42 @@ bool TrainerNode::add(const dr_strategy::Experience& m, bool force_first) {
 }
 
 void TrainerNode::checkpoint() {
-  const std::string path = params_.out + "/checkpoint.pt";
-  agent_->save(path);
+  run_dir_->checkpoint(*agent_, replay_.get(), state_);
+  checkpointed_frames_ = state_.frames;
   std_msgs::String m;
-  m.data = path;
+  m.data = run_dir_->files().checkpointPath();
   checkpoint_pub_.publish(m);
-  ROS_INFO("trainer: checkpoint %s (%lld updates, %llu replay frames)", path.c_str(),
-           static_cast<long long>(agent_->updates()), static_cast<unsigned long long>(replay_->size()));
+  // After a shutdown rosconsole prints nothing: the last checkpoint is reported on stdout.
+  std::ostringstream line;
+  line << "trainer: checkpoint " << m.data << " (" << agent_->updates() << " updates, " << replay_->size()
+       << " replay frames)";
+  if (ros::ok())
+    ROS_INFO("%s", line.str().c_str());
+  else
+    std::cout << line.str() << std::endl;
 }
 
 int TrainerNode::run() {
+  // SIGINT ends ros::ok(); SIGTERM (systemd, docker, a supervisor) stops here: both checkpoint.
+  StopSignals sigterm({SIGTERM});
+  auto stopping = [] { return !ros::ok() || StopSignals::requested(); };
+  // A resumed run's replay holds the bags it read before its checkpoint: they are not read again.
+  std::set<std::string> read_before;
+  std::int64_t stored_target = -1;
+  const RunDirectory files(params_.out);
+  if (files.resumable()) {
+    const RunState st = files.readState();
+    read_before.insert(st.sources.begin(), st.sources.end());
+    stored_target = st.update_target;
+  }
   std::uint64_t bag_frames = 0;
+  std::vector<std::string> new_bags;
   for (const std::string& b : params_.bags) {
+    const std::string id = fs::absolute(b).lexically_normal().string();
+    if (read_before.count(id)) {
+      ROS_INFO("trainer: %s: already in the run's replay (read before its checkpoint); not read again", b.c_str());
+      continue;
+    }
     bool first = true;
     BagReadReport r = readExperienceBag(b, params_.topic, [&](const dr_strategy::Experience& m) {
       if (add(m, first)) ++bag_frames;
@@ -143,18 +167,30 @@ int TrainerNode::run() {
       ROS_WARN("trainer: %s: %s", b.c_str(), r.summary().c_str());
     else
       ROS_INFO("trainer: %s: %s", b.c_str(), r.summary().c_str());
+    new_bags.push_back(id);
+    if (stopping()) break;
   }
-  if (!params_.bags.empty() && !agent_) {
+  if (!new_bags.empty() && !agent_) {
     ROS_ERROR("trainer: the bags hold no %s experience", params_.topic.c_str());
     if (!params_.live) return 1;
   }
-  // Bag budget: the paper's ratio (one update per train_every frames) unless ~updates says.
-  const long long bag_updates = params_.updates > 0 ? params_.updates : static_cast<long long>(bag_frames / std::max(1, train_every_));
-  const long long start = agent_ ? agent_->updates() : 0;
-  long long done = 0, since_ckpt = 0;
-  Progress progress("trainer", params_.live ? 0 : static_cast<std::uint64_t>(bag_updates), std::cout, 10.0);
+  if (!agent_ && files.resumable()) open(0, 0, "");  // nothing new read: continue the stored run
+  const std::int64_t start = agent_ ? agent_->updates() : 0;
+  // Bag budget (absolute update count): the paper's ratio (one update per train_every frames)
+  // unless ~updates says; a resumed run whose bags were all read keeps the budget it had.
+  std::int64_t bag_target = start + (params_.updates > 0 ? params_.updates : static_cast<std::int64_t>(bag_frames / std::max(1, train_every_)));
+  if (new_bags.empty() && stored_target >= 0) bag_target = stored_target;
+  if (agent_) {
+    state_.sources.insert(state_.sources.end(), new_bags.begin(), new_bags.end());
+    state_.update_target = bag_target;
+    // The bags' frames are in replay/ from here on: a kill no longer needs them read again.
+    if (!new_bags.empty()) checkpoint();
+  }
+  std::int64_t since_ckpt = 0;
+  Progress progress("trainer", params_.live ? 0 : static_cast<std::uint64_t>(std::max<std::int64_t>(0, bag_target)),
+                    std::cout, 10.0, static_cast<std::uint64_t>(std::max<std::int64_t>(0, start)));
   bool fresh_first = true;  // the first live message after bags starts a new stream
-  while (ros::ok()) {
+  while (!stopping()) {
     std::deque<dr_strategy::ExperienceConstPtr> q;
     {
       std::lock_guard<std::mutex> l(queue_mutex_);
@@ -164,29 +200,32 @@ int TrainerNode::run() {
       if (add(*m, fresh_first)) ++live_frames_;
       fresh_first = false;
     }
-    const long long target = bag_updates + static_cast<long long>(live_frames_ / std::max(1, train_every_));
+    const std::int64_t target = bag_target + static_cast<std::int64_t>(live_frames_ / std::max(1, train_every_));
     const std::uint64_t min_frames = params_.min_frames > 0 ? params_.min_frames : 2 * std::max(1, length_);
-    if (agent_ && done < target && replay_->size() >= min_frames) {
+    if (agent_ && agent_->updates() < target && replay_->size() >= min_frames) {
       agent::Metrics mt = agent_->update(*replay_);
-      ++done;
       ++since_ckpt;
       char extra[160];
-      std::snprintf(extra, sizeof extra, "upd %lld wm %.3g img %.3g | frames %llu", static_cast<long long>(start + done),
-                    mt["wm/loss"], mt["wm/image"], static_cast<unsigned long long>(replay_->size()));
-      progress.update(static_cast<std::uint64_t>(done), extra);
-      if (since_ckpt >= params_.checkpoint_every) {
+      std::snprintf(extra, sizeof extra, "upd %lld wm %.3g img %.3g | frames %llu",
+                    static_cast<long long>(agent_->updates()), mt["wm/loss"], mt["wm/image"],
+                    static_cast<unsigned long long>(replay_->size()));
+      progress.update(static_cast<std::uint64_t>(agent_->updates()), extra);
+      if (since_ckpt >= params_.checkpoint_every || run_dir_->checkpointDue(checkpoint_seconds_)) {
         checkpoint();
         since_ckpt = 0;
       }
       continue;
     }
-    if (params_.exit_when_done && done >= bag_updates && q.empty()) break;
+    if (params_.exit_when_done && (!agent_ || agent_->updates() >= bag_target) && q.empty()) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  if (agent_ && since_ckpt > 0) checkpoint();
-  if (agent_) progress.update(static_cast<std::uint64_t>(done), "done", true);
+  if (agent_ && (since_ckpt > 0 || state_.frames != checkpointed_frames_)) checkpoint();
+  if (StopSignals::requested() || !ros::ok())
+    std::cout << "trainer: stopped (" << (StopSignals::requested() ? StopSignals::name() : "shutdown")
+              << "); checkpoint written, restart on the same ~out to resume" << std::endl;
+  if (agent_) progress.update(static_cast<std::uint64_t>(agent_->updates()), "done", true);
   // Let the latched announcement reach subscribers before the node goes away.
-  if (params_.exit_when_done) ros::Duration(1.0).sleep();
+  if (params_.exit_when_done && ros::ok()) ros::Duration(1.0).sleep();
   return 0;
 }
 

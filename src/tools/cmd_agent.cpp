@@ -9,6 +9,8 @@
 #include "commands_agent.hpp"
 #include "dr_strategy/agent/agent.hpp"
 #include "dr_strategy/agent/learner.hpp"
+#include "dr_strategy/agent/run_dir.hpp"
+#include "dr_strategy/core/stop_signals.hpp"
 #include "dr_strategy/sim/make_env.hpp"
 
 namespace drs {
@@ -25,7 +27,17 @@ int cmdTrain(const std::vector<std::string>& argv) {
   o.threads = static_cast<int>(a.integer("threads", 0));
   o.overrides = a.list("set");
   o.final_eval = !a.flag("no-eval");
-  return agent::train(o, std::cout);
+  // SIGINT / SIGTERM: the loop stops after the current step, checkpoints and exits 128 + signal.
+  StopSignals signals;
+  agent::TrainHooks hooks;
+  hooks.stop = [told = false]() mutable {
+    if (!StopSignals::requested()) return false;
+    if (!told) std::cout << StopSignals::name() << ": saving a checkpoint before exiting (again: exit now)" << std::endl;
+    told = true;
+    return true;
+  };
+  hooks.stopped_exit_code = [] { return StopSignals::requested() ? StopSignals::exitCode() : 0; };
+  return agent::train(o, std::cout, hooks);
 }
 
 int cmdEval(const std::vector<std::string>& argv) {

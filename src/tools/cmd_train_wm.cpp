@@ -3,6 +3,7 @@
 
 #include "commands_learn.hpp"
 #include "cmd_args.hpp"
+#include "dr_strategy/core/stop_signals.hpp"
 #include "dr_strategy/learn/wm_tools.hpp"
 
 namespace drs {
@@ -11,7 +12,8 @@ int cmdTrainWm(const std::vector<std::string>& args) {
   const std::string usage =
       "usage: drs train-wm --data DIR --out RUN [--preset cpu|paper|tiny|FILE] [--updates N]\n"
       "                    [--threads K] [--set section.field=value]...\n"
-      "Trains the world model on DIR (from drs collect); resumes if RUN/checkpoint.pt exists.\n"
+      "Trains the world model on DIR (from drs collect); resumes if RUN/checkpoint.pt exists\n"
+      "(with its config.yaml). SIGINT / SIGTERM save a checkpoint before exiting.\n"
       "Writes RUN/config.yaml, RUN/checkpoint.pt, RUN/eval.yaml and RUN/openloop.png.";
   auto a = tool::Args::parse(args, {"data", "out", "preset", "updates", "threads"}, {}, usage);
   learn::TrainWmOptions o;
@@ -22,7 +24,11 @@ int cmdTrainWm(const std::vector<std::string>& args) {
   o.threads = static_cast<int>(a.integer("threads", 0));
   o.overrides = a.sets;
   if (o.updates < 1) throw InvalidInput("--updates: expected >= 1");
-  return learn::trainWorldModel(o, std::cout);
+  // SIGINT / SIGTERM: checkpoint after the current update, then exit 128 + signal.
+  StopSignals signals;
+  o.stop = [] { return StopSignals::requested(); };
+  const int rc = learn::trainWorldModel(o, std::cout);
+  return StopSignals::requested() ? StopSignals::exitCode() : rc;
 }
 
 }  // namespace drs

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "dr_strategy/agent/agent.hpp"
+#include "dr_strategy/agent/landmark_poses.hpp"
 #include "dr_strategy/core/error.hpp"
 
 using namespace drs;
@@ -232,4 +234,53 @@ TEST(Agent, CheckpointRoundTripAndArchitectureCheck) {
     EXPECT_NE(std::string(e.what()).find("landmarks.codes"), std::string::npos) << e.what();
   }
   EXPECT_THROW(b.load("/nonexistent/ckpt.pt"), std::exception);
+}
+
+TEST(LandmarkPoses, MeansSurviveASaveAndBadFilesAreRefused) {
+  LandmarkPoses p(3);
+  p.add(0, {1.0, 2.0, 0.5});
+  p.add(0, {3.0, 4.0, 0.0});
+  p.add(2, {-1.0, 5.0, 0.0});
+  p.add(-1, {9.0, 9.0, 0.0});  // before the first act(): ignored
+  p.add(3, {9.0, 9.0, 0.0});
+  EXPECT_EQ(p.total(), 3u);
+  EXPECT_EQ(p.inUse(), 2);
+  const std::string path = (std::filesystem::temp_directory_path() / "drs_test_landmark_poses.yaml").string();
+  p.save(path);
+  LandmarkPoses q = LandmarkPoses::load(path);
+  ASSERT_EQ(q.size(), 3);
+  EXPECT_EQ(q.count(0), 2u);
+  EXPECT_EQ(q.count(1), 0u);
+  EXPECT_DOUBLE_EQ(q.mean(0).x, 2.0);
+  EXPECT_DOUBLE_EQ(q.mean(0).y, 3.0);
+  EXPECT_DOUBLE_EQ(q.mean(2).y, 5.0);
+  std::ofstream(path) << "sum_x: [1, 2]\nsum_y: [1]\ncount: [1, 1]\n";
+  EXPECT_THROW(LandmarkPoses::load(path), ConfigError);
+  std::filesystem::remove(path);
+}
+
+TEST(Agent, CuriosityComputedForServingLeavesTheRunUnchanged) {
+  auto [run, cfg] = tiny();
+  auto replay = syntheticReplay(run.world_model.image_size, 400, 3);
+  auto once = [&](bool compute, std::vector<double>* curiosity) {
+    Agent a(run, cfg);
+    a.update(replay);
+    if (compute) *curiosity = a.computeCuriosity();
+    a.beginExplore();
+    std::vector<std::vector<float>> actions;
+    Image img(run.world_model.image_size, run.world_model.image_size);
+    for (int i = 0; i < 10; ++i) actions.push_back(a.act(img, i == 0));
+    return actions;
+  };
+  std::vector<double> c;
+  const auto plain = once(false, nullptr);
+  const auto with = once(true, &c);
+  ASSERT_EQ(static_cast<int>(c.size()), Agent(run, cfg).numLandmarks());
+  double sum = 0;
+  for (double v : c) {
+    EXPECT_GE(v, 0.0);
+    sum += v;
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-9);
+  EXPECT_EQ(plain, with);
 }

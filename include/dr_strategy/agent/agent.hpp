@@ -68,6 +68,9 @@ class Agent {
 
   /// Curiosity of every landmark (sums to 1), as computed at the last pick (empty before).
   std::vector<double> curiosity() const;
+  /// Curiosity of every landmark computed now from the model (for a loaded agent that has not
+  /// explored, e.g. when serving); draws from its own generator, so nothing else changes.
+  std::vector<double> computeCuriosity();
   /// Decoded images of every landmark (rgb8, the model's image size).
   std::vector<Image> landmarkImages();
   /// Landmark index of the current latent state (-1 before the first act()).

@@ -105,6 +105,7 @@ struct TrainConfig {
   int train_every = 10;           ///< env frames per update of every module
   int eval_every = 0;             ///< frames between evaluations (0 = only at the end)
   int checkpoint_every = 25000;   ///< frames between checkpoints
+  double checkpoint_seconds = 60; ///< also checkpoint when this much wall time passed (0: off)
   int eval_trials = 0;            ///< trials per goal (0 = the world's)
   int replay_chunk = 1000;        ///< steps per replay chunk file in the run directory
   /// Frames between world-model fidelity measurements into metrics.jsonl (0 = none): the newest

@@ -2,8 +2,8 @@
 // The paper's training loop and the evaluation over a world's goal set, ROS-free. The ROS nodes
 // and the drs tool call these same functions.
 //
-// Libraries: trainOnEnv, runConfigs and loadRun are in drs_agent (no sim: the agent node trains
-// over the ROS simulator with them); train (trainOnEnv over makeEnv) and evaluate (map PNGs of
+// Libraries: trainOnEnv and runConfigs are in drs_agent (no sim: the agent node trains over the
+// ROS simulator with them; the run directory is agent/run_dir.hpp); train (trainOnEnv over makeEnv) and evaluate (map PNGs of
 // the sim's worlds) are in drs_train.
 #include <cstdint>
 #include <functional>
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "dr_strategy/agent/agent.hpp"
+#include "dr_strategy/agent/run_dir.hpp"
 #include "dr_strategy/core/env.hpp"
 #include "dr_strategy/core/eval_report.hpp"
 
@@ -51,17 +52,15 @@ struct TrainHooks {
   std::function<void(const std::string& checkpoint)> on_checkpoint;
   /// Polled every step: true ends the run early (a checkpoint is written, no final evaluation).
   std::function<bool()> stop;
+  /// The exit code trainOnEnv returns after a stop (none: 0), e.g. 130 after SIGINT.
+  std::function<int()> stopped_exit_code;
   /// Periodic (train.eval_every) and final evaluations writing to `dir`; none if empty.
   std::function<EvalReport(Agent&, const std::string& dir)> evaluate;
 };
 
-/// The run config of `o`: the run directory's stored config when resuming (o.overrides on top),
-/// else the preset with overrides, o.kind and o.seed applied.
+/// The run config of `o` (RunDir::configs of o.out): the run directory's stored config when
+/// resuming (o.overrides on top), else the preset with overrides, o.kind and o.seed applied.
 std::pair<learn::RunConfig, AgentConfig> runConfigs(const TrainOptions& o);
-/// A run's stored config.yaml with overrides on top. Agent fields the file predates take their
-/// defaults (what they parse to when missing), so that they can be overridden too.
-std::pair<learn::RunConfig, AgentConfig> storedConfigs(const std::string& config_path,
-                                                       const std::vector<std::string>& overrides = {});
 
 /// Imagination fidelity of the agent's world model (learn/fidelity.hpp, k = 1, 5, 15) on the
 /// newest replay steps (2,000 or a tenth, whichever is less: barely trained on yet), poses read
@@ -71,16 +70,16 @@ Metrics replayFidelity(Agent& agent, const ReplayBuffer& replay);
 
 /// The paper's loop over any env (an in-process world or the ROS simulator): seed frames of
 /// random actions, then the agent acts and every train_every frames updates every module;
-/// replay chunks, checkpoints, state.yaml and metrics.jsonl in o.out; resumes a run directory.
+/// replay chunks, checkpoints (every checkpoint_every frames, every checkpoint_seconds and at
+/// the end or a stop), state.yaml and metrics.jsonl in o.out; resumes a run directory (RunDir).
 /// o.world names the run (kept in state.yaml). Returns the process exit code.
 int trainOnEnv(const TrainOptions& o, Env& env, std::ostream& out, const TrainHooks& hooks = {});
 
 /// Runs (or resumes) a training run on makeEnv(o.world); prints progress; writes checkpoints,
-/// replay chunks, the merged config and, at the end, the evaluation. Returns the exit code.
-int train(const TrainOptions& o, std::ostream& out);
+/// replay chunks, the merged config and, at the end, the evaluation (hooks.evaluate, if unset:
+/// evaluate() on a fresh env of the world). Returns the exit code.
+int train(const TrainOptions& o, std::ostream& out, TrainHooks hooks = {});
 
-/// Loads the agent of a run directory (its config.yaml and checkpoint.pt).
-std::unique_ptr<Agent> loadRun(const std::string& run_dir, int threads = 0);
 
 /// Every goal of `env`, `trials` times each (0 = the world's), from the world's start (reset with
 /// seed + trial), each trial a reachGoal with the world's rule and step limit. Writes eval.json,

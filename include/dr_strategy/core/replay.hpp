@@ -44,6 +44,14 @@ struct ReplayLoadReport {
   int chunks_loaded = 0;   ///< chunk files read
   int chunks_skipped = 0;  ///< truncated or corrupt chunk files skipped with a warning
   std::uint64_t steps = 0; ///< steps read from disk (before dropping beyond capacity)
+  std::uint64_t steps_dropped = 0;  ///< steps on disk beyond the mark load() was given, not read
+};
+
+/// Where a saved replay stream ends (what a checkpoint covers): every chunk file before
+/// `chunk`, and the first `steps` steps of chunk file `chunk` (0: none of it).
+struct ReplayMark {
+  std::uint64_t chunk = 0;  ///< index of the chunk file that holds the end
+  std::uint64_t steps = 0;  ///< steps of that chunk file within the mark
 };
 
 /// Ring buffer of steps. Step g (a global index counted from the first step this buffer got) holds
@@ -112,12 +120,18 @@ class ReplayBuffer {
   /// chunks already there. Does not load them.
   void setSaveDir(const std::string& dir);
   /// Writes the open (incomplete) chunk too; a later save of the same chunk replaces it.
-  void flush();
-  /// Appends every chunk file in `dir` in file order (the oldest dropped beyond capacity).
+  /// Returns where the saved stream now ends (the save directory holds every step added).
+  ReplayMark flush();
+  /// Appends every chunk file in `dir` in file order (the oldest dropped beyond capacity), or,
+  /// with `upto`, only the steps before that mark (the steps after it are counted as dropped).
   /// Truncated or corrupt chunks are skipped with a warning on stderr and counted; the step
   /// after a gap (skipped or missing chunk) is marked is_first. A valid chunk with another image
   /// size or action dimension throws DataError naming the file.
-  ReplayLoadReport load(const std::string& dir);
+  ReplayLoadReport load(const std::string& dir, const ReplayMark* upto = nullptr);
+  /// After load(dir, &mark): deletes the chunk files of `dir` beyond `mark` and saves the steps
+  /// added from now on after the mark (the mark's chunk file is rewritten with the steps it
+  /// kept and the new ones), so that the directory never holds steps the mark does not cover.
+  void resumeSaving(const std::string& dir, const ReplayMark& mark);
 
   /// Image size, action dimension and (if not null) ground-truth floats per step of the first
   /// valid chunk in `dir`; false if none. Chunks written before ground truth was kept have 0.
@@ -149,6 +163,7 @@ class ReplayBuffer {
   std::string save_dir_;
   std::uint64_t next_chunk_ = 0;    ///< file index of the open chunk
   std::uint64_t chunk_origin_ = 0;  ///< global index where the open chunk starts
+  std::uint64_t last_loaded_chunk_ = 0, last_loaded_steps_ = 0;  ///< the last chunk file load() read
 };
 
 }  // namespace drs

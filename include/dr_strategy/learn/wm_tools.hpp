@@ -2,6 +2,7 @@
 // Torch-free entry points of the world-model tools (drs train-wm, drs bench wm), so that the
 // drs tool's command files compile without libtorch headers.
 #include <ostream>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,10 +18,13 @@ struct TrainWmOptions {
   int updates = 1000;                  ///< total updates of the run (a resumed run continues)
   int threads = 0;                     ///< torch threads (0 = from the preset)
   std::vector<std::string> overrides;  ///< "a.b.c=value" applied to the preset
+  std::function<bool()> stop;          ///< polled every update: true checkpoints and returns 0
 };
 
 /// Trains (or resumes) a world model, prints progress, checkpoints, and ends with the open-loop
-/// evaluation on held-out sequences and a PNG strip. Returns the process exit code.
+/// evaluation on held-out sequences and a PNG strip. The run directory is core's RunDirectory:
+/// temp files of an interrupted write are removed (and reported); a resumed run keeps its stored
+/// config.yaml (overrides on top). Returns the process exit code.
 int trainWorldModel(const TrainWmOptions& o, std::ostream& out);
 
 /// The data a `drs train-wm` run trained on (RUN/train_wm.yaml): its replay directory and the

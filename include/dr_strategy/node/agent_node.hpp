@@ -45,6 +45,8 @@ struct AgentNodeParams {
   int images_every = 1000;             ///< ~images_every (train): frames between landmark images
   int wait_for_subscribers = 0;        ///< ~wait_for_subscribers (train): wait up to 30 s for this
                                        ///< many `experience` subscribers (a recorder) before starting
+  std::vector<std::string> shutdown_when_done;  ///< ~shutdown_when_done (train): nodes to shut down
+                                                ///< when training ends (train.launch: the others)
   /// Reads the private parameters; throws ConfigError on a bad value.
   static AgentNodeParams fromParams(const ros::NodeHandle& pnh);
 };
@@ -78,6 +80,9 @@ class AgentNode {
   bool onService(dr_strategy::ReachGoalImage::Request& req, dr_strategy::ReachGoalImage::Response& res);
   void onAction(const dr_strategy::ReachGoalImageGoalConstPtr& goal);
   void onCheckpoint(const std_msgs::StringConstPtr& msg);
+  /// Serve: publishes the landmarks (placed by the run's landmark_poses.yaml, coloured by the
+  /// loaded model's curiosity) and their images.
+  void showRun();
   /// Loads a checkpoint into the serving agent (the GoalServer's loader: no goal runs); logs and
   /// keeps the old one on error.
   void loadCheckpoint(const std::string& path);
@@ -94,11 +99,16 @@ class AgentNode {
   std::unique_ptr<agent::GoalServer> server_;  ///< serve mode: one goal at a time
   std::unique_ptr<AgentVizPublishers> viz_;
   std::mutex viz_mutex_;                  ///< markers are published from the goal's and the callbacks' threads
+  std::vector<double> serve_curiosity_;   ///< serve: the loaded model's landmark curiosity
   ros::ServiceServer service_;
   std::unique_ptr<actionlib::SimpleActionServer<dr_strategy::ReachGoalImageAction>> action_;
   ros::Subscriber checkpoint_sub_;
   ros::Publisher experience_pub_, checkpoint_pub_, loaded_pub_;
   std::uint64_t goals_served_ = 0, goals_reached_ = 0;  ///< under viz_mutex_
 };
+
+/// Asks each named node (resolved like a topic) to shut down through its slave API; nodes that
+/// are not running are skipped.
+void shutdownNodes(const std::vector<std::string>& names, const std::string& reason);
 
 }  // namespace drs

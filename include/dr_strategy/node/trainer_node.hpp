@@ -13,6 +13,7 @@
 
 #include "dr_strategy/Experience.h"
 #include "dr_strategy/agent/agent.hpp"
+#include "dr_strategy/agent/run_dir.hpp"
 #include "dr_strategy/core/replay.hpp"
 
 namespace drs {
@@ -37,7 +38,9 @@ struct TrainerParams {
   static TrainerParams fromParams(const ros::NodeHandle& pnh);
 };
 
-/// The trainer. Single learner thread (run()); the live subscriber only queues messages.
+/// The trainer. Single learner thread (run()); the live subscriber only queues messages. Its
+/// run directory (agent::RunDir) holds the replay it received, so a restart after any kill
+/// resumes networks and replay, and skips the bags that replay already holds.
 class TrainerNode {
  public:
   TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, const TrainerParams& params);
@@ -46,7 +49,10 @@ class TrainerNode {
 
  private:
   void onExperience(const dr_strategy::ExperienceConstPtr& msg);
-  /// Adds one message to replay (creating the agent on the first); false if refused.
+  /// Opens the run directory: resumes it, or starts a new run acting in `action_dim` dimensions
+  /// whose messages carry `state_dim` floats of ground truth (pose and joints).
+  void open(int action_dim, int state_dim, const std::string& world);
+  /// Adds one message to replay (opening the run on the first); false if refused.
   bool add(const dr_strategy::Experience& m, bool force_first);
   void checkpoint();
 
@@ -56,9 +62,13 @@ class TrainerNode {
   ros::Publisher checkpoint_pub_;
   std::mutex queue_mutex_;
   std::deque<dr_strategy::ExperienceConstPtr> queue_;
+  std::unique_ptr<agent::RunDir> run_dir_;
+  RunState state_;                      ///< frames received (all sessions), bags read, bag budget
+  std::uint64_t checkpointed_frames_ = 0;
   std::unique_ptr<agent::Agent> agent_;
   std::unique_ptr<ReplayBuffer> replay_;
   int image_size_ = 0, train_every_ = 10, length_ = 0;
+  double checkpoint_seconds_ = 60;
   std::uint64_t live_frames_ = 0, refused_ = 0;
   std::string last_caller_;
 };
