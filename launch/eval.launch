@@ -8,6 +8,7 @@
   <arg name="image_size" default="$(eval {'tiny': 16, 'cpu': 32, 'paper': 64}.get(arg('preset'), 64))"/>
   <arg name="trials" default="0" doc="trials per goal (0: the world's)"/>
   <arg name="max_steps" default="0" doc="steps per trial (0: the world's limit)"/>
+  <arg name="starts" default="world" doc="world: the world's start; near:R: R units from each goal, achiever only"/>
   <arg name="threads" default="0"/>
   <arg name="out" default="$(arg run)/eval_ros"/>
   <arg name="rviz" default="false"/>
@@ -22,5 +23,6 @@
     <param name="out" value="$(arg out)"/>
     <param name="trials" value="$(arg trials)"/>
     <param name="max_steps" value="$(arg max_steps)"/>
+    <param name="starts" value="$(arg starts)"/>
   </node>
 </launch>

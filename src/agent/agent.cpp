@@ -303,7 +303,7 @@ struct Agent::Impl {
     return std::vector<float>(cpu.data_ptr<float>(), cpu.data_ptr<float>() + A);
   }
 
-  void beginGoal(const Image& goal) {
+  void beginGoal(const Image& goal, bool achiever_only) {
     torch::NoGradGuard ng;
     goal_embed = encodeImage(goal);
     lm_deters = landmarks->landmarkDeters();
@@ -315,7 +315,7 @@ struct Agent::Impl {
       s = rssm().obsStep(s, zero, goal_embed, first, false).post;
     }
     goal_cond = achiever->deterGoals() ? s.deter : goal_embed;
-    strategy.beginGoal(static_cast<int>(landmarks->assign(s.deter).item<int64_t>()));
+    strategy.beginGoal(static_cast<int>(landmarks->assign(s.deter).item<int64_t>()), achiever_only);
   }
 
   std::string configText() const {
@@ -386,7 +386,7 @@ std::int64_t Agent::updates() const { return impl_->updates; }
 
 void Agent::beginExplore() { impl_->strategy.beginExplore(); }
 
-void Agent::beginGoal(const Image& goal) { impl_->beginGoal(goal); }
+void Agent::beginGoal(const Image& goal, bool achiever_only) { impl_->beginGoal(goal, achiever_only); }
 
 std::vector<float> Agent::act(const Image& obs, bool is_first, bool sample) {
   return impl_->act(obs, is_first, sample);

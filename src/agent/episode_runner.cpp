@@ -20,7 +20,7 @@ GoalTrace reachGoal(Env& env, Agent& agent, const GoalTarget& goal, const Observ
                     const GoalLimits& limits, const GoalObserver& observer) {
   const int max_steps = limits.max_steps > 0 ? limits.max_steps : env.goalStepLimit();
   GoalTrace tr;
-  agent.beginGoal(goal.image);
+  agent.beginGoal(goal.image, limits.achiever_only);
   Observation obs = start;
   tr.states.push_back(obs.state);
   tr.phases.push_back(agent.info().phase);
@@ -63,7 +63,7 @@ GoalTrace reachGoal(Env& env, Agent& agent, const GoalTarget& goal, const Observ
     tr.phases.push_back(agent.info().phase);
   }
   const ActInfo& inf = agent.info();
-  tr.landmark = agent.config().strategy.strategic_achieve ? inf.landmark : -1;
+  tr.landmark = agent.config().strategy.strategic_achieve && !limits.achiever_only ? inf.landmark : -1;
   tr.switch_step = inf.switch_step;
   tr.highway_arrived = inf.highway_arrived;
   return tr;

@@ -24,22 +24,29 @@ int train(const TrainOptions& o, std::ostream& out, TrainHooks hooks) {
   const int trials = cfg.train.eval_trials;
   if (!hooks.evaluate) hooks.evaluate = [&](Agent& agent, const std::string& dir) {
     auto eval_env = makeEnv(o.world, eo);
-    return evaluate(agent, *eval_env, trials, dir, out, o.seed);
+    EvalOptions eval;
+    eval.trials = trials;
+    eval.seed = o.seed;
+    return evaluate(agent, *eval_env, eval, dir, out);
   };
   return trainOnEnv(o, *env, out, hooks);
 }
 
-EvalReport evaluate(Agent& agent, Env& env, int trials, const std::string& out_dir, std::ostream& out,
-                    std::uint64_t seed) {
-  if (trials <= 0) trials = env.goalTrials();
-  EvalReport rep(env.name());
-  out << "evaluating " << env.goals().size() << " goals x " << trials << " trials, " << env.goalStepLimit()
-      << " steps each" << std::endl;
+EvalReport evaluate(Agent& agent, Env& env, const EvalOptions& o, const std::string& out_dir, std::ostream& out) {
+  const int trials = o.trials > 0 ? o.trials : env.goalTrials();
+  const bool near = o.near_radius > 0;
+  GoalLimits limits;
+  limits.max_steps = o.max_steps;
+  limits.achiever_only = near;
+  EvalReport rep(env.name(), startsText(o.near_radius));
+  out << "evaluating " << env.goals().size() << " goals x " << trials << " trials, "
+      << (o.max_steps > 0 ? o.max_steps : env.goalStepLimit()) << " steps each, from "
+      << (near ? startsText(o.near_radius) + " starts (achiever only)" : "the world's start") << std::endl;
   for (const Goal& g : env.goals()) {
     GoalTarget target{env.renderState(g.state), g};
     for (int t = 0; t < trials; ++t) {
-      const Observation start = env.reset(seed + t);
-      rep.add(g.name, g.state.pose, reachGoal(env, agent, target, start, GoalLimits{}));
+      const Observation start = near ? env.resetNear(g, o.near_radius, o.seed + t) : env.reset(o.seed + t);
+      rep.add(g.name, g.state.pose, reachGoal(env, agent, target, start, limits));
     }
     out << rep.goalLine(rep.goals().size() - 1) << std::flush;
   }

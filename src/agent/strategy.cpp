@@ -11,12 +11,13 @@ void Strategy::beginExplore() {
   info_.phase = Phase::Explorer;
 }
 
-void Strategy::beginGoal(int goal_landmark) {
+void Strategy::beginGoal(int goal_landmark, bool achiever_only) {
   info_ = ActInfo{};
   info_.landmark = goal_landmark;
   goal_mode_ = true;
-  setPhase(cfg_.strategic_achieve ? Phase::Highway : Phase::Achiever);
-  if (!cfg_.strategic_achieve) info_.switch_step = 0;
+  const bool highway = cfg_.strategic_achieve && !achiever_only;
+  setPhase(highway ? Phase::Highway : Phase::Achiever);
+  if (!highway) info_.switch_step = 0;
 }
 
 void Strategy::setPhase(Phase p) {

@@ -19,6 +19,11 @@ void checkAction(const std::vector<float>& action, int dim) {
   }
 }
 
+Observation Env::resetNear(const Goal& goal, double radius, std::uint64_t) {
+  throw InvalidInput(name() + " cannot start near a goal (goal " + goal.name + ", radius " + std::to_string(radius) +
+                     "): it has no poses to place the agent at");
+}
+
 double wrapAngle(double a) {
   a = std::fmod(a + M_PI, 2 * M_PI);
   if (a <= 0) a += 2 * M_PI;

@@ -80,18 +80,19 @@ Image AgentNode::goalImage(const sensor_msgs::Image& msg) const {
   }
 }
 
-agent::GoalLimits AgentNode::limits(int max_steps, double reach_distance) const {
+agent::GoalLimits AgentNode::limits(int max_steps, double reach_distance, bool achiever_only) const {
   agent::GoalLimits l;
   l.max_steps = max_steps > 0 ? max_steps : params_.max_steps;  // 0 (both): the world's
   l.reach_distance = reach_distance == 0 ? params_.reach_distance : reach_distance;
+  l.achiever_only = achiever_only;
   return l;
 }
 
-agent::ServeResult AgentNode::serveGoal(agent::GoalCaller caller, const sensor_msgs::Image& msg, int max_steps,
-                                        double reach_distance, const std::function<bool()>& stop,
+agent::ServeResult AgentNode::serveGoal(agent::GoalCaller caller, const sensor_msgs::Image& msg,
+                                        const agent::GoalLimits& limits, const std::function<bool()>& stop,
                                         const std::function<void(const agent::ActInfo&, int, const Pose2&)>& feedback) {
   const Image goal = goalImage(msg);
-  agent::ServeResult r = server_->serve(caller, agent::GoalTarget{goal, std::nullopt}, limits(max_steps, reach_distance), stop,
+  agent::ServeResult r = server_->serve(caller, agent::GoalTarget{goal, std::nullopt}, limits, stop,
                                         [&](const agent::GoalStep& s) {
                                           std::lock_guard<std::mutex> l(viz_mutex_);
                                           if (s.step == 0) {
@@ -135,7 +136,8 @@ bool AgentNode::onService(dr_strategy::ReachGoalImage::Request& req, dr_strategy
     return true;
   }
   try {
-    agent::ServeResult r = serveGoal(agent::GoalCaller::Service, req.goal, req.max_steps, req.reach_distance,
+    agent::ServeResult r = serveGoal(agent::GoalCaller::Service, req.goal,
+                                     limits(req.max_steps, req.reach_distance, req.achiever_only),
                                      [] { return !ros::ok(); }, nullptr);
     if (!r.accepted) {
       res.message = r.refusal;
@@ -161,7 +163,7 @@ void AgentNode::onAction(const dr_strategy::ReachGoalImageGoalConstPtr& goal) {
   }
   try {
     agent::ServeResult r = serveGoal(
-        agent::GoalCaller::Action, goal->goal, goal->max_steps, goal->reach_distance,
+        agent::GoalCaller::Action, goal->goal, limits(goal->max_steps, goal->reach_distance, goal->achiever_only),
         [this] { return action_->isPreemptRequested() || !ros::ok(); },
         [this](const agent::ActInfo& inf, int step, const Pose2& pose) {
           dr_strategy::ReachGoalImageFeedback fb;

@@ -6,6 +6,7 @@
 // core's EvalReport, as drs eval's; goals.png and landmarks.png are written to ~out too.
 //
 // Params: ~out (dir, default eval), ~trials (0: the world's), ~seed, ~max_steps (0: the world's),
+// ~starts ("world", or "near:R": every trial R units from its goal, achiever only, as drs eval),
 // ~simulator (namespace, default simulator), ~action (default reach_goal_image), ~world (for the
 // map; default the simulator's world_name), ~landmark_images (topic, default
 // dr_strategy/landmark_images).
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
   const std::string lm_topic = pnh.param<std::string>("landmark_images", "dr_strategy/landmark_images");
   int trials = pnh.param("trials", 0), seed = pnh.param("seed", 0), max_steps = pnh.param("max_steps", 0);
   try {
+    const double near = drs::parseStarts(pnh.param<std::string>("starts", "world"));
     const std::string goals_srv = nh.resolveName(sim) + "/eval_goals", reset_srv = nh.resolveName(sim) + "/reset";
     if (!ros::service::waitForService(goals_srv, ros::Duration(60)))
       throw std::runtime_error(goals_srv + " not available after 60 s (is the simulator running?)");
@@ -59,29 +61,33 @@ int main(int argc, char** argv) {
     std::string world;
     ros::NodeHandle simnh(nh.resolveName(sim));
     if (!pnh.getParam("world", world) && !simnh.getParam("world", world)) simnh.getParam("world_name", world);
-    std::printf("evaluating %zu goals x %d trials, %d steps each (through %s)\n", R.goals.size(), trials, max_steps,
+    std::printf("evaluating %zu goals x %d trials, %d steps each, from %s (through %s)\n", R.goals.size(), trials,
+                max_steps, near > 0 ? (drs::startsText(near) + " starts (achiever only)").c_str() : "the world's start",
                 nh.resolveName(action).c_str());
     std::fflush(stdout);
     std::string world_name;
     simnh.getParam("world_name", world_name);
-    drs::EvalReport report(world_name);
+    drs::EvalReport report(world_name, drs::startsText(near));
     for (size_t gi = 0; gi < R.goals.size() && ros::ok(); ++gi) {
       const auto& g = R.goals[gi];
       const drs::Pose2 gp = drs::fromPoseMsg(g.pose);
       for (int t = 0; t < trials && ros::ok(); ++t) {
         dr_strategy::Reset rs;
         rs.request.seed = static_cast<std::uint64_t>(seed + t);
+        rs.request.near_radius = near;
+        rs.request.near_goal = static_cast<int>(gi);
         if (!ros::service::call(reset_srv, rs) || !rs.response.success)
           throw std::runtime_error(reset_srv + " failed: " + rs.response.message);
         drs::TrialRecord tr;
         tr.states.push_back(drs::WorldState{drs::fromPoseMsg(rs.response.observation.pose), {}});
-        tr.phases.push_back(drs::Phase::Highway);
+        tr.phases.push_back(near > 0 ? drs::Phase::Achiever : drs::Phase::Highway);
         std::mutex m;
         int success_step = -1;
         dr_strategy::ReachGoalImageGoal goal;
         goal.goal = g.image;
         goal.max_steps = max_steps;
         goal.reach_distance = -1;  // run until ground-truth success or the step limit
+        goal.achiever_only = near > 0;
         ac.sendGoal(goal, {}, {}, [&](const dr_strategy::ReachGoalImageFeedbackConstPtr& fb) {
           std::lock_guard<std::mutex> l(m);
           if (success_step >= 0) return;

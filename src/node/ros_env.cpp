@@ -93,6 +93,22 @@ Observation RosEnv::reset(std::uint64_t seed) {
   return o;
 }
 
+Observation RosEnv::resetNear(const Goal& goal, double radius, std::uint64_t seed) {
+  int index = -1;
+  for (size_t i = 0; i < goals_.size(); ++i)
+    if (goals_[i].name == goal.name) index = static_cast<int>(i);
+  if (index < 0) throw InvalidInput("goal " + goal.name + " is not one of the simulator's goals");
+  dr_strategy::Reset srv;
+  srv.request.seed = seed;
+  srv.request.near_radius = radius;
+  srv.request.near_goal = index;
+  clients_->call(clients_->reset, srv, "reset");
+  if (!srv.response.success) throw InvalidInput("simulator refused a near start: " + srv.response.message);
+  Observation o = fromObsMsg(srv.response.observation, image_size_);
+  state_ = o.state;
+  return o;
+}
+
 Observation RosEnv::step(const std::vector<float>& action) {
   checkAction(action, action_dim_);
   dr_strategy::Step srv;

@@ -245,7 +245,15 @@ bool SimulatorNode::onStep(dr_strategy::Step::Request& req, dr_strategy::Step::R
 
 bool SimulatorNode::onReset(dr_strategy::Reset::Request& req, dr_strategy::Reset::Response& res) {
   try {
-    Observation o = env_->reset(req.seed);
+    Observation o;
+    if (req.near_radius != 0) {  // negative or NaN: refused by resetNear
+      const int n = static_cast<int>(env_->goals().size());
+      if (req.near_goal < 0 || req.near_goal >= n)
+        throw InvalidInput("near_goal " + std::to_string(req.near_goal) + " out of range 0.." + std::to_string(n - 1));
+      o = env_->resetNear(env_->goals()[req.near_goal], req.near_radius, req.seed);
+    } else {
+      o = env_->reset(req.seed);
+    }
     ++ticks_;
     last_pose_ = o.state.pose;
     res.observation = publish(o);

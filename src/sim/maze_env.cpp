@@ -19,10 +19,10 @@ MazeEnv::MazeEnv(WorldSpec spec, int image_size) : WorldEnv(std::move(spec), ima
 
 MazeEnv::~MazeEnv() = default;
 
-void MazeEnv::placeAtStart() {
+void MazeEnv::placeAt(const Pose2& pose) {
   state_ = WorldState{};
-  state_.pose = spec_.start;
-  ball_->place(spec_.start.x, spec_.start.y);
+  state_.pose = pose;
+  ball_->place(pose.x, pose.y);
 }
 
 void MazeEnv::advance(const std::vector<float>& a) {

@@ -1,5 +1,7 @@
 #include <cmath>
 #include <iostream>
+#include <random>
+#include <string>
 
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/sim/envs.hpp"
@@ -48,6 +50,40 @@ Observation WorldEnv::reset(std::uint64_t seed) {
   return observe(true, false);
 }
 
+void WorldEnv::placeAt(const Pose2&) {
+  throw InvalidInput(spec_.name + " has no poses to place the agent at");
+}
+
+Observation WorldEnv::resetNear(const Goal& goal, double radius, std::uint64_t seed) {
+  if (spec_.type == WorldType::Kitchen) return Env::resetNear(goal, radius, seed);
+  if (!(radius > 0) || !std::isfinite(radius))
+    throw InvalidInput("near-start radius must be a positive number, got " + std::to_string(radius));
+  const double r = spec_.type == WorldType::Rooms ? spec_.rooms.agent_radius : spec_.maze.ball_radius;
+  const Pose2& g = goal.state.pose;
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a of the goal's name: each goal its own places
+  for (unsigned char c : goal.name) h = (h ^ c) * 1099511628211ull;
+  std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull ^ h);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  const int n = std::max(1, static_cast<int>(std::ceil(radius / 0.05)));
+  for (int attempt = 0; attempt < 10000; ++attempt) {
+    const double a = angle(rng), yaw = angle(rng);
+    const double x = g.x + radius * std::cos(a), y = g.y + radius * std::sin(a);
+    bool clear = true;
+    for (int i = 0; i <= n && clear; ++i) {
+      const double f = static_cast<double>(i) / n;
+      clear = isFree(spec_, x + f * (g.x - x), y + f * (g.y - y), r);
+    }
+    if (!clear) continue;
+    seed_ = seed;
+    steps_ = 0;
+    next_is_first_ = false;
+    placeAt(Pose2{x, y, yaw});
+    return observe(true, false);
+  }
+  throw InvalidInput("no free place " + std::to_string(radius) + " units from goal " + goal.name + " of " +
+                     spec_.name + " with a clear line to it");
+}
+
 Observation WorldEnv::step(const std::vector<float>& action) {
   checkAction(action, actionDim());
   advance(action);
@@ -69,9 +105,9 @@ RoomsEnv::RoomsEnv(WorldSpec spec, int image_size) : WorldEnv(std::move(spec), i
 
 RoomsEnv::~RoomsEnv() = default;
 
-void RoomsEnv::placeAtStart() {
+void RoomsEnv::placeAt(const Pose2& pose) {
   state_ = WorldState{};
-  state_.pose = spec_.start;
+  state_.pose = pose;
 }
 
 void RoomsEnv::advance(const std::vector<float>& a) {

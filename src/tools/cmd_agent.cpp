@@ -10,6 +10,7 @@
 #include "dr_strategy/agent/agent.hpp"
 #include "dr_strategy/agent/learner.hpp"
 #include "dr_strategy/agent/run_dir.hpp"
+#include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/stop_signals.hpp"
 #include "dr_strategy/sim/make_env.hpp"
 
@@ -41,7 +42,13 @@ int cmdTrain(const std::vector<std::string>& argv) {
 }
 
 int cmdEval(const std::vector<std::string>& argv) {
-  Args a(argv, {"run", "world", "trials", "out", "threads", "seed"});
+  Args a(argv, {"run", "world", "trials", "out", "threads", "seed", "starts", "steps"});
+  agent::EvalOptions eval;
+  eval.trials = static_cast<int>(a.integer("trials", 0));
+  eval.seed = static_cast<std::uint64_t>(a.integer("seed", 0));
+  eval.near_radius = parseStarts(a.str("starts", "world"));
+  eval.max_steps = static_cast<int>(a.integer("steps", 0));
+  if (eval.max_steps < 0) throw InvalidInput("--steps must be >= 0 (0: the world's limit)");
   const std::string run = a.str("run");
   auto ag = agent::loadRun(run, static_cast<int>(a.integer("threads", 0)));
   std::string world = a.str("world", "");
@@ -52,9 +59,10 @@ int cmdEval(const std::vector<std::string>& argv) {
   EnvOptions eo;
   eo.image_size = ag->imageSize();
   auto env = makeEnv(world, eo);
-  agent::EvalReport r = agent::evaluate(*ag, *env, static_cast<int>(a.integer("trials", 0)),
-                                        a.str("out", run + "/eval"), std::cout,
-                                        static_cast<std::uint64_t>(a.integer("seed", 0)));
+  std::string starts = startsText(eval.near_radius);  // eval/ or eval_near_3/
+  std::replace(starts.begin(), starts.end(), ':', '_');
+  const std::string dflt = run + (eval.near_radius > 0 ? "/eval_" + starts : "/eval");
+  agent::EvalReport r = agent::evaluate(*ag, *env, eval, a.str("out", dflt), std::cout);
   std::cout << "success_rate=" << r.successRate() << std::endl;
   return 0;
 }

@@ -7,7 +7,7 @@ namespace drs {
 
 /// drs train --world W --preset P --agent K --frames N --seed S --out RUN [--threads T] [--set a.b=v]...
 int cmdTrain(const std::vector<std::string>& args);
-/// drs eval --run RUN [--world W] [--trials N] [--out DIR] [--threads T]
+/// drs eval --run RUN [--world W] [--trials N] [--starts world|near:R] [--steps N] [--out DIR] [--threads T]
 int cmdEval(const std::vector<std::string>& args);
 /// drs bench agent [--preset P] [--updates N] [--warmup N] [--threads T] [--set a.b=v]...
 int cmdBenchAgent(const std::vector<std::string>& args);
@@ -33,8 +33,10 @@ inline bool dispatchAgent(const std::string& cmd, const std::vector<std::string>
   "        [--threads T] [--set a.b=v]... [--no-eval]\n"                                           \
   "        the paper's training loop (resumes RUN if it holds a checkpoint); evaluates at the end\n" \
   "        agents: drstrategy lexa lexa_explore no_strategic_explore no_strategic_achieve no_focused\n" \
-  "  eval --run RUN [--world W] [--trials N] [--out DIR] [--threads T]\n"                          \
-  "        every goal of the world, trials each; per-goal table, eval.json, map.png, landmarks.png\n" \
+  "  eval --run RUN [--world W] [--trials N] [--starts world|near:R] [--steps N] [--out DIR]\n"  \
+  "        [--threads T] [--seed S]\n"                                                              \
+  "        every goal of the world, trials each; per-goal table, eval.json, map.png, landmarks.png;\n" \
+  "        near:R starts every trial R units from its goal, achiever only (RUN/eval_near_R)\n"      \
   "  fidelity --run RUN [--data DIR] [--probe-data DIR] [--out DIR] [--context 5] [--sample]\n"   \
   "        imagination fidelity in world units (pose error, share of the true move, image MSE)\n" \
   "  bench agent [--preset cpu] [--updates 10] [--warmup 2] [--threads 2] [--set a.b=v]... [--trace F]\n" \

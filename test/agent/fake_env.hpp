@@ -26,6 +26,13 @@ class FakeEnv : public Env {
     resets_++;
     return place(Pose2{5, 5, 0});
   }
+  /// Near starts: `radius` from the goal at an angle of seed radians, clamped to the square.
+  Observation resetNear(const Goal& g, double radius, std::uint64_t seed) override {
+    resets_++;
+    const double a = static_cast<double>(seed);
+    return place(Pose2{std::clamp(g.state.pose.x + radius * std::cos(a), 0.0, 10.0),
+                       std::clamp(g.state.pose.y + radius * std::sin(a), 0.0, 10.0), a});
+  }
   Observation step(const std::vector<float>& a) override {
     checkAction(a, 2);
     ++steps_;

@@ -10,9 +10,12 @@ TMP="$(mktemp -d /tmp/drs_fault.XXXXXX)"
 trap 'rm -rf "$TMP"' EXIT
 RUN="$TMP/run"
 EVERY=100   # checkpoint interval (frames) for this test
-FRAMES=600
-CMD=("$DRS" train --world four_rooms --preset tiny --frames "$FRAMES" --seed 1 --out "$RUN" --threads 1 --no-eval
-     --set agent.train.seed_frames=300 --set agent.train.checkpoint_every=$EVERY --set agent.train.replay_chunk=20)
+FRAMES=600     # target of the kill -9 sessions
+ENDLESS=1000000  # target of the SIGINT / SIGTERM sessions: they must still be running when signalled
+# The frame target is not part of a run's identity, so each session may set its own.
+cmd() { CMD=("$DRS" train --world four_rooms --preset tiny --frames "$1" --seed 1 --out "$RUN" --threads 1 --no-eval
+     --set agent.train.seed_frames=300 --set agent.train.checkpoint_every=$EVERY --set agent.train.replay_chunk=20); }
+cmd "$FRAMES"
 RANDOM=$$
 fail() { echo "FAIL: $*"; exit 1; }
 
@@ -60,6 +63,7 @@ done
 
 # Rerun: it must resume, drop what the checkpoint does not cover (at most one interval plus the
 # chunk granularity), and leave replay and state in agreement.
+cmd "$ENDLESS"
 start r1
 started r1 2
 kill -INT "$PID"
@@ -87,17 +91,19 @@ grep -q "^resuming $RUN at frame $stopped_int " "$TMP/out_t1.txt" || fail "the r
 [ -z "$(dropped t1)" ] || fail "the run after SIGINT dropped $(dropped t1) steps (SIGINT must lose nothing)"
 sessions=$((sessions + 1))
 
-# A final rerun to the end: it resumes at the SIGTERM frame with nothing dropped, finishes, and
-# replay = frames + one reset observation per session that reached a checkpoint.
+# A final rerun to a target 200 frames on: it resumes at the SIGTERM frame with nothing dropped,
+# finishes, and replay = frames + one reset observation per session that reached a checkpoint.
+FINAL=$((stopped + 200))
+cmd "$FINAL"
 "${CMD[@]}" > "$TMP/out_end.txt" 2>&1 || { cat "$TMP/out_end.txt"; fail "the final rerun failed"; }
 sessions=$((sessions + 1))
 resume_line end
 grep -q "^resuming $RUN at frame $stopped " "$TMP/out_end.txt" || fail "the final rerun did not resume at frame $stopped"
 [ -z "$(dropped end)" ] || fail "the run after SIGTERM dropped $(dropped end) steps (SIGTERM must lose nothing)"
-[ "$(field frames)" -eq "$FRAMES" ] || fail "final frames $(field frames), expected $FRAMES"
+[ "$(field frames)" -eq "$FINAL" ] || fail "final frames $(field frames), expected $FINAL"
 disk=$(disk_steps); rs=$(field replay_steps)
 [ "$disk" -eq "$rs" ] || fail "final replay on disk $disk steps, checkpoint $rs"
-extra=$((rs - FRAMES))
-[ "$extra" -ge 1 ] && [ "$extra" -le "$sessions" ] || fail "replay holds $rs steps for $FRAMES frames over $sessions sessions"
+extra=$((rs - FINAL))
+[ "$extra" -ge 1 ] && [ "$extra" -le "$sessions" ] || fail "replay holds $rs steps for $FINAL frames over $sessions sessions"
 ls "$RUN" "$RUN/replay" | grep -q '\.tmp$' && fail "temp files left in the run directory"
-echo "fault injection: ok ($sessions sessions, replay $rs steps for $FRAMES frames)"
+echo "fault injection: ok ($sessions sessions, replay $rs steps for $FINAL frames)"

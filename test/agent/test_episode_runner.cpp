@@ -2,7 +2,10 @@
 // (what stops a trial and what the trace holds, not skill).
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include "dr_strategy/agent/episode_runner.hpp"
+#include "dr_strategy/agent/learner.hpp"
 #include "fake_env.hpp"
 
 using namespace drs;
@@ -164,4 +167,57 @@ TEST(HighwayArrivals, CountsEveryEndOfAHighwayPhaseAndItsArrivals) {
   EXPECT_EQ(h.picks, 2u);
   EXPECT_EQ(h.arrivals, 1u);
   EXPECT_DOUBLE_EQ(h.rate(), 0.5);
+}
+
+TEST(EpisodeRunner, AchieverOnlyTrialsHandOverAtTheFirstStep) {
+  FakeEnv env;
+  auto agent = tinyAgent();
+  ASSERT_TRUE(agent->config().strategy.strategic_achieve);
+  GoalLimits lim;
+  lim.max_steps = 4;
+  GoalTrace strategic = reachGoal(env, *agent, target(env, 1, false), env.reset(0), lim);
+  EXPECT_EQ(strategic.phases[0], Phase::Highway);
+  EXPECT_NE(strategic.switch_step, 0);
+  EXPECT_GE(strategic.landmark, 0);
+  lim.achiever_only = true;
+  GoalTrace t = reachGoal(env, *agent, target(env, 1, false), env.reset(0), lim);
+  EXPECT_EQ(t.switch_step, 0);
+  EXPECT_EQ(t.landmark, -1);
+  EXPECT_FALSE(t.highway_arrived);
+  for (Phase p : t.phases) EXPECT_EQ(p, Phase::Achiever);
+}
+
+TEST(EpisodeRunner, NearStartEvaluationStartsEveryTrialAtTheRadiusAchieverOnly) {
+  FakeEnv env(16, 50);
+  auto agent = tinyAgent();
+  EvalOptions o;
+  o.trials = 3;
+  o.seed = 1;
+  o.near_radius = 2.0;
+  o.max_steps = 6;
+  std::ostringstream out;
+  EvalReport r = evaluate(*agent, env, o, "", out);
+  EXPECT_EQ(r.starts(), "near:2");
+  ASSERT_EQ(r.trials().size(), 6u);
+  EXPECT_EQ(env.resets(), 6);
+  for (size_t i = 0; i < r.trials().size(); ++i) {
+    const TrialRecord& t = r.trials()[i];
+    const Goal& g = env.goals()[i / 3];
+    // The fake's near start: the goal plus radius at angle seed + trial, clamped to the square.
+    const double a = static_cast<double>(o.seed + i % 3);
+    EXPECT_NEAR(t.states[0].pose.x, std::clamp(g.state.pose.x + 2 * std::cos(a), 0.0, 10.0), 1e-12);
+    EXPECT_NEAR(t.states[0].pose.y, std::clamp(g.state.pose.y + 2 * std::sin(a), 0.0, 10.0), 1e-12);
+    EXPECT_EQ(t.switch_step, 0);
+    EXPECT_LE(t.steps, 6);
+    for (Phase p : t.phases) EXPECT_EQ(p, Phase::Achiever);
+  }
+  EXPECT_EQ(r.goals()[0].highway_trials, 0);
+  EXPECT_NE(out.str().find("near:2 starts (achiever only)"), std::string::npos) << out.str();
+  EXPECT_NE(r.goalLine(0).find("achiever only"), std::string::npos) << r.goalLine(0);
+  // From the world's start the same agent begins with the highway.
+  o.near_radius = 0;
+  EvalReport w = evaluate(*agent, env, o, "", out);
+  EXPECT_EQ(w.starts(), "world");
+  EXPECT_EQ(w.goals()[0].highway_trials, 3);
+  EXPECT_DOUBLE_EQ(w.trials()[0].states[0].pose.x, 5);
 }

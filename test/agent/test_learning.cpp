@@ -31,7 +31,9 @@ EvalReport evalRun(const std::string& run_dir, const std::string& world) {
   eo.image_size = agent->imageSize();
   auto env = makeEnv(world, eo);
   std::ostringstream quiet;
-  return evaluate(*agent, *env, 4, "", quiet, 0);
+  EvalOptions eval;
+  eval.trials = 4;
+  return evaluate(*agent, *env, eval, "", quiet);
 }
 }  // namespace
 

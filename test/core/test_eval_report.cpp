@@ -1,8 +1,11 @@
 // EvalReport: the per-goal rows, the looser radii beside the world's rule, eval.json and the map.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
+#include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/eval_report.hpp"
 
 using namespace drs;
@@ -74,4 +77,58 @@ TEST(EvalReport, TrajectoriesAreDrawnByPhaseWithTheEndBySuccess) {
   EXPECT_EQ(px(10), (std::vector<int>{40, 120, 255}));  // the highway's step (0 -> 1)
   EXPECT_EQ(px(22), (std::vector<int>{255, 150, 0}));   // the achiever's (1 -> 3)
   EXPECT_EQ(px(35), (std::vector<int>{0, 230, 0}));     // the end point: success
+}
+
+TEST(EvalReport, TheHighwaysArrivalIsSplitFromTheAchieversResultAfterTheHandOver) {
+  EvalReport r("w");
+  const Pose2 a{3, 0, 0};
+  // Arrived and succeeded; arrived and failed, ending at 2.2 (achiever closest 0.8); never handed over.
+  r.add("a", a, line(3, 1.0, true, true));
+  r.add("a", a, line(2, 1.1, false, true));
+  TrialRecord never = line(2, 0.5, false);
+  never.switch_step = -1;
+  r.add("a", a, never);
+  const GoalResult& g = r.goals()[0];
+  EXPECT_EQ(g.highway_trials, 3);
+  EXPECT_EQ(g.arrived, 2);
+  EXPECT_EQ(g.arrived_successes, 1);
+  EXPECT_NEAR(g.mean_achiever_closest, (0 + 0.8) / 2, 1e-12);  // only the trials that handed over
+  EXPECT_NE(r.goalLine(0).find("highway arrived 2/3 (success after arrival 1/2)"), std::string::npos)
+      << r.goalLine(0);
+  auto j = nlohmann::json::parse(r.json());
+  EXPECT_EQ(j["starts"], "world");
+  EXPECT_EQ(j["highway"]["trials"], 3);
+  EXPECT_EQ(j["highway"]["arrived"], 2);
+  EXPECT_EQ(j["highway"]["successes_after_arrival"], 1);
+  EXPECT_NEAR(j["achiever_closest"].get<double>(), 0.4, 1e-12);
+}
+
+TEST(EvalReport, AchieverOnlyTrialsFromNearStartsHaveNoHighwayColumn) {
+  EvalReport r("w", "near:3");
+  TrialRecord t = line(3, 0.5, false);  // ends at x = 1.5
+  t.switch_step = 0;
+  r.add("a", Pose2{3, 0, 0}, t);
+  EXPECT_EQ(r.goals()[0].highway_trials, 0);
+  EXPECT_NEAR(r.goals()[0].mean_achiever_closest, 1.5, 1e-12);  // every state from step 0 on
+  EXPECT_NE(r.goalLine(0).find("achiever only"), std::string::npos) << r.goalLine(0);
+  EXPECT_NE(r.summaryLine().find("from near:3 starts"), std::string::npos) << r.summaryLine();
+  auto j = nlohmann::json::parse(r.json());
+  EXPECT_EQ(j["starts"], "near:3");
+  // A row without hand-overs has no achiever result: null in JSON, not NaN.
+  EvalReport none("w");
+  TrialRecord n = line(1, 1.0, false);
+  n.switch_step = -1;
+  none.add("a", Pose2{3, 0, 0}, n);
+  EXPECT_TRUE(std::isnan(none.goals()[0].mean_achiever_closest));
+  EXPECT_TRUE(nlohmann::json::parse(none.json())["goals"][0]["achiever_closest"].is_null());
+}
+
+TEST(EvalReport, StartsParseWorldAndNearRadiiAndRefuseTheRest) {
+  EXPECT_EQ(parseStarts("world"), 0);
+  EXPECT_DOUBLE_EQ(parseStarts("near:3"), 3);
+  EXPECT_DOUBLE_EQ(parseStarts("near:0.5"), 0.5);
+  EXPECT_EQ(startsText(0), "world");
+  EXPECT_EQ(startsText(3), "near:3");
+  for (const char* bad : {"near:", "near:0", "near:-1", "near:3x", "near:nan", "far:3", "", "3"})
+    EXPECT_THROW(parseStarts(bad), InvalidInput) << bad;
 }

@@ -128,6 +128,37 @@ TEST(SimulatorNode, RenderGoalRefusesPosesInsideWallsOrOutsideTheWorld) {
   }
 }
 
+TEST(SimulatorNode, ResetNearAGoalStartsThereAndRefusesBadRequests) {
+  auto goals = call<dr_strategy::EvalGoals>("/simulator/eval_goals");
+  dr_strategy::Reset r;
+  r.request.seed = 4;
+  r.request.near_radius = 3.0;
+  r.request.near_goal = 5;
+  r = call("/simulator/reset", r);
+  ASSERT_TRUE(r.response.success) << r.response.message;
+  const auto& p = r.response.observation.pose;
+  const auto& g = goals.response.goals[5].pose;
+  EXPECT_NEAR(std::hypot(p.x - g.x, p.y - g.y), 3.0, 1e-6);
+  EXPECT_TRUE(r.response.observation.is_first);
+  // The next step starts from there; the same request gives the same place.
+  EXPECT_NEAR(step(0.0f, 0.0f).response.observation.pose.x, p.x, 1e-9);
+  dr_strategy::Reset again = r;
+  again = call("/simulator/reset", again);
+  EXPECT_DOUBLE_EQ(again.response.observation.pose.x, p.x);
+  EXPECT_DOUBLE_EQ(again.response.observation.pose.y, p.y);
+  for (auto [radius, goal] : std::vector<std::pair<double, int>>{{3.0, 8}, {3.0, -1}, {-1.0, 0}, {NAN, 0}, {60.0, 0}}) {
+    dr_strategy::Reset bad;
+    bad.request.near_radius = radius;
+    bad.request.near_goal = goal;
+    bad = call("/simulator/reset", bad);
+    EXPECT_FALSE(bad.response.success) << radius << " " << goal;
+    EXPECT_FALSE(bad.response.message.empty());
+  }
+  // Without a radius: the world's start, as before.
+  auto start = call<dr_strategy::Reset>("/simulator/reset");
+  EXPECT_DOUBLE_EQ(start.response.observation.pose.x, 2.5);
+}
+
 // Random and adversarial requests to ~step and ~render_goal: each is answered (success or a
 // reason) and the node keeps serving.
 TEST(SimulatorNode, RandomRequestsAreAnsweredAndTheNodeKeepsServing) {

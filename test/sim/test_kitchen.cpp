@@ -486,3 +486,13 @@ TEST(KitchenEnv, DeterministicAndEpisodic) {
   KitchenEnv fresh(std::move(spec), 64);
   EXPECT_EQ(a[75].image.data, fresh.reset(0).image.data);
 }
+
+TEST(KitchenEnv, NearStartsAreRefusedWithTheReason) {
+  auto env = kitchen(16);
+  try {
+    env->resetNear(env->goals()[0], 3.0, 0);
+    ADD_FAILURE() << "the kitchen placed an agent near a goal";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("no poses"), std::string::npos) << e.what();
+  }
+}

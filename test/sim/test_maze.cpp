@@ -143,3 +143,15 @@ TEST(MazeEnv, CheckStateRefusesPosesInsideWalls) {
   s.pose.x = -50;
   EXPECT_THROW(env->checkState(s), InvalidInput);
 }
+
+TEST(MazeEnv, NearStartsPutTheBallThereAndItRollsFromThere) {
+  auto env = maze();
+  const Goal& g = env->goals()[0];
+  const Observation o = env->resetNear(g, 1.0, 3);
+  EXPECT_NEAR(std::hypot(o.state.pose.x - g.state.pose.x, o.state.pose.y - g.state.pose.y), 1.0, 1e-9);
+  EXPECT_NO_THROW(env->checkState(o.state));
+  // The physics ball was moved too: one still step stays (about) where the start is.
+  const Observation s = env->step({0.0f, 0.0f});
+  EXPECT_NEAR(s.state.pose.x, o.state.pose.x, 0.05);
+  EXPECT_NEAR(s.state.pose.y, o.state.pose.y, 0.05);
+}

@@ -227,3 +227,37 @@ TEST(RoomsEnv, CheckStateRefusesPosesInsideWallsOrOutsideTheWorld) {
   }
   for (const Goal& g : env->goals()) EXPECT_NO_THROW(env->checkState(g.state)) << g.name;
 }
+
+TEST(RoomsEnv, NearStartsAreFreePlacesAtTheRadiusWithAClearLineToTheGoal) {
+  auto env = rooms("four_rooms", 16);
+  const double R = 3.0, r = env->spec().rooms.agent_radius;
+  for (const Goal& g : env->goals()) {
+    std::vector<Pose2> seen;
+    for (std::uint64_t seed = 0; seed < 6; ++seed) {
+      env->step({1.0f, 0.0f});  // the start does not depend on where the agent was
+      const Observation o = env->resetNear(g, R, seed);
+      const Pose2 p = o.state.pose;
+      EXPECT_TRUE(o.is_first);
+      EXPECT_NEAR(std::hypot(p.x - g.state.pose.x, p.y - g.state.pose.y), R, 1e-9) << g.name;
+      EXPECT_NO_THROW(env->checkState(o.state)) << g.name;
+      for (int i = 0; i <= 100; ++i) {
+        const double f = i / 100.0;
+        EXPECT_TRUE(isFree(env->spec(), p.x + f * (g.state.pose.x - p.x), p.y + f * (g.state.pose.y - p.y), r))
+            << g.name << " seed " << seed << ": the line to the goal crosses a wall";
+      }
+      EXPECT_DOUBLE_EQ(env->state().pose.x, p.x);
+      // The same seed gives the same place, bit for bit; another seed another place.
+      EXPECT_EQ(env->resetNear(g, R, seed).image.data, o.image.data);
+      for (const Pose2& q : seen) EXPECT_FALSE(q.x == p.x && q.y == p.y);
+      seen.push_back(p);
+    }
+  }
+  // A radius no free line fits in, and nonsense radii, are refused with the reason.
+  try {
+    env->resetNear(env->goals()[0], 40.0, 0);
+    ADD_FAILURE() << "a 40-unit near start was found in a 14.25-unit room";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("clear line"), std::string::npos) << e.what();
+  }
+  for (double bad : {0.0, -1.0, std::nan("")}) EXPECT_THROW(env->resetNear(env->goals()[0], bad, 0), InvalidInput) << bad;
+}

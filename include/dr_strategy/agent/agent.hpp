@@ -57,8 +57,9 @@ class Agent {
   /// Exploration mode: curious landmark -> highway -> explorer (or explorer only, per config).
   void beginExplore();
   /// Goal mode: reach `goal` (rgb8, resized to the model's image size): G-landmark -> highway ->
-  /// achiever (or achiever only, per config). Throws InvalidInput for an empty image.
-  void beginGoal(const Image& goal);
+  /// achiever (or achiever only, per config or `achiever_only`: near-start evaluation). Throws
+  /// InvalidInput for an empty image.
+  void beginGoal(const Image& goal, bool achiever_only = false);
   /// Feeds the observation that followed the previous action (`is_first` at a stream start)
   /// and returns the next action. `sample` = false takes the policies' means (evaluation); the
   /// latent state is sampled from the posterior either way.

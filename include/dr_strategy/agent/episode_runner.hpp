@@ -25,6 +25,7 @@ struct GoalLimits {
   int max_steps = 0;           ///< env steps at most (<= 0: the env's goalStepLimit())
   double reach_distance = -1;  ///< > 0: stop once the agent's predicted distance falls below it
   bool sample = false;         ///< sample the policies' actions (false: their means, as evaluation)
+  bool achiever_only = false;  ///< the achiever from the first step, no highway (near-start evaluation)
 };
 
 /// How a trial ended.

@@ -81,11 +81,19 @@ int trainOnEnv(const TrainOptions& o, Env& env, std::ostream& out, const TrainHo
 int train(const TrainOptions& o, std::ostream& out, TrainHooks hooks = {});
 
 
-/// Every goal of `env`, `trials` times each (0 = the world's), from the world's start (reset with
-/// seed + trial), each trial a reachGoal with the world's rule and step limit. Writes eval.json,
-/// map.png (trajectories by phase) and landmarks.png to `out_dir` if not empty. Prints a per-goal
-/// table.
-EvalReport evaluate(Agent& agent, Env& env, int trials, const std::string& out_dir, std::ostream& out,
-                    std::uint64_t seed = 0);
+/// How an evaluation runs its trials.
+struct EvalOptions {
+  int trials = 0;          ///< trials per goal (0 = the world's)
+  std::uint64_t seed = 0;  ///< trial t starts from reset(seed + t), or resetNear(goal, R, seed + t)
+  /// > 0: near starts: every trial starts this many units from its goal (Env::resetNear) and the
+  /// achiever drives from the first step (the achiever's rung, apart from the highway's).
+  double near_radius = 0;
+  int max_steps = 0;       ///< steps per trial (0 = the world's goalStepLimit)
+};
+
+/// Every goal of `env`, o.trials times each, each trial a reachGoal with the world's rule from
+/// the world's start or a near start (EvalOptions). Writes eval.json, map.png (trajectories by
+/// phase) and landmarks.png to `out_dir` if not empty. Prints a per-goal table.
+EvalReport evaluate(Agent& agent, Env& env, const EvalOptions& o, const std::string& out_dir, std::ostream& out);
 
 }  // namespace drs::agent

@@ -31,8 +31,9 @@ class Strategy {
   explicit Strategy(const AgentConfig& cfg);
   /// Exploration mode, picking a landmark at the next act.
   void beginExplore();
-  /// Goal mode towards the goal's landmark `goal_landmark`.
-  void beginGoal(int goal_landmark);
+  /// Goal mode towards the goal's landmark `goal_landmark` (the achiever from the start if
+  /// `achiever_only` or the config has no strategic achievement).
+  void beginGoal(int goal_landmark, bool achiever_only = false);
   /// Before an act: advances the state machine and returns the phase that acts now. A LEXA-Explore
   /// goal drawn at this step is returned in `lexa_goal` (-1: none).
   Phase next(const StrategyInputs& in, std::mt19937_64& rng, std::int64_t& lexa_goal);

@@ -36,6 +36,11 @@ class Env {
 
   /// Puts the agent at the start; returns the first observation.
   virtual Observation reset(std::uint64_t seed) = 0;
+  /// Near-start evaluation: puts the agent `radius` units (Euclidean) from `goal`'s position, at
+  /// a free place whose straight line to the goal touches no wall, heading uniform; returns the
+  /// first observation. The same goal, radius and seed give the same place. Throws InvalidInput
+  /// if the world has no such place, and by default (a world without poses, e.g. the kitchen).
+  virtual Observation resetNear(const Goal& goal, double radius, std::uint64_t seed);
   /// Applies one action; throws InvalidInput on a bad action.
   virtual Observation step(const std::vector<float>& action) = 0;
   /// The current ground-truth state.

@@ -11,6 +11,12 @@
 
 namespace drs {
 
+/// Parses an evaluation's starts: "world" (0: the world's start) or "near:R" (R > 0 world units
+/// from each goal, achiever only); returns R. Throws InvalidInput naming the text otherwise.
+double parseStarts(const std::string& starts);
+/// The text of parseStarts: "world" for 0, else "near:R".
+std::string startsText(double near_radius);
+
 /// One goal trial as the report sees it: ground truth and the strategy's hand-over.
 struct TrialRecord {
   /// Ground truth at the start, then after every step (steps + 1 entries).
@@ -30,7 +36,13 @@ struct GoalResult {
   int trials = 0, successes = 0;
   double mean_steps = 0;        ///< mean steps of the successful trials
   double highway_arrivals = 0;  ///< fraction of trials whose highway phase arrived
+  int highway_trials = 0;       ///< trials that began with the highway (switch_step != 0)
+  int arrived = 0;              ///< trials whose highway arrived
+  int arrived_successes = 0;    ///< successes among the arrived trials (the achiever after a good hand-over)
   double mean_closest = 0;      ///< closest L1 approach to the goal position, mean over trials
+  /// Closest L1 approach from the achiever's hand-over on, mean over the trials that handed over
+  /// (NaN if none did): the achiever's own result, apart from the highway's.
+  double mean_achiever_closest = 0;
   /// Trials whose closest L1 approach came below each of EvalReport::radii(); a looser view
   /// beside the world's rule, never the success rate.
   std::vector<int> within;
@@ -39,8 +51,9 @@ struct GoalResult {
 /// The report of an evaluation: add every trial, then print, write eval.json and draw the map.
 class EvalReport {
  public:
-  /// A report for world `world` (named in eval.json).
-  explicit EvalReport(std::string world = "");
+  /// A report for world `world` (named in eval.json) from `starts` ("world": the world's start;
+  /// "near:R": R units from each goal, achiever only).
+  explicit EvalReport(std::string world = "", std::string starts = "world");
 
   /// Radii (world units, L1 like the worlds' rule) of the `within` columns: 0.5 and 1.0.
   static const std::vector<double>& radii();
@@ -50,6 +63,8 @@ class EvalReport {
 
   /// The world's name.
   const std::string& world() const { return world_; }
+  /// Where the trials started ("world" or "near:R").
+  const std::string& starts() const { return starts_; }
   /// The per-goal rows, in the order added.
   const std::vector<GoalResult>& goals() const { return goals_; }
   /// Every trial added, in order.
@@ -63,7 +78,8 @@ class EvalReport {
   std::string goalLine(size_t i) const;
   /// The printed summary line (ends in a newline).
   std::string summaryLine() const;
-  /// eval.json: world, success_rate, mean_closest, radii, within, goals.
+  /// eval.json: world, starts, success_rate, mean_closest, radii, within, highway (trials,
+  /// arrived, successes after arrival), achiever_closest, goals.
   std::string json() const;
   /// Writes json() to `path` atomically.
   void writeJson(const std::string& path) const;
@@ -73,11 +89,12 @@ class EvalReport {
   void drawTrajectories(Image& map, const std::function<std::pair<double, double>(const Pose2&)>& to_pixel) const;
 
  private:
-  std::string world_;
+  std::string world_, starts_;
   std::vector<GoalResult> goals_;
   std::vector<TrialRecord> trials_;
   std::vector<double> closest_sum_, steps_sum_;  // per row
-  std::vector<int> arrivals_;                    // per row
+  std::vector<double> achiever_closest_sum_;     // per row
+  std::vector<int> handovers_;                   // per row
 };
 
 }  // namespace drs

@@ -71,11 +71,11 @@ class AgentNode {
 
  private:
   /// The request's limits: 0 takes the node's ~max_steps / ~reach_distance.
-  agent::GoalLimits limits(int max_steps, double reach_distance) const;
+  agent::GoalLimits limits(int max_steps, double reach_distance, bool achiever_only) const;
   /// Serves one goal request through the GoalServer, with markers, feedback after every step
   /// and diagnostics; throws InvalidInput for a bad goal image.
-  agent::ServeResult serveGoal(agent::GoalCaller caller, const sensor_msgs::Image& goal, int max_steps,
-                               double reach_distance, const std::function<bool()>& stop,
+  agent::ServeResult serveGoal(agent::GoalCaller caller, const sensor_msgs::Image& goal,
+                               const agent::GoalLimits& limits, const std::function<bool()>& stop,
                                const std::function<void(const agent::ActInfo&, int, const Pose2&)>& feedback);
   bool onService(dr_strategy::ReachGoalImage::Request& req, dr_strategy::ReachGoalImage::Response& res);
   void onAction(const dr_strategy::ReachGoalImageGoalConstPtr& goal);

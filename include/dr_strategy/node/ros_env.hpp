@@ -37,6 +37,8 @@ class RosEnv : public Env {
   int episodeLength() const override { return episode_length_; }
   double stepSeconds() const override { return step_seconds_; }
   Observation reset(std::uint64_t seed) override;
+  /// ~reset with near_radius and the goal's index (by name) in the simulator's goal set.
+  Observation resetNear(const Goal& goal, double radius, std::uint64_t seed) override;
   Observation step(const std::vector<float>& action) override;
   WorldState state() const override { return state_; }
   Image renderState(const WorldState& state) override;

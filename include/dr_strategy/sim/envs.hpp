@@ -28,6 +28,9 @@ class WorldEnv : public Env {
   int goalStepLimit() const override { return spec_.goal_step_limit; }
   int goalTrials() const override { return spec_.goal_trials; }
   Observation reset(std::uint64_t seed) override;
+  /// Rooms and mazes: up to 10,000 random directions (from `seed`) at distance `radius`; the line
+  /// to the goal is checked every 0.05 units with the agent's radius.
+  Observation resetNear(const Goal& goal, double radius, std::uint64_t seed) override;
   Observation step(const std::vector<float>& action) override;
   WorldState state() const override { return state_; }
 
@@ -44,6 +47,8 @@ class WorldEnv : public Env {
   virtual void advance(const std::vector<float>& action) = 0;
   /// Puts the agent at the spec's start (updates state_ and physics).
   virtual void placeAtStart() = 0;
+  /// Puts the agent at a free pose (updates state_ and physics); worlds without poses throw.
+  virtual void placeAt(const Pose2& pose);
   /// Builds the observation of the current state.
   Observation observe(bool is_first, bool is_last);
 
@@ -70,7 +75,8 @@ class RoomsEnv : public WorldEnv {
 
  protected:
   void advance(const std::vector<float>& action) override;
-  void placeAtStart() override;
+  void placeAtStart() override { placeAt(spec_.start); }
+  void placeAt(const Pose2& pose) override;
 
  private:
   std::unique_ptr<OdeWalls> walls_;
@@ -89,7 +95,8 @@ class MazeEnv : public WorldEnv {
 
  protected:
   void advance(const std::vector<float>& action) override;
-  void placeAtStart() override;
+  void placeAtStart() override { placeAt(spec_.start); }
+  void placeAt(const Pose2& pose) override;
 
  private:
   std::unique_ptr<OdeWalls> walls_;
