@@ -26,7 +26,8 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/src/agent/config.cpp ${PROJECT
   ${PROJECT_SOURCE_DIR}/src/agent/run_dir.cpp ${PROJECT_SOURCE_DIR}/src/agent/landmark_poses.cpp
   PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
-add_library(drs_train ${PROJECT_SOURCE_DIR}/src/agent/learner.cpp)
+add_library(drs_train ${PROJECT_SOURCE_DIR}/src/agent/learner.cpp ${PROJECT_SOURCE_DIR}/src/agent/train_achiever.cpp)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/agent/train_achiever.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 target_compile_options(drs_train PRIVATE ${DRS_WARN})
 target_link_libraries(drs_train PUBLIC drs_agent drs_sim)
 

@@ -166,7 +166,7 @@ struct Agent::Impl {
     return {s.logits.index_select(0, idx), s.stoch.index_select(0, idx), s.deter.index_select(0, idx)};
   }
 
-  Metrics update(const ReplayBuffer& replay) {
+  Metrics update(const ReplayBuffer& replay, UpdateScope scope) {
     Metrics m;
     auto clock = std::chrono::steady_clock::now();
     auto lap = [&](const char* name) {  // wall time per phase, reported as time/<phase>
@@ -177,14 +177,39 @@ struct Agent::Impl {
     const auto& w = run.world_model;
     learn::WmInputs in = learn::toInputs(replay.sample(w.batch, w.length, wm->rng()), device);
     lap("sample");
-    learn::WmUpdate u = wm->update(in);
-    lap("world_model");
-    for (const auto& [k, v] : u.metrics) m["wm/" + k] = v;
     const int64_t B = w.batch, T = w.length;
-    RssmState post = u.out.obs.post.detach();
-    torch::Tensor embed = u.out.embed.detach();  // [B, T, E]
-    torch::Tensor feat = u.out.feat.detach();    // [B, T, F]
-    RssmState flat = post.flattenBatch();        // [B T, ...]
+    RssmState post;
+    torch::Tensor embed, feat;  // [B, T, E], [B, T, F]
+    if (scope == UpdateScope::All) {
+      learn::WmUpdate u = wm->update(in);
+      for (const auto& [k, v] : u.metrics) m["wm/" + k] = v;
+      post = u.out.obs.post.detach();
+      embed = u.out.embed.detach();
+      feat = u.out.feat.detach();
+    } else {
+      torch::NoGradGuard ng;
+      embed = wm->model()->encode(in.image);
+      post = rssm().observe(embed, in.action, in.is_first).post;
+      feat = rssm().feat(post);
+    }
+    lap("world_model");
+    RssmState flat = post.flattenBatch();  // [B T, ...]
+    if (scope == UpdateScope::Achiever) {
+      {
+        learn::FreezeGuard freeze({wm->model().get(), achiever->temporalDistance()});
+        auto sel = subsetIndex(B * T, cfg.imagine.starts);
+        RssmState start = select(flat, sel);
+        const ImagineBatch batch{rssm(), flat, embed, in.action, start, sel, B, T, cfg.imagine.horizon};
+        Metrics m_ach = achiever->learn(batch, *wm->model(), rng());
+        m.insert(m_ach.begin(), m_ach.end());
+      }
+      lap("achiever");
+      m["temporal_distance/loss"] = achiever->learnTemporalDistance(embed, rng);
+      lap("temporal_distance");
+      recent_goals = achiever->deterGoals() ? flat.deter : embed.reshape({-1, E});
+      ++updates;
+      return m;
+    }
 
     // Landmarks: VQ-VAE on the deterministic states.
     learn::LandmarkOut lo = landmarks->forward(flat.deter);
@@ -344,6 +369,20 @@ struct Agent::Impl {
     w.write(path);
   }
 
+  void loadWorldModel(const std::string& path) {
+    const learn::RunConfig stored = learn::checkpointConfig(path);  // DataError: not a train-wm checkpoint
+    auto diff = learn::architectureDiff(stored.world_model, run.world_model);
+    if (!diff.empty()) {
+      std::string msg = "world model was made with another architecture (checkpoint vs agent):";
+      for (const auto& d : diff) msg += "\n  " + d;
+      throw ConfigError(path, msg);
+    }
+    learn::CheckpointReader r(path);
+    r.module("world_model", *wm->model());
+    wm->model()->to(device);
+    has_latent = false;
+  }
+
   void load(const std::string& path) {
     learn::CheckpointReader r(path);
     if (r.text("format") != kFormat) throw DataError(path + ": not a dr_strategy agent checkpoint");
@@ -374,13 +413,14 @@ struct Agent::Impl {
 Agent::Agent(const learn::RunConfig& run, const AgentConfig& cfg) : impl_(std::make_unique<Impl>(run, cfg)) {}
 Agent::~Agent() = default;
 
-Metrics Agent::update(const ReplayBuffer& replay) {
-  if (impl_->trace_path.empty()) return impl_->update(replay);
+Metrics Agent::update(const ReplayBuffer& replay, UpdateScope scope) {
+  if (impl_->trace_path.empty()) return impl_->update(replay, scope);
   std::string path;
   std::swap(path, impl_->trace_path);
   torch::autograd::profiler::RecordProfile guard(path);
-  return impl_->update(replay);
+  return impl_->update(replay, scope);
 }
+void Agent::loadWorldModel(const std::string& path) { impl_->loadWorldModel(path); }
 void Agent::traceNextUpdate(const std::string& path) { impl_->trace_path = path; }
 std::int64_t Agent::updates() const { return impl_->updates; }
 

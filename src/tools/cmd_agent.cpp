@@ -10,6 +10,7 @@
 #include "dr_strategy/agent/agent.hpp"
 #include "dr_strategy/agent/learner.hpp"
 #include "dr_strategy/agent/run_dir.hpp"
+#include "dr_strategy/agent/train_achiever.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/stop_signals.hpp"
 #include "dr_strategy/sim/make_env.hpp"
@@ -65,6 +66,25 @@ int cmdEval(const std::vector<std::string>& argv) {
   agent::EvalReport r = agent::evaluate(*ag, *env, eval, a.str("out", dflt), std::cout);
   std::cout << "success_rate=" << r.successRate() << std::endl;
   return 0;
+}
+
+int cmdTrainAchiever(const std::vector<std::string>& argv) {
+  Args a(argv, {"wm", "out", "data", "world", "updates", "eval-every", "starts", "steps", "trials", "seed", "threads", "set"});
+  agent::AchieverRunOptions o;
+  o.wm_run = a.str("wm");
+  o.out = a.str("out");
+  o.data = a.str("data", "");
+  o.world = a.str("world", o.world);
+  o.updates = static_cast<int>(a.integer("updates", o.updates));
+  o.eval_every = static_cast<int>(a.integer("eval-every", o.eval_every));
+  o.near_radius = parseStarts(a.str("starts", "near:3"));
+  if (o.near_radius <= 0) throw InvalidInput("train-achiever evaluates from near starts: --starts near:R");
+  o.steps = static_cast<int>(a.integer("steps", o.steps));
+  o.trials = static_cast<int>(a.integer("trials", o.trials));
+  o.seed = static_cast<std::uint64_t>(a.integer("seed", 0));
+  o.threads = static_cast<int>(a.integer("threads", 0));
+  o.overrides = a.list("set");
+  return agent::trainAchiever(o, std::cout);
 }
 
 int cmdBenchAgent(const std::vector<std::string>& argv) {

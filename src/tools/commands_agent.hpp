@@ -9,6 +9,8 @@ namespace drs {
 int cmdTrain(const std::vector<std::string>& args);
 /// drs eval --run RUN [--world W] [--trials N] [--starts world|near:R] [--steps N] [--out DIR] [--threads T]
 int cmdEval(const std::vector<std::string>& args);
+/// drs train-achiever --wm WM_RUN --out RUN [--data DIR] [--world W] [--updates N] [--eval-every N] ...
+int cmdTrainAchiever(const std::vector<std::string>& args);
 /// drs bench agent [--preset P] [--updates N] [--warmup N] [--threads T] [--set a.b=v]...
 int cmdBenchAgent(const std::vector<std::string>& args);
 
@@ -19,6 +21,7 @@ int cmdFidelity(const std::vector<std::string>& args);
 inline bool dispatchAgent(const std::string& cmd, const std::vector<std::string>& args, int& rc) {
   if (cmd == "train") rc = cmdTrain(args);
   else if (cmd == "eval") rc = cmdEval(args);
+  else if (cmd == "train-achiever") rc = cmdTrainAchiever(args);
   else if (cmd == "bench agent") rc = cmdBenchAgent(args);
   else if (cmd == "fidelity") rc = cmdFidelity(args);
   else return false;
@@ -37,6 +40,10 @@ inline bool dispatchAgent(const std::string& cmd, const std::vector<std::string>
   "        [--threads T] [--seed S]\n"                                                              \
   "        every goal of the world, trials each; per-goal table, eval.json, map.png, landmarks.png;\n" \
   "        near:R starts every trial R units from its goal, achiever only (RUN/eval_near_R)\n"      \
+  "  train-achiever --wm WM_RUN --out RUN [--data DIR] [--world four_rooms] [--updates 2000]\n"  \
+  "        [--eval-every 500] [--starts near:3] [--steps 200] [--trials 1] [--seed 0] [--threads T]\n" \
+  "        [--set agent.a.b=v]...\n"                                                               \
+  "        the achiever alone on a frozen train-wm world model; near-start evaluations as it learns\n" \
   "  fidelity --run RUN [--data DIR] [--probe-data DIR] [--out DIR] [--context 5] [--sample]\n"   \
   "        imagination fidelity in world units (pose error, share of the true move, image MSE)\n" \
   "  bench agent [--preset cpu] [--updates 10] [--warmup 2] [--threads 2] [--set a.b=v]... [--trace F]\n" \

@@ -2,6 +2,7 @@
 // checkpoints.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -9,6 +10,9 @@
 #include "dr_strategy/agent/agent.hpp"
 #include "dr_strategy/agent/landmark_poses.hpp"
 #include "dr_strategy/core/error.hpp"
+#include "dr_strategy/learn/checkpoint.hpp"
+#include "dr_strategy/learn/wm_trainer.hpp"
+#include "dr_strategy/learn/world_model.hpp"
 
 using namespace drs;
 using namespace drs::agent;
@@ -234,6 +238,90 @@ TEST(Agent, CheckpointRoundTripAndArchitectureCheck) {
     EXPECT_NE(std::string(e.what()).find("landmarks.codes"), std::string::npos) << e.what();
   }
   EXPECT_THROW(b.load("/nonexistent/ckpt.pt"), std::exception);
+}
+
+namespace {
+// The world model stored in checkpoint `path` (an agent's or train-wm's).
+learn::WorldModel storedWorldModel(const learn::RunConfig& run, const std::string& path) {
+  learn::WorldModel m(run.world_model);
+  learn::CheckpointReader r(path);
+  r.module("world_model", *m);
+  return m;
+}
+Image frameOf(const ReplayBuffer& r, std::uint64_t g) {
+  Image img(r.config().image_size, r.config().image_size);
+  std::memcpy(img.data.data(), r.frame(g), r.frameBytes());
+  return img;
+}
+bool sameParameters(const torch::nn::Module& a, const torch::nn::Module& b) {
+  auto pa = a.parameters(), pb = b.parameters();
+  if (pa.size() != pb.size()) return false;
+  for (size_t i = 0; i < pa.size(); ++i)
+    if (!torch::equal(pa[i], pb[i])) return false;
+  return true;
+}
+}  // namespace
+
+TEST(Agent, AchieverScopeTrainsTheAchieverAloneOnAFrozenWorldModel) {
+  auto [run, cfg] = tiny();
+  auto replay = syntheticReplay(run.world_model.image_size, 400, 5);
+  Agent a(run, cfg);
+  a.update(replay);
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string before = (dir / "drs_scope_before.pt").string(), after = (dir / "drs_scope_after.pt").string();
+  a.save(before);
+  const Image goal = frameOf(replay, replay.begin() + 50), obs = frameOf(replay, replay.begin() + 40);
+  auto action = [&] {  // the achiever's mean action from a fresh latent, the posterior's draw fixed
+    torch::manual_seed(3);
+    a.beginGoal(goal, true);
+    return a.act(obs, true, false);
+  };
+  const std::vector<float> a1 = action();
+  for (int i = 0; i < 3; ++i) {
+    Metrics m = a.update(replay, UpdateScope::Achiever);
+    for (const char* k : {"achiever/actor_loss", "achiever/critic_loss", "temporal_distance/loss"}) {
+      ASSERT_TRUE(m.count(k)) << k;
+      EXPECT_TRUE(std::isfinite(m[k])) << k;
+    }
+    for (const char* k : {"wm/loss", "landmarks/recon_mse", "ensemble/loss", "highway/actor_loss", "explorer/actor_loss"})
+      EXPECT_FALSE(m.count(k)) << k << " was trained";
+  }
+  EXPECT_EQ(a.updates(), 4);
+  a.save(after);
+  EXPECT_TRUE(sameParameters(*storedWorldModel(run, before), *storedWorldModel(run, after)));
+  EXPECT_NE(action(), a1) << "the achiever did not change";
+  // The landmarks stayed too: their decoded images are the same as from the earlier checkpoint.
+  Agent b(run, cfg);
+  b.load(before);
+  const auto la = a.landmarkImages(), lb = b.landmarkImages();
+  ASSERT_EQ(la.size(), lb.size());
+  for (size_t i = 0; i < la.size(); ++i) EXPECT_EQ(la[i].data, lb[i].data) << "landmark " << i;
+}
+
+TEST(Agent, LoadWorldModelTakesATrainWmCheckpointAndRefusesOthers) {
+  auto [run, cfg] = tiny();
+  auto replay = syntheticReplay(run.world_model.image_size, 400, 6);
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string wm_path = (dir / "drs_wm_only.pt").string(), agent_path = (dir / "drs_wm_agent.pt").string();
+  learn::RunConfig wm_run = run;
+  wm_run.seed = 42;  // other weights than the agent's own
+  learn::WorldModelTrainer t(wm_run);
+  t.update(replay);
+  t.save(wm_path);
+  Agent a(run, cfg);
+  a.loadWorldModel(wm_path);
+  a.save(agent_path);
+  EXPECT_TRUE(sameParameters(*storedWorldModel(run, wm_path), *storedWorldModel(run, agent_path)));
+  // Another architecture is refused naming the field; an agent checkpoint is not a world model's.
+  auto [other, other_cfg] = tiny({"world_model.rssm.deter=32"});
+  Agent c(other, other_cfg);
+  try {
+    c.loadWorldModel(wm_path);
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("rssm.deter"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(a.loadWorldModel(agent_path), DataError);
 }
 
 TEST(LandmarkPoses, MeansSurviveASaveAndBadFilesAreRefused) {

@@ -34,6 +34,12 @@ struct ActInfo {
 /// Metrics of one update of every module: "wm/loss", "highway/return", ...
 using Metrics = std::map<std::string, double>;
 
+/// Which modules an update trains.
+enum class UpdateScope {
+  All,       ///< every module: the paper's update
+  Achiever,  ///< the achiever and its temporal distance only, on the world model as it is (frozen)
+};
+
 /// The agent. One observation stream at a time (act() keeps its latent state).
 ///
 /// Determinism: construction seeds torch's generator and the agent's RNG from the run seed;
@@ -47,8 +53,9 @@ class Agent {
   Agent& operator=(const Agent&) = delete;
 
   /// One update of every module on one batch sampled from `replay` (world model, landmarks,
-  /// ensemble, highway, explorer, temporal distance, achiever).
-  Metrics update(const ReplayBuffer& replay);
+  /// ensemble, highway, explorer, temporal distance, achiever), or of the achiever alone
+  /// (UpdateScope::Achiever: the batch's posterior is computed without training the world model).
+  Metrics update(const ReplayBuffer& replay, UpdateScope scope = UpdateScope::All);
   /// Updates done.
   std::int64_t updates() const;
   /// Records the next update with torch's autograd profiler into a chrome trace at `path`.
@@ -83,6 +90,10 @@ class Agent {
   void save(const std::string& path) const;
   /// Restores a checkpoint; throws ConfigError if its architecture differs (naming fields).
   void load(const std::string& path);
+  /// Takes the world model's weights from a `drs train-wm` checkpoint (not its optimizer; every
+  /// other module stays). Throws DataError if `path` is not one, ConfigError if its world-model
+  /// architecture differs from this agent's (naming the fields).
+  void loadWorldModel(const std::string& path);
   /// The merged config as YAML text (world model + agent), as saved with checkpoints.
   std::string configText() const;
   /// Image size the model expects.

@@ -1,0 +1,176 @@
+#include "dr_strategy/agent/train_achiever.hpp"
+
+// drs_train: needs the sim's worlds for its evaluations.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "dr_strategy/agent/agent.hpp"
+#include "dr_strategy/agent/learner.hpp"
+#include "dr_strategy/core/error.hpp"
+#include "dr_strategy/core/progress.hpp"
+#include "dr_strategy/core/run_dir.hpp"
+#include "dr_strategy/core/stop_signals.hpp"
+#include "dr_strategy/core/yaml_util.hpp"
+#include "dr_strategy/sim/make_env.hpp"
+
+namespace drs::agent {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+// A stream that drops everything (the periodic evaluations print their summary only).
+struct NullStream : std::ostream {
+  NullStream() : std::ostream(nullptr) {}
+};
+
+}  // namespace
+
+int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
+  if (o.wm_run.empty() || o.out.empty()) throw InvalidInput("train-achiever: --wm WM_RUN and --out RUN are required");
+  if (o.updates < 0 || o.eval_every <= 0 || o.steps <= 0 || o.trials <= 0 || !(o.near_radius > 0))
+    throw InvalidInput("train-achiever: --updates >= 0, --eval-every, --steps, --trials and the near radius must be positive");
+  for (const std::string& s : o.overrides)
+    if (s.rfind("agent.", 0) != 0)
+      throw InvalidInput("train-achiever: --set " + s + ": only agent.* fields (the world model is the wm run's, frozen)");
+  const RunDirectory wm(o.wm_run);
+  if (!fs::exists(wm.checkpointPath()) || !fs::exists(wm.configPath()))
+    throw DataError(o.wm_run + ": no checkpoint.pt and config.yaml (a drs train-wm run directory?)");
+  std::string data = o.data;
+  if (data.empty()) {
+    const std::string meta = o.wm_run + "/train_wm.yaml";
+    if (!fs::exists(meta)) throw DataError(meta + " missing: give the replay with --data DIR");
+    data = YamlField::loadFile(meta)["data"].as<std::string>();
+  }
+
+  const RunDirectory run_dir(o.out);
+  run_dir.create();
+  run_dir.removeTemps(out);
+  const bool resume = run_dir.resumable();
+  learn::RunConfig run = learn::loadRunConfig(resume ? run_dir.configPath() : wm.configPath(), o.overrides);
+  if (o.threads > 0) run.threads = o.threads;
+  if (!resume) run.seed = o.seed;
+  int image_size = 0, action_dim = 0, state_dim = 0;
+  if (!ReplayBuffer::probe(data, &image_size, &action_dim, &state_dim))
+    throw DataError(data + ": no replay chunks (make some with drs collect)");
+  if (image_size != run.world_model.image_size)
+    throw ConfigError(o.wm_run, "the world model takes " + std::to_string(run.world_model.image_size) + " px frames, " +
+                                    data + " holds " + std::to_string(image_size) + " px");
+  run.world_model.action_dim = action_dim;
+  AgentConfig cfg;
+  if (run.root["agent"]) cfg = parseAgent(YamlField(run.root["agent"], run.name, "agent"));
+
+  ReplayConfig rc;
+  rc.capacity = run.replay.capacity;
+  rc.chunk = std::min<std::uint64_t>(run.replay.chunk, rc.capacity);
+  rc.image_size = image_size;
+  rc.action_dim = action_dim;
+  rc.state_dim = state_dim;
+  ReplayBuffer replay(rc);
+  const ReplayLoadReport rep = replay.load(data);
+  out << "data: " << data << ": " << replay.size() << " steps from " << rep.chunks_loaded << " chunks" << std::endl;
+
+  Agent agent(run, cfg);
+  RunState st;
+  if (resume) {
+    st = run_dir.readState();
+    agent.load(run_dir.checkpointPath());
+    out << "resuming " << o.out << " at update " << agent.updates() << std::endl;
+  } else {
+    agent.loadWorldModel(wm.checkpointPath());
+    st.world = o.world;
+    st.kind = "achiever";
+    st.seed = run.seed;
+    out << "world model of " << o.wm_run << " (frozen)" << std::endl;
+  }
+  run_dir.writeConfig(agent.configText());
+
+  EnvOptions eo;
+  eo.image_size = agent.imageSize();
+  auto env = makeEnv(o.world, eo);
+  EvalOptions eval;
+  eval.trials = o.trials;
+  eval.seed = 1000;  // the same starts at every evaluation, apart from the agent's seed
+  eval.near_radius = o.near_radius;
+  eval.max_steps = o.steps;
+  std::string starts = startsText(o.near_radius);
+  std::replace(starts.begin(), starts.end(), ':', '_');
+
+  std::ofstream log(o.out + "/achiever.jsonl", std::ios::app);
+  NullStream quiet;
+  Metrics last;
+  auto evaluateNow = [&](bool final) {
+    EvalReport r = evaluate(agent, *env, eval, final ? o.out + "/eval_" + starts : "", final ? out : quiet);
+    nlohmann::ordered_json j;
+    j["updates"] = agent.updates();
+    j["wall_s"] = st.seconds;
+    j["starts"] = r.starts();
+    j["steps"] = o.steps;
+    j["success_rate"] = r.successRate();
+    std::vector<double> within(EvalReport::radii().size(), 0.0);
+    int trials = 0;
+    for (const GoalResult& g : r.goals()) {
+      trials += g.trials;
+      for (size_t k = 0; k < within.size(); ++k) within[k] += g.within[k];
+    }
+    for (double& w : within) w /= std::max(1, trials);
+    j["within"] = within;
+    j["mean_closest"] = r.meanClosest();
+    for (const char* k : {"achiever/return", "achiever/progress", "achiever/replay_progress", "temporal_distance/loss"})
+      if (last.count(k) && std::isfinite(last[k])) j[k] = last[k];
+    log << j.dump() << "\n";
+    log.flush();
+    if (!final)
+      out << "eval at update " << agent.updates() << " (" << fmt(st.seconds / 60) << " min of learning):"
+          << r.summaryLine().substr(1) << std::flush;
+  };
+  auto checkpoint = [&] {
+    st.updates = agent.updates();
+    run_dir.commit(st, nullptr, [&](const std::string& path) { agent.save(path); });
+  };
+
+  if (agent.updates() == 0) evaluateNow(false);
+  StopSignals signals;
+  using Clock = std::chrono::steady_clock;
+  const std::int64_t start_updates = agent.updates();
+  Progress progress("train-achiever", static_cast<std::uint64_t>(std::max<std::int64_t>(0, o.updates - start_updates)),
+                    out, 10.0);
+  while (agent.updates() < o.updates) {
+    if (StopSignals::requested()) {
+      checkpoint();
+      out << StopSignals::name() << ": checkpoint at update " << agent.updates() << std::endl;
+      return StopSignals::exitCode();
+    }
+    const auto t0 = Clock::now();
+    last = agent.update(replay, UpdateScope::Achiever);
+    st.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    std::ostringstream x;
+    x << "ach ret " << fmt(last["achiever/return"]) << " progress " << fmt(last["achiever/progress"])
+      << " replay progress " << fmt(last.count("achiever/replay_progress") ? last["achiever/replay_progress"] : NAN)
+      << " td " << fmt(last["temporal_distance/loss"]);
+    progress.update(static_cast<std::uint64_t>(agent.updates() - start_updates), x.str());
+    if (agent.updates() % o.eval_every == 0 && agent.updates() < o.updates) {
+      evaluateNow(false);
+      checkpoint();
+    }
+  }
+  checkpoint();
+  evaluateNow(true);
+  out << "wrote " << o.out << "/{checkpoint.pt, achiever.jsonl, eval_" << starts << "/}" << std::endl;
+  return 0;
+}
+
+}  // namespace drs::agent
