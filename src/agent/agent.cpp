@@ -112,6 +112,11 @@ struct Agent::Impl {
   }
 
   Impl(const learn::RunConfig& r, const AgentConfig& c) : run(r), cfg(c), strategy(c) {
+    if (run.world_model.encoder.frames != 1)
+      throw ConfigError(run.name + ": world_model.encoder.frames",
+                        "the agent encodes one frame at a time (goal images, acting); frames " +
+                            std::to_string(run.world_model.encoder.frames) +
+                            " is a world-model experiment for drs train-wm and drs fidelity");
     wm = std::make_unique<learn::WorldModelTrainer>(run);
     device = wm->device();
     const auto& w = run.world_model;
@@ -188,7 +193,7 @@ struct Agent::Impl {
       feat = u.out.feat.detach();
     } else {
       torch::NoGradGuard ng;
-      embed = wm->model()->encode(in.image);
+      embed = wm->model()->encode(in.image, in.is_first);
       post = rssm().observe(embed, in.action, in.is_first).post;
       feat = rssm().feat(post);
     }

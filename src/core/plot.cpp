@@ -101,8 +101,17 @@ Image linePlot(const PlotSpec& s) {
     auto flush = [&] {
       if (run.size() == 1) cv::circle(m, run[0], 2, colour(se.rgb), cv::FILLED, cv::LINE_AA);
       for (std::size_t i = 1; i < run.size(); ++i) {
-        if (se.dashed && i % 2 == 0) continue;
-        cv::line(m, run[i - 1], run[i], colour(se.rgb), 2, cv::LINE_AA);
+        if (!se.dashed) {
+          cv::line(m, run[i - 1], run[i], colour(se.rgb), 2, cv::LINE_AA);
+          continue;
+        }
+        // Dashes of 6 pixels, gaps of 4, along the segment (every segment stays visible).
+        const cv::Point2d a = run[i - 1], d = cv::Point2d(run[i]) - a;
+        const double len = std::hypot(d.x, d.y);
+        for (double t = 0; t < len; t += 10) {
+          const double e = std::min(len, t + 6);
+          cv::line(m, a + d * (t / len), a + d * (e / len), colour(se.rgb), 2, cv::LINE_AA);
+        }
       }
       for (const auto& p : run) cv::circle(m, p, 2, colour(se.rgb), cv::FILLED, cv::LINE_AA);
       run.clear();

@@ -114,9 +114,14 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
   if (f.has("action_dim")) c.action_dim = f["action_dim"].as<int>();
   {
     auto e = f["encoder"];
-    e.onlyKeys({"depth", "kernels"});
+    e.onlyKeys({"depth", "kernels", "frames"});
     c.encoder.depth = positiveInt(e["depth"]);
     c.encoder.kernels = kernelList(e["kernels"]);
+    if (e.has("frames")) {
+      c.encoder.frames = e["frames"].as<int>();
+      if (c.encoder.frames != 1 && c.encoder.frames != 2)
+        e["frames"].fail("expected 1 or 2, got " + std::to_string(c.encoder.frames));
+    }
   }
   {
     auto d = f["decoder"];
@@ -180,6 +185,7 @@ YAML::Node toYaml(const WorldModelConfig& c) {
   n["action_dim"] = c.action_dim;
   n["encoder"]["depth"] = c.encoder.depth;
   n["encoder"]["kernels"] = c.encoder.kernels;
+  n["encoder"]["frames"] = c.encoder.frames;
   n["decoder"]["depth"] = c.decoder.depth;
   n["decoder"]["kernels"] = c.decoder.kernels;
   n["decoder"]["kind"] = c.decoder.kind;
@@ -300,6 +306,7 @@ std::vector<std::string> architectureDiff(const WorldModelConfig& a, const World
   YAML::Node x = toYaml(a), y = toYaml(b);
   const char* fields[][2] = {{"image_size", nullptr},  {"action_dim", nullptr},
                              {"encoder", "depth"},     {"encoder", "kernels"},
+                             {"encoder", "frames"},
                              {"decoder", "depth"},     {"decoder", "kernels"},
                              {"decoder", "kind"},      {"rssm", "deter"},
                              {"rssm", "hidden"},       {"rssm", "stoch"},

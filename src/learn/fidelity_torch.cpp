@@ -143,7 +143,7 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
   ReplayBatch hb = held.buffer->gather(starts, L);
   auto in = toInputs(hb, dev);
   const int64_t B = hb.batch;
-  auto embed = model.encode(in.image.narrow(1, 0, C));
+  auto embed = model.encode(in.image.narrow(1, 0, C), in.is_first.narrow(1, 0, C));
   auto obs = rssm.observe(embed, in.action.narrow(1, 0, C), in.is_first.narrow(1, 0, C), nullptr, /*sample=*/false);
   auto start = obs.post.at(C - 1);
   auto prior = rssm.imagineActions(start, in.action.narrow(1, C, K), spec.sample);  // [B, K, ...]
@@ -188,7 +188,7 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
       for (auto& s : ps) s = pick(rng);
       ReplayBatch pb = probe.buffer->gather(ps, PL);
       auto pin = toInputs(pb, dev);
-      auto pobs = rssm.observe(model.encode(pin.image), pin.action, pin.is_first, nullptr, false);
+      auto pobs = rssm.observe(model.encode(pin.image, pin.is_first), pin.action, pin.is_first, nullptr, false);
       auto z = latent(rssm, pobs.post, spec.probe_input).narrow(1, warm, PL - warm);
       auto p = poses(pb).to(dev).narrow(1, warm, PL - warm);
       z = z.reshape({-1, z.size(-1)});

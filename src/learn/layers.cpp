@@ -43,7 +43,7 @@ torch::Tensor GruCellImpl::forwardProjected(const torch::Tensor& xw, const torch
 
 ConvEncoderImpl::ConvEncoderImpl(const WorldModelConfig& c) {
   convs_ = register_module("convs", torch::nn::ModuleList());
-  int in = 3;
+  int in = 3 * c.encoder.frames;
   for (std::size_t i = 0; i < c.encoder.kernels.size(); ++i) {
     const int out = c.encoder.depth << i;
     convs_->push_back(torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out, c.encoder.kernels[i]).stride(2)));

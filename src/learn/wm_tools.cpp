@@ -345,7 +345,7 @@ int benchWorldModel(const BenchWmOptions& o, std::ostream& out) {
       torch::NoGradGuard ng;
       torch::Tensor x, e, feat;
       RssmObservation obs;
-      time("encoder fwd", [&] { x = model->preprocess(in.image); e = model->encoder->forward(x).view({B, T, -1}); });
+      time("encoder fwd", [&] { x = model->preprocess(in.image); e = model->encoder->forward(model->encoderInput(x, B, T, in.is_first)).view({B, T, -1}); });
       time("rssm observe fwd", [&] { obs = model->rssm->observe(e, in.action, in.is_first); });
       feat = model->rssm->feat(obs.post).flatten(0, 1);
       time("decoder fwd", [&] { model->decoder->forward(feat); });

@@ -46,9 +46,19 @@ torch::Tensor WorldModelImpl::preprocess(const torch::Tensor& image) const {
   return x.to(torch::kFloat32).mul_(1.0 / 255.0).sub_(0.5);
 }
 
-torch::Tensor WorldModelImpl::encode(const torch::Tensor& image) {
+torch::Tensor WorldModelImpl::encoderInput(const torch::Tensor& x, int64_t B, int64_t T,
+                                           const torch::Tensor& is_first) const {
+  if (c_.encoder.frames == 1) return x;
+  const int64_t S = x.size(-1);
+  auto v = x.reshape({B, T, 3, S, S});
+  auto prev = torch::cat({v.narrow(1, 0, 1), v.narrow(1, 0, T - 1)}, 1);
+  if (is_first.defined()) prev = torch::where(is_first.reshape({B, T, 1, 1, 1}) > 0.5, v, prev);
+  return torch::cat({prev, v}, 2).reshape({B * T, 6, S, S});
+}
+
+torch::Tensor WorldModelImpl::encode(const torch::Tensor& image, const torch::Tensor& is_first) {
   const int64_t B = image.size(0), T = image.size(1);
-  return encoder->forward(preprocess(image)).view({B, T, -1});
+  return encoder->forward(encoderInput(preprocess(image), B, T, is_first)).view({B, T, -1});
 }
 
 torch::Tensor WorldModelImpl::decode(const torch::Tensor& feat) {
@@ -63,7 +73,7 @@ WmLoss WorldModelImpl::loss(const WmInputs& in, const RssmState* start) {
   WmLoss out;
   const int64_t B = in.image.size(0), T = in.image.size(1);
   auto target = preprocess(in.image);  // [B*T, 3, S, S]
-  out.embed = encoder->forward(target).view({B, T, -1});
+  out.embed = encoder->forward(encoderInput(target, B, T, in.is_first)).view({B, T, -1});
   out.obs = rssm->observe(out.embed, in.action, in.is_first, start);
   auto kl = RssmImpl::klLoss(out.obs.post, out.obs.prior, c_.kl);
   out.kl_loss = kl.loss;
@@ -88,7 +98,7 @@ OpenLoop WorldModelImpl::openLoop(const WmInputs& in, int context, int horizon) 
                        std::to_string(horizon));
   const int64_t B = in.image.size(0), S = c_.image_size;
   auto ctx_img = in.image.narrow(1, 0, context);
-  auto embed = encode(ctx_img);
+  auto embed = encode(ctx_img, in.is_first.narrow(1, 0, context));
   auto obs = rssm->observe(embed, in.action.narrow(1, 0, context), in.is_first.narrow(1, 0, context),
                            nullptr, /*sample=*/false);
   auto start = obs.post.at(context - 1);

@@ -324,6 +324,16 @@ TEST(Agent, LoadWorldModelTakesATrainWmCheckpointAndRefusesOthers) {
   EXPECT_THROW(a.loadWorldModel(agent_path), DataError);
 }
 
+TEST(Agent, RefusesTheTwoFrameEncoderWithTheReason) {
+  auto [run, cfg] = tiny({"world_model.encoder.frames=2"});
+  try {
+    Agent a(run, cfg);
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("encoder.frames"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LandmarkPoses, MeansSurviveASaveAndBadFilesAreRefused) {
   LandmarkPoses p(3);
   p.add(0, {1.0, 2.0, 0.5});

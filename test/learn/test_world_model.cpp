@@ -42,6 +42,35 @@ TEST(WorldModel, ShapesAndDtypes) {
   EXPECT_EQ(wm->embed_head->forward(l.feat).sizes(), (std::vector<int64_t>{4, 7, E}));
 }
 
+TEST(WorldModel, TwoFrameEncoderSeesEachFrameBesideTheOneBefore) {
+  auto cfg = test::tinyConfig();
+  cfg.world_model.encoder.frames = 2;
+  torch::manual_seed(0);
+  WorldModel wm(cfg.world_model);
+  auto rb = spriteReplay(300, 2);
+  std::mt19937_64 rng(0);
+  auto in = toInputs(rb.sample(3, 6, rng), torch::kCPU);
+  in.is_first.zero_();
+  in.is_first[1][3] = 1;
+  const int64_t B = 3, T = 6, S = 16;
+  auto x = wm->preprocess(in.image);
+  auto pairs = wm->encoderInput(x, B, T, in.is_first).view({B, T, 6, S, S});
+  auto v = x.view({B, T, 3, S, S});
+  EXPECT_TRUE(torch::equal(pairs.narrow(2, 3, 3), v));                                      // the frame itself
+  EXPECT_TRUE(torch::equal(pairs.narrow(2, 0, 3).narrow(1, 1, 2), v.narrow(1, 0, 2)));      // beside the one before
+  EXPECT_TRUE(torch::equal(pairs[0][0].narrow(0, 0, 3), v[0][0]));                         // a sequence's first: itself
+  EXPECT_TRUE(torch::equal(pairs[1][3].narrow(0, 0, 3), v[1][3]));                         // is_first: itself
+  EXPECT_TRUE(torch::equal(pairs[1][4].narrow(0, 0, 3), v[1][3]));
+  auto l = wm->loss(in);
+  EXPECT_EQ(l.embed.sizes(), (std::vector<int64_t>{B, T, cfg.world_model.embedDim()}));
+  EXPECT_TRUE(std::isfinite(l.total.item<double>()));
+  // One frame per input is the paper's encoder; the architecture check tells them apart.
+  auto one = test::tinyConfig();
+  auto diff = architectureDiff(one.world_model, cfg.world_model);
+  ASSERT_EQ(diff.size(), 1u);
+  EXPECT_NE(diff[0].find("encoder.frames"), std::string::npos) << diff[0];
+}
+
 TEST(WorldModel, PreprocessIsChannelFirstScaled) {
   auto cfg = test::tinyConfig();
   WorldModel wm(cfg.world_model);

@@ -14,6 +14,10 @@ namespace drs::learn {
 struct EncoderConfig {
   int depth = 48;                        ///< channels of the first conv
   std::vector<int> kernels{4, 4, 4, 4};  ///< one kernel size per conv
+  /// Frames per encoder input: 1, each frame alone (the paper); 2, the frame beside the one
+  /// before it (6 channels; a sequence's first frame beside itself), so that the encoder sees how
+  /// the view moved. A world-model switch (drs train-wm, drs fidelity): the agent refuses it.
+  int frames = 1;
 };
 
 /// Image decoder: linear feat -> (32 * depth) x 1 x 1, then stride-2 upsampling layers of the

@@ -52,8 +52,12 @@ class WorldModelImpl : public torch::nn::Module {
 
   /// uint8 [..., S, S, 3] -> float [N, 3, S, S] = x / 255 - 0.5 (channels-last strides).
   torch::Tensor preprocess(const torch::Tensor& image) const;
-  /// uint8 [B, T, S, S, 3] -> embedding [B, T, E].
-  torch::Tensor encode(const torch::Tensor& image);
+  /// uint8 [B, T, S, S, 3] -> embedding [B, T, E]. With encoder.frames 2 each frame goes in
+  /// beside the one before it in its sequence; the first, and any with is_first [B, T] set,
+  /// beside itself.
+  torch::Tensor encode(const torch::Tensor& image, const torch::Tensor& is_first = {});
+  /// Preprocessed frames [B T, 3, S, S] as the encoder takes them (encoder.frames).
+  torch::Tensor encoderInput(const torch::Tensor& x, int64_t B, int64_t T, const torch::Tensor& is_first) const;
   /// feat [..., F] -> image mean [..., 3, S, S] in the preprocessed range.
   torch::Tensor decode(const torch::Tensor& feat);
   /// The training loss over a batch; `start` [B, ...] continues earlier sequences.
