@@ -11,13 +11,17 @@
 #include <nlohmann/json.hpp>
 
 #include "dr_strategy/agent/agent.hpp"
+#include "dr_strategy/agent/episode_runner.hpp"
 #include "dr_strategy/agent/learner.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/progress.hpp"
 #include "dr_strategy/core/run_dir.hpp"
 #include "dr_strategy/core/stop_signals.hpp"
 #include "dr_strategy/core/yaml_util.hpp"
+#include "dr_strategy/core/image.hpp"
+#include "dr_strategy/sim/envs.hpp"
 #include "dr_strategy/sim/make_env.hpp"
+#include "dr_strategy/sim/map.hpp"
 
 namespace drs::agent {
 
@@ -36,6 +40,44 @@ std::string fmt(double v) {
 struct NullStream : std::ostream {
   NullStream() : std::ostream(nullptr) {}
 };
+
+// Goal dependence: from one near start of the world's first goal, a trial towards it and one
+// towards the second goal; both drawn on the world's map (first orange, second cyan, goals as
+// rings of their colour) to `png`. Returns the distance between the two trials' end points.
+double goalDependence(Agent& agent, Env& env, double radius, int steps, const std::string& png, std::ostream& out) {
+  auto* world = dynamic_cast<WorldEnv*>(&env);
+  if (!world || env.goals().size() < 2) return NAN;
+  const Goal& a = env.goals()[0];
+  const Goal& b = env.goals()[1];
+  GoalLimits limits;
+  limits.max_steps = steps;
+  limits.achiever_only = true;
+  std::vector<GoalTrace> traces;
+  for (const Goal* g : {&a, &b}) {
+    const Observation start = env.resetNear(a, radius, 7);
+    traces.push_back(reachGoal(env, agent, GoalTarget{env.renderState(g->state), *g}, start, limits));
+  }
+  WorldMap map = renderMap(world->spec(), 1024);
+  const std::uint8_t colours[2][3] = {{255, 150, 0}, {0, 200, 230}};
+  for (int i = 0; i < 2; ++i) {
+    const auto& s = traces[i].states;
+    for (size_t k = 1; k < s.size(); ++k)
+      drawLine(map.image, map.px(s[k - 1].pose.x), map.py(s[k - 1].pose.y), map.px(s[k].pose.x), map.py(s[k].pose.y),
+               colours[i], 2);
+    const Pose2& g = (i == 0 ? a : b).state.pose;
+    drawDisc(map.image, map.px(g.x), map.py(g.y), 7, colours[i]);
+    drawDisc(map.image, map.px(g.x), map.py(g.y), 4, colours[1 - i]);
+  }
+  const Pose2 s0 = traces[0].states.front().pose;
+  drawDisc(map.image, map.px(s0.x), map.py(s0.y), 5, colours[0]);
+  savePng(map.image, png);
+  const Pose2 ea = traces[0].states.back().pose, eb = traces[1].states.back().pose;
+  const double apart = std::hypot(ea.x - eb.x, ea.y - eb.y);
+  out << "goal dependence: from (" << fmt(s0.x) << ", " << fmt(s0.y) << ") towards " << a.name << " the achiever ends at ("
+      << fmt(ea.x) << ", " << fmt(ea.y) << "), towards " << b.name << " at (" << fmt(eb.x) << ", " << fmt(eb.y)
+      << "): " << fmt(apart) << " units apart; " << png << std::endl;
+  return apart;
+}
 
 }  // namespace
 
@@ -169,7 +211,8 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
   }
   checkpoint();
   evaluateNow(true);
-  out << "wrote " << o.out << "/{checkpoint.pt, achiever.jsonl, eval_" << starts << "/}" << std::endl;
+  goalDependence(agent, *env, o.near_radius, o.steps, o.out + "/goal_dependence.png", out);
+  out << "wrote " << o.out << "/{checkpoint.pt, achiever.jsonl, eval_" << starts << "/, goal_dependence.png}" << std::endl;
   return 0;
 }
 
