@@ -214,6 +214,8 @@ if(CATKIN_ENABLE_TESTING)
     set_tests_properties(rostest_agent PROPERTIES TIMEOUT 180)
     add_test(NAME rostest_bag_pipeline COMMAND ${PROJECT_SOURCE_DIR}/test/node/bag_pipeline.sh $<TARGET_FILE:bench_reach>)
     set_tests_properties(rostest_bag_pipeline PROPERTIES TIMEOUT 300)
+    add_test(NAME rostest_launch_end COMMAND ${PROJECT_SOURCE_DIR}/test/node/launch_end.sh)
+    set_tests_properties(rostest_launch_end PROPERTIES TIMEOUT 120)
   endif()
 endif()
 

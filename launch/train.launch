@@ -36,6 +36,7 @@
     <param name="set" value="$(arg set)"/>
     <param name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
     <param name="shutdown_when_done" value="$(eval 'simulator record_experience' + (' rviz' if arg('rviz') else ''))"/>
+    <param name="end_launch" value="true"/>
   </node>
   <node if="$(arg record)" pkg="rosbag" type="record" name="record_experience" output="log"
         args="-O $(arg bag) experience"
