@@ -127,15 +127,15 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
 
   Agent agent(run, cfg);
   RunState st;
+  st.world = o.world;
+  st.kind = "achiever";
+  st.seed = o.seed;
   if (resume) {
-    st = run_dir.readState();
+    st = run_dir.resumeCheck(st);  // the same world and seed, or a refusal naming both
     agent.load(run_dir.checkpointPath());
     out << "resuming " << o.out << " at update " << agent.updates() << std::endl;
   } else {
     agent.loadWorldModel(wm.checkpointPath());
-    st.world = o.world;
-    st.kind = "achiever";
-    st.seed = run.seed;
     out << "world model of " << o.wm_run << " (frozen)" << std::endl;
   }
   run_dir.writeConfig(agent.configText());
