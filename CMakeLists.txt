@@ -109,7 +109,7 @@ endif()
 # ---- node layer: ROS conversions and nodes ----
 # drs_node_common: message conversions (core only); drs_node_sim: the simulator node (sim, never
 # torch); drs_node_agent: RosEnv, the dr_strategy and trainer nodes (agent, never ODE/OSMesa).
-add_library(drs_node_common src/node/conversions.cpp src/node/ros_env.cpp)
+add_library(drs_node_common src/node/conversions.cpp src/node/ros_env.cpp src/node/params.cpp)
 target_include_directories(drs_node_common PUBLIC include ${catkin_INCLUDE_DIRS})
 target_compile_options(drs_node_common PRIVATE ${DRS_WARN})
 target_link_libraries(drs_node_common PUBLIC drs_core ${catkin_LIBRARIES})

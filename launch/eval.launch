@@ -18,11 +18,15 @@
     <arg name="image_size" value="$(arg image_size)"/>
     <arg name="threads" value="$(arg threads)"/>
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="required" value="false"/>
   </include>
-  <node pkg="dr_strategy" type="eval_goals" name="eval_goals" output="screen" required="true">
+  <!-- Not required: eval_goals ends the others and the launch when it is done or fails. -->
+  <node pkg="dr_strategy" type="eval_goals" name="eval_goals" output="screen">
     <param name="out" value="$(arg out)"/>
     <param name="trials" value="$(arg trials)"/>
     <param name="max_steps" value="$(arg max_steps)"/>
     <param name="starts" value="$(arg starts)"/>
+    <param name="shutdown_when_done" value="$(eval 'simulator dr_strategy' + (' rviz' if arg('rviz') else ''))"/>
+    <param name="end_launch" value="true"/>
   </node>
 </launch>

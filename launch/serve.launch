@@ -10,12 +10,13 @@
   <arg name="reach_distance" default="0.1" doc="'reached' below this predicted temporal distance"/>
   <arg name="simulator" default="true" doc="start the simulator too"/>
   <arg name="rviz" default="false"/>
+  <arg name="required" default="true" doc="the launch ends if the simulator or dr_strategy dies (eval.launch: false; eval_goals ends them)"/>
 
-  <node if="$(arg simulator)" pkg="dr_strategy" type="simulator" name="simulator" output="log" required="true">
+  <node if="$(arg simulator)" pkg="dr_strategy" type="simulator" name="simulator" output="log" required="$(arg required)">
     <param name="world" value="$(arg world)"/>
     <param name="image_size" value="$(arg image_size)"/>
   </node>
-  <node pkg="dr_strategy" type="dr_strategy" name="dr_strategy" output="screen" required="true">
+  <node pkg="dr_strategy" type="dr_strategy" name="dr_strategy" output="screen" required="$(arg required)">
     <param name="mode" value="serve"/>
     <param name="run" value="$(arg run)"/>
     <param name="threads" value="$(arg threads)"/>

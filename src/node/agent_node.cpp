@@ -4,9 +4,6 @@
 #include <filesystem>
 #include <iostream>
 
-#include <ros/master.h>
-#include <ros/network.h>
-#include <xmlrpcpp/XmlRpcClient.h>
 
 #include "dr_strategy/Experience.h"
 #include "dr_strategy/agent/landmark_poses.hpp"
@@ -16,6 +13,7 @@
 #include "dr_strategy/core/stop_signals.hpp"
 #include "dr_strategy/node/agent_viz.hpp"
 #include "dr_strategy/node/conversions.hpp"
+#include "dr_strategy/node/params.hpp"
 
 namespace drs {
 
@@ -316,28 +314,6 @@ int AgentNode::run() {
   if (!params_.shutdown_when_done.empty() && ros::ok()) ros::WallDuration(2.0).sleep();
   shutdownNodes(params_.shutdown_when_done, "training done");
   return rc;
-}
-
-// Through the slave API, as `rosnode kill` does: a launch file whose training is done ends with
-// every process finishing cleanly instead of roslaunch's "REQUIRED process has died" banner.
-void shutdownNodes(const std::vector<std::string>& names, const std::string& reason) {
-  for (const std::string& name : names) {
-    const std::string resolved = ros::names::resolve(name);
-    XmlRpc::XmlRpcValue args, result, payload;
-    args[0] = ros::this_node::getName();
-    args[1] = resolved;
-    if (!ros::master::execute("lookupNode", args, result, payload, false)) continue;
-    std::string host;
-    std::uint32_t port = 0;
-    if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) continue;
-    XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
-    XmlRpc::XmlRpcValue call, reply;
-    call[0] = ros::this_node::getName();
-    call[1] = reason;
-    if (client.execute("shutdown", call, reply))
-      ROS_INFO("dr_strategy: asked %s to shut down (%s)", resolved.c_str(), reason.c_str());
-    client.close();
-  }
 }
 
 }  // namespace drs

@@ -1,25 +1,9 @@
-// The dr_strategy node's ~params as a plain struct (navigation's DWAPlannerROS style), and the
-// list params every node reads.
+// The dr_strategy node's ~params as a plain struct (navigation's DWAPlannerROS style).
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/node/agent_node.hpp"
 #include "dr_strategy/node/params.hpp"
 
 namespace drs {
-
-std::vector<std::string> stringList(const ros::NodeHandle& pnh, const std::string& name) {
-  std::vector<std::string> out;
-  if (pnh.getParam(name, out)) return out;
-  std::string s, cur;
-  if (!pnh.getParam(name, s)) return out;
-  for (char c : s + " ")
-    if (c == ' ' || c == '\n' || c == '\t') {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  return out;
-}
 
 AgentNodeParams AgentNodeParams::fromParams(const ros::NodeHandle& pnh) {
   AgentNodeParams p;

@@ -7,6 +7,8 @@
 //
 // Params: ~out (dir, default eval), ~trials (0: the world's), ~seed, ~max_steps (0: the world's),
 // ~starts ("world", or "near:R": every trial R units from its goal, achiever only, as drs eval),
+// ~shutdown_when_done (nodes to end when the table is written or evaluation fails) and
+// ~end_launch (then end the launch too: eval.launch ends cleanly),
 // ~simulator (namespace, default simulator), ~action (default reach_goal_image), ~world (for the
 // map; default the simulator's world_name), ~landmark_images (topic, default
 // dr_strategy/landmark_images).
@@ -24,6 +26,7 @@
 #include "dr_strategy/core/eval_report.hpp"
 #include "dr_strategy/core/image.hpp"
 #include "dr_strategy/node/conversions.hpp"
+#include "dr_strategy/node/params.hpp"
 #include "dr_strategy/core/env.hpp"
 #include "dr_strategy/sim/make_env.hpp"
 #include "dr_strategy/sim/map.hpp"
@@ -138,7 +141,11 @@ int main(int argc, char** argv) {
     std::printf("  wrote %s/{eval.json, map.png, goals.png%s}\n", out.c_str(), lm_img ? ", landmarks.png" : "");
   } catch (const std::exception& e) {
     ROS_FATAL("eval_goals: %s", e.what());
+    drs::shutdownNodes(drs::stringList(pnh, "shutdown_when_done"), std::string("eval_goals failed: ") + e.what());
+    if (pnh.param("end_launch", false)) drs::endLaunch();
     return 1;
   }
+  drs::shutdownNodes(drs::stringList(pnh, "shutdown_when_done"), "evaluation done");
+  if (pnh.param("end_launch", false)) drs::endLaunch();
   return 0;
 }

@@ -107,8 +107,5 @@ class AgentNode {
   std::uint64_t goals_served_ = 0, goals_reached_ = 0;  ///< under viz_mutex_
 };
 
-/// Asks each named node (resolved like a topic) to shut down through its slave API; nodes that
-/// are not running are skipped.
-void shutdownNodes(const std::vector<std::string>& names, const std::string& reason);
 
 }  // namespace drs

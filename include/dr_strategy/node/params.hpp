@@ -1,5 +1,5 @@
 #pragma once
-// Helpers for reading ROS params into the nodes' plain parameter structs.
+// Helpers every node shares: reading ROS params into plain structs, ending a launch cleanly.
 #include <string>
 #include <vector>
 
@@ -10,5 +10,15 @@ namespace drs {
 /// The list param `name` of `pnh`: a YAML list of strings, or one string of whitespace-separated
 /// words (convenient from launch files); empty if unset.
 std::vector<std::string> stringList(const ros::NodeHandle& pnh, const std::string& name);
+
+/// Asks each named node (resolved like a topic) to shut down through its slave API, as `rosnode
+/// kill` does; nodes that are not running are skipped. A launch whose work is done ends with
+/// every process finishing cleanly instead of roslaunch's "REQUIRED process has died" banner.
+void shutdownNodes(const std::vector<std::string>& names, const std::string& reason);
+
+/// Asks the roslaunch that started this process (if its parent is one) to end, as Ctrl-C does:
+/// a roslaunch that started its own master stays up after every node has finished; with a
+/// separate roscore it ends by itself and this changes nothing. For ~end_launch.
+void endLaunch();
 
 }  // namespace drs
