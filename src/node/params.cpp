@@ -6,6 +6,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <sstream>
 
 #include <ros/master.h>
 #include <ros/network.h>
@@ -49,11 +50,34 @@ void shutdownNodes(const std::vector<std::string>& names, const std::string& rea
   }
 }
 
+namespace {
+// The parent process of `pid` (0 if unknown, e.g. not on this machine).
+pid_t parentOf(pid_t pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const auto close = stat.rfind(')');  // "pid (comm) state ppid ..."
+  if (close == std::string::npos) return 0;
+  std::istringstream rest(stat.substr(close + 1));
+  std::string state;
+  long ppid = 0;
+  rest >> state >> ppid;
+  return static_cast<pid_t>(ppid);
+}
+}  // namespace
+
 void endLaunch() {
   const pid_t parent = getppid();
   std::ifstream f("/proc/" + std::to_string(parent) + "/cmdline");
   const std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   if (cmd.find("roslaunch") == std::string::npos) return;
+  // Only a roslaunch that started the master itself stays up; with a separate roscore it ends
+  // by itself once every node has finished (and the nodes it was asked to end finish writing).
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  if (!ros::master::execute("getPid", args, result, payload, false)) return;
+  if (parentOf(static_cast<pid_t>(static_cast<int>(payload))) != parent) return;
+  // Give the nodes asked to shut down a moment to finish (a recorder closing its bag).
+  ros::WallDuration(1.0).sleep();
   ROS_INFO("%s: done; ending the launch", ros::this_node::getName().c_str());
   kill(parent, SIGINT);
 }

@@ -96,7 +96,7 @@ PY
 echo "6. offline_train.launch live:=true without bags learns from the live topic"
 roslaunch dr_strategy offline_train.launch live:=true out:="$TMP/live" preset:=tiny \
   > "$TMP/live.log" 2>&1 & lpid=$!; PIDS+=($lpid)
-timeout 120 roslaunch dr_strategy train.launch preset:=tiny frames:=250 seed:=2 run:="$TMP/live_src" \
+timeout 120 roslaunch dr_strategy train.launch preset:=tiny frames:=250 seed:=2 wait_for_subscribers:=1 run:="$TMP/live_src" \
   > "$TMP/live_src.log" 2>&1 || fail "train.launch feeding the live trainer"
 sleep 2
 kill -INT $lpid; wait $lpid 2>/dev/null

@@ -16,9 +16,9 @@ std::vector<std::string> stringList(const ros::NodeHandle& pnh, const std::strin
 /// every process finishing cleanly instead of roslaunch's "REQUIRED process has died" banner.
 void shutdownNodes(const std::vector<std::string>& names, const std::string& reason);
 
-/// Asks the roslaunch that started this process (if its parent is one) to end, as Ctrl-C does:
-/// a roslaunch that started its own master stays up after every node has finished; with a
-/// separate roscore it ends by itself and this changes nothing. For ~end_launch.
+/// Asks the roslaunch that started this process to end, as Ctrl-C does, if it also started the
+/// master: such a roslaunch stays up after every node has finished. With a separate roscore it
+/// ends by itself, and this does nothing. For ~end_launch.
 void endLaunch();
 
 }  // namespace drs
