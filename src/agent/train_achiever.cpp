@@ -18,6 +18,7 @@
 #include "dr_strategy/core/run_dir.hpp"
 #include "dr_strategy/core/stop_signals.hpp"
 #include "dr_strategy/core/yaml_util.hpp"
+#include "dr_strategy/learn/wm_tools.hpp"
 #include "dr_strategy/core/image.hpp"
 #include "dr_strategy/sim/envs.hpp"
 #include "dr_strategy/sim/make_env.hpp"
@@ -93,9 +94,10 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
     throw DataError(o.wm_run + ": no checkpoint.pt and config.yaml (a drs train-wm run directory?)");
   std::string data = o.data;
   if (data.empty()) {
-    const std::string meta = o.wm_run + "/train_wm.yaml";
-    if (!fs::exists(meta)) throw DataError(meta + " missing: give the replay with --data DIR");
-    data = YamlField::loadFile(meta)["data"].as<std::string>();
+    learn::TrainWmData d;
+    if (!learn::readTrainWmData(o.wm_run, &d))
+      throw DataError(o.wm_run + "/train_wm.yaml missing: give the replay with --data DIR");
+    data = d.data_dir;
   }
 
   const RunDirectory run_dir(o.out);
@@ -105,25 +107,9 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
   learn::RunConfig run = learn::loadRunConfig(resume ? run_dir.configPath() : wm.configPath(), o.overrides);
   if (o.threads > 0) run.threads = o.threads;
   if (!resume) run.seed = o.seed;
-  int image_size = 0, action_dim = 0, state_dim = 0;
-  if (!ReplayBuffer::probe(data, &image_size, &action_dim, &state_dim))
-    throw DataError(data + ": no replay chunks (make some with drs collect)");
-  if (image_size != run.world_model.image_size)
-    throw ConfigError(o.wm_run, "the world model takes " + std::to_string(run.world_model.image_size) + " px frames, " +
-                                    data + " holds " + std::to_string(image_size) + " px");
-  run.world_model.action_dim = action_dim;
+  ReplayBuffer replay = learn::loadReplayData(run, data, out);
   AgentConfig cfg;
   if (run.root["agent"]) cfg = parseAgent(YamlField(run.root["agent"], run.name, "agent"));
-
-  ReplayConfig rc;
-  rc.capacity = run.replay.capacity;
-  rc.chunk = std::min<std::uint64_t>(run.replay.chunk, rc.capacity);
-  rc.image_size = image_size;
-  rc.action_dim = action_dim;
-  rc.state_dim = state_dim;
-  ReplayBuffer replay(rc);
-  const ReplayLoadReport rep = replay.load(data);
-  out << "data: " << data << ": " << replay.size() << " steps from " << rep.chunks_loaded << " chunks" << std::endl;
 
   Agent agent(run, cfg);
   RunState st;
@@ -162,14 +148,7 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
     j["starts"] = r.starts();
     j["steps"] = o.steps;
     j["success_rate"] = r.successRate();
-    std::vector<double> within(EvalReport::radii().size(), 0.0);
-    int trials = 0;
-    for (const GoalResult& g : r.goals()) {
-      trials += g.trials;
-      for (size_t k = 0; k < within.size(); ++k) within[k] += g.within[k];
-    }
-    for (double& w : within) w /= std::max(1, trials);
-    j["within"] = within;
+    j["within"] = r.withinShares();
     j["mean_closest"] = r.meanClosest();
     for (const char* k : {"achiever/return", "achiever/progress", "achiever/replay_progress", "temporal_distance/loss"})
       if (last.count(k) && std::isfinite(last[k])) j[k] = last[k];

@@ -140,6 +140,13 @@ Totals totals(const std::vector<GoalResult>& goals) {
 }
 }  // namespace
 
+std::vector<double> EvalReport::withinShares() const {
+  const Totals t = totals(goals_);
+  std::vector<double> share;
+  for (int w : t.within) share.push_back(t.trials ? static_cast<double>(w) / t.trials : 0.0);
+  return share;
+}
+
 std::string EvalReport::goalLine(size_t i) const {
   const GoalResult& g = goals_.at(i);
   char line[200];
@@ -171,9 +178,7 @@ std::string EvalReport::json() const {
   j["mean_closest"] = meanClosest();
   j["achiever_closest"] = number(t.achiever_closest);
   j["radii"] = radii();
-  std::vector<double> share;
-  for (int w : t.within) share.push_back(t.trials ? static_cast<double>(w) / t.trials : 0.0);
-  j["within"] = share;
+  j["within"] = withinShares();
   j["highway"] = {{"trials", t.highway_trials}, {"arrived", t.arrived}, {"successes_after_arrival", t.arrived_successes}};
   Json goals = Json::array();
   for (const GoalResult& g : goals_) {

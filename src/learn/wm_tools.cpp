@@ -58,6 +58,31 @@ ReplayBuffer slice(const ReplayBuffer& src, std::uint64_t from, std::uint64_t to
 
 }  // namespace
 
+ReplayBuffer loadReplayData(RunConfig& run, const std::string& dir, std::ostream& out) {
+  int image_size = 0, action_dim = 0, state_dim = 0;
+  if (!ReplayBuffer::probe(dir, &image_size, &action_dim, &state_dim))
+    throw DataError(dir + ": no replay chunks (make some with drs collect)");
+  if (image_size != run.world_model.image_size)
+    throw ConfigError(run.name + ": world_model.image_size",
+                      "preset expects " + std::to_string(run.world_model.image_size) + "x" +
+                          std::to_string(run.world_model.image_size) + " frames, " + dir + " holds " +
+                          std::to_string(image_size) + "x" + std::to_string(image_size) +
+                          " (collect with --image-size " + std::to_string(run.world_model.image_size) + ")");
+  run.world_model.action_dim = action_dim;
+  ReplayConfig rc;
+  rc.capacity = run.replay.capacity;
+  rc.chunk = std::min<std::uint64_t>(run.replay.chunk, rc.capacity);
+  rc.image_size = image_size;
+  rc.action_dim = action_dim;
+  rc.state_dim = state_dim;
+  ReplayBuffer replay(rc);
+  const ReplayLoadReport rep = replay.load(dir);
+  out << "data: " << dir << ": " << replay.size() << " steps from " << rep.chunks_loaded << " chunks ("
+      << rep.chunks_skipped << " skipped), " << image_size << "x" << image_size << ", action_dim " << action_dim
+      << std::endl;
+  return replay;
+}
+
 int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
   if (o.data_dir.empty() || o.out_dir.empty())
     throw InvalidInput("train-wm: --data DIR and --out RUN are required");
@@ -67,28 +92,7 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
   const bool resume = std::filesystem::exists(run_dir.checkpointPath()) && std::filesystem::exists(run_dir.configPath());
   RunConfig cfg = loadRunConfig(resume ? run_dir.configPath() : o.preset, o.overrides);
   if (o.threads > 0) cfg.threads = o.threads;
-  int image_size = 0, action_dim = 0, state_dim = 0;
-  if (!ReplayBuffer::probe(o.data_dir, &image_size, &action_dim, &state_dim))
-    throw DataError(o.data_dir + ": no replay chunks (make some with drs collect)");
-  if (image_size != cfg.world_model.image_size)
-    throw ConfigError(cfg.name + ": world_model.image_size",
-                      "preset expects " + std::to_string(cfg.world_model.image_size) + "x" +
-                          std::to_string(cfg.world_model.image_size) + " frames, " + o.data_dir +
-                          " holds " + std::to_string(image_size) + "x" + std::to_string(image_size) +
-                          " (collect with --image-size " + std::to_string(cfg.world_model.image_size) + ")");
-  cfg.world_model.action_dim = action_dim;
-
-  ReplayConfig rc;
-  rc.capacity = cfg.replay.capacity;
-  rc.chunk = std::min<std::uint64_t>(cfg.replay.chunk, rc.capacity);
-  rc.image_size = image_size;
-  rc.action_dim = action_dim;
-  rc.state_dim = state_dim;
-  ReplayBuffer all(rc);
-  auto rep = all.load(o.data_dir);
-  out << "data: " << o.data_dir << ": " << all.size() << " steps from " << rep.chunks_loaded
-      << " chunks (" << rep.chunks_skipped << " skipped), " << image_size << "x" << image_size
-      << ", action_dim " << action_dim << std::endl;
+  ReplayBuffer all = loadReplayData(cfg, o.data_dir, out);
   const auto& tw = cfg.train_wm;
   const int eval_len = tw.eval_context + tw.eval_horizon;
   const std::uint64_t cut = all.begin() + static_cast<std::uint64_t>((1.0 - tw.holdout) * all.size());

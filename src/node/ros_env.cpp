@@ -83,30 +83,26 @@ RosEnv::RosEnv(ros::NodeHandle nh, const RosEnvParams& params) : params_(params)
 
 RosEnv::~RosEnv() = default;
 
-Observation RosEnv::reset(std::uint64_t seed) {
+Observation RosEnv::callReset(std::uint64_t seed, double near_radius, int near_goal) {
   dr_strategy::Reset srv;
   srv.request.seed = seed;
+  srv.request.near_radius = near_radius;
+  srv.request.near_goal = near_goal;
   clients_->call(clients_->reset, srv, "reset");
-  if (!srv.response.success) throw InvalidInput("simulator refused reset: " + srv.response.message);
+  if (!srv.response.success)
+    throw InvalidInput(std::string("simulator refused ") + (near_radius != 0 ? "a near start: " : "reset: ") +
+                       srv.response.message);
   Observation o = fromObsMsg(srv.response.observation, image_size_);
   state_ = o.state;
   return o;
 }
 
+Observation RosEnv::reset(std::uint64_t seed) { return callReset(seed, 0.0, 0); }
+
 Observation RosEnv::resetNear(const Goal& goal, double radius, std::uint64_t seed) {
-  int index = -1;
   for (size_t i = 0; i < goals_.size(); ++i)
-    if (goals_[i].name == goal.name) index = static_cast<int>(i);
-  if (index < 0) throw InvalidInput("goal " + goal.name + " is not one of the simulator's goals");
-  dr_strategy::Reset srv;
-  srv.request.seed = seed;
-  srv.request.near_radius = radius;
-  srv.request.near_goal = index;
-  clients_->call(clients_->reset, srv, "reset");
-  if (!srv.response.success) throw InvalidInput("simulator refused a near start: " + srv.response.message);
-  Observation o = fromObsMsg(srv.response.observation, image_size_);
-  state_ = o.state;
-  return o;
+    if (goals_[i].name == goal.name) return callReset(seed, radius, static_cast<int>(i));
+  throw InvalidInput("goal " + goal.name + " is not one of the simulator's goals");
 }
 
 Observation RosEnv::step(const std::vector<float>& action) {

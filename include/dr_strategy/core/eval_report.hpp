@@ -73,6 +73,8 @@ class EvalReport {
   double successRate() const;
   /// GoalResult::mean_closest averaged over goals.
   double meanClosest() const;
+  /// Per radius of radii(): the share of all trials whose closest approach came below it.
+  std::vector<double> withinShares() const;
 
   /// The printed line of row `i` (ends in a newline).
   std::string goalLine(size_t i) const;

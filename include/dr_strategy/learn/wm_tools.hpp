@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "dr_strategy/core/replay.hpp"
+#include "dr_strategy/learn/config.hpp"
 #include "dr_strategy/learn/fidelity.hpp"
 
 namespace drs::learn {
@@ -26,6 +28,12 @@ struct TrainWmOptions {
 /// temp files of an interrupted write are removed (and reported); a resumed run keeps its stored
 /// config.yaml (overrides on top). Returns the process exit code.
 int trainWorldModel(const TrainWmOptions& o, std::ostream& out);
+
+/// Every step of a replay directory (`drs collect --out`) for `run`'s world model: throws
+/// DataError if it holds no chunks, ConfigError if its frames are not run.world_model.image_size
+/// (naming both and the collect option); sets run.world_model.action_dim from it; reports the
+/// chunks loaded on `out`.
+ReplayBuffer loadReplayData(RunConfig& run, const std::string& dir, std::ostream& out);
 
 /// The data a `drs train-wm` run trained on (RUN/train_wm.yaml): its replay directory and the
 /// first held-out global step (the newest steps from there on were never trained on).

@@ -53,6 +53,9 @@ class RosEnv : public Env {
   const std::vector<Image>& goalImages() const { return goal_images_; }
 
  private:
+  // ~reset with the request's fields; a refusal throws InvalidInput with the simulator's reason.
+  Observation callReset(std::uint64_t seed, double near_radius, int near_goal);
+
   struct Clients;
   RosEnvParams params_;
   std::unique_ptr<Clients> clients_;
