@@ -158,9 +158,10 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
   }
   {
     auto s = f["loss_scales"];
-    s.onlyKeys({"image", "embed"});
+    s.onlyKeys({"image", "embed", "prior_image"});
     c.image_scale = nonNegative(s["image"]);
     c.embed_scale = nonNegative(s["embed"]);
+    if (s.has("prior_image")) c.prior_image_scale = nonNegative(s["prior_image"]);
   }
   {
     auto o = f["opt"];
@@ -203,6 +204,7 @@ YAML::Node toYaml(const WorldModelConfig& c) {
   n["kl"]["free_avg"] = c.kl.free_avg;
   n["loss_scales"]["image"] = c.image_scale;
   n["loss_scales"]["embed"] = c.embed_scale;
+  n["loss_scales"]["prior_image"] = c.prior_image_scale;
   n["opt"]["lr"] = c.opt.lr;
   n["opt"]["eps"] = c.opt.eps;
   n["opt"]["clip"] = c.opt.clip;

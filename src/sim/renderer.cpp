@@ -109,7 +109,7 @@ Renderer::~Renderer() {
 int Renderer::width() const { return width_; }
 int Renderer::height() const { return height_; }
 
-Image Renderer::topDown(double cx, double cy, double half_w, double half_h) {
+Image Renderer::topDown(double cx, double cy, double half_w, double half_h, const Marker* marker) {
   ctx_->makeCurrent();
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glMatrixMode(GL_PROJECTION);
@@ -118,6 +118,18 @@ Image Renderer::topDown(double cx, double cy, double half_w, double half_h) {
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
   glCallList(top_list_);
+  if (marker && marker->length > 0) {
+    // A dart: tip ahead, two rear corners and a notch, so that its direction reads at 32 px.
+    const double c = std::cos(marker->yaw), s = std::sin(marker->yaw), l = marker->length;
+    auto at = [&](double f, double side) {
+      glVertex3d(marker->x + l * (f * c - side * s), marker->y + l * (f * s + side * c), 5.0);
+    };
+    color(marker->color, 1.0f);
+    glBegin(GL_TRIANGLES);
+    at(0.6, 0.0); at(-0.4, 0.35); at(-0.15, 0.0);
+    at(0.6, 0.0); at(-0.15, 0.0); at(-0.4, -0.35);
+    glEnd();
+  }
   return readImage();
 }
 

@@ -125,7 +125,13 @@ void RoomsEnv::advance(const std::vector<float>& a) {
 
 Image RoomsEnv::renderState(const WorldState& s) {
   const double h = spec_.rooms.view_size / 2;
-  return renderer_->topDown(s.pose.x, s.pose.y, h, h);
+  if (spec_.rooms.agent_marker <= 0) return renderer_->topDown(s.pose.x, s.pose.y, h, h);
+  Marker m;
+  m.x = s.pose.x;
+  m.y = s.pose.y;
+  m.yaw = s.pose.yaw;
+  m.length = spec_.rooms.agent_marker;
+  return renderer_->topDown(s.pose.x, s.pose.y, h, h, &m);
 }
 
 }  // namespace drs

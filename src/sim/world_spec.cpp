@@ -75,6 +75,9 @@ void parseRooms(const YamlField& root, WorldSpec& w) {
   r.agent_radius = positive(f, "agent_radius", r.agent_radius);
   if (2 * r.agent_radius >= r.door_width) f["agent_radius"].fail("the agent must fit through a door");
   r.view_size = positive(f, "view_size", r.view_size);
+  r.agent_marker = f.get<double>("agent_marker", r.agent_marker);
+  if (!(r.agent_marker >= 0) || r.agent_marker > r.view_size / 2)
+    f["agent_marker"].fail("expected 0 (no marker) or an arrow length up to half the view");
   r.turn_deg = positive(f, "turn_deg", r.turn_deg);
   r.move = positive(f, "move", r.move);
   r.step_seconds = positive(f, "step_seconds", r.step_seconds);
@@ -359,7 +362,37 @@ WorldSpec parseRoot(const YamlField& root) {
 
 }  // namespace
 
-WorldSpec WorldSpec::load(const std::string& path) { return parseRoot(YamlField::loadFile(path)); }
+namespace {
+
+// `over`'s maps merged into `base`'s, key by key; any other value of `over` replaces `base`'s.
+YAML::Node mergeOver(const YAML::Node& base, const YAML::Node& over) {
+  if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : over) {
+    const std::string key = kv.first.as<std::string>();
+    out[key] = out[key] ? mergeOver(out[key], kv.second) : YAML::Clone(kv.second);
+  }
+  return out;
+}
+
+// The file with its `base:` chain merged under it (a base is a world name beside the file or a path).
+YAML::Node loadMerged(const std::string& path, int depth) {
+  YamlField f = YamlField::loadFile(path);
+  if (!f.isMap() || !f.has("base")) return f.node();
+  if (depth >= 8) f["base"].fail("more than 8 bases in a chain (a cycle?)");
+  const std::string name = f["base"].as<std::string>();
+  std::filesystem::path b(name);
+  if (b.extension() != ".yaml") b += ".yaml";
+  if (b.is_relative()) b = std::filesystem::path(path).parent_path() / b;
+  if (!std::filesystem::exists(b)) f["base"].fail("no world file " + b.string());
+  YAML::Node over = YAML::Clone(f.node());
+  over.remove("base");
+  return mergeOver(loadMerged(b.string(), depth + 1), over);
+}
+
+}  // namespace
+
+WorldSpec WorldSpec::load(const std::string& path) { return parseRoot(YamlField(loadMerged(path, 0), path, "")); }
 
 WorldSpec WorldSpec::parse(const std::string& yaml_text, const std::string& name) {
   return parseRoot(YamlField::parse(yaml_text, name));

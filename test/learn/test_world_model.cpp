@@ -153,6 +153,35 @@ TEST(WorldModel, EmbedHeadDoesNotShapeTheStateByDefault) {
   for (const auto& p : wm->encoder->parameters()) EXPECT_FALSE(p.grad().defined() && p.grad().abs().sum().item<double>() > 0);
 }
 
+TEST(WorldModel, PriorImageLossTrainsTheDynamicsToPredictTheNextFrame) {
+  auto rb = spriteReplay(300, 2);
+  std::mt19937_64 rng(0);
+  auto in = toInputs(rb.sample(4, 8, rng), torch::kCPU);
+  auto plain = test::tinyConfig();
+  plain.world_model.action_dim = 2;
+  torch::manual_seed(0);
+  WorldModel off(plain.world_model);
+  EXPECT_FALSE(off->loss(in).prior_image_loss.defined());  // the paper's loss: off by default
+
+  auto cfg = test::tinyConfig({"world_model.loss_scales.prior_image=0.5"});
+  cfg.world_model.action_dim = 2;
+  torch::manual_seed(0);
+  WorldModel wm(cfg.world_model);
+  torch::manual_seed(1);
+  auto l = wm->loss(in);
+  ASSERT_TRUE(l.prior_image_loss.defined());
+  EXPECT_GT(l.prior_image_loss.item<double>(), 0.0);
+  torch::manual_seed(1);
+  auto base = off->loss(in);  // same weights (same seed), same samples
+  EXPECT_NEAR(l.total.item<double>(), base.total.item<double>() + 0.5 * l.prior_image_loss.item<double>(), 1e-3);
+  // Its gradient reaches the recurrent dynamics (the state before the frame), not only the decoder.
+  l.prior_image_loss.backward();
+  double gru = 0;
+  for (const auto& p : wm->rssm->named_parameters())
+    if (p.key().find("cell") != std::string::npos && p.value().grad().defined()) gru += p.value().grad().abs().sum().item<double>();
+  EXPECT_GT(gru, 0.0);
+}
+
 TEST(WorldModel, NonFiniteUpdateIsSkippedAndCounted) {
   auto cfg = test::tinyConfig();
   WorldModelTrainer tr(cfg);

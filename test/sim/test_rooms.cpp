@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "dr_strategy/core/error.hpp"
@@ -206,6 +207,35 @@ TEST(RoomsEnv, ViewIsAWorldAlignedFiveUnitWindowAroundTheAgent) {
   s.pose = Pose2{0.5, 7.0, 0.0};
   Image edge = env->renderState(s);
   EXPECT_LT(edge.at(1, 32)[0] + edge.at(1, 32)[1], 20);  // outside the world: black
+}
+
+TEST(RoomsEnv, TheMarkedVariantDrawsTheAgentPointingAlongItsHeading) {
+  auto env = rooms("four_rooms_marked", 32);
+  WorldState s;
+  s.pose = Pose2{4.0, 10.0, 0.0};  // open floor
+  Image east = env->renderState(s);
+  s.pose.yaw = M_PI / 2;
+  Image north = env->renderState(s);
+  EXPECT_NE(east.data, north.data);
+  // A white dart at the centre, its tip ahead: the 2x2 pixels 1-3 pixels ahead of the centre
+  // are much brighter than those 1-3 pixels behind it (the notch), along either heading.
+  auto block = [](const Image& img, int x0, int y0) {
+    int sum = 0;
+    for (int y = y0; y < y0 + 2; ++y)
+      for (int x = x0; x < x0 + 2; ++x) sum += img.at(x, y)[0] + img.at(x, y)[1] + img.at(x, y)[2];
+    return sum / 12.0;
+  };
+  EXPECT_GT(block(east, 17, 15) - block(east, 13, 15), 40.0);   // +x is right in the image
+  EXPECT_GT(block(north, 15, 13) - block(north, 15, 17), 40.0);  // +y is up (row 0 at the top)
+  EXPECT_LT(std::abs(block(east, 15, 13) - block(east, 15, 17)), 20.0);  // symmetric across
+  // Outside the dart the view is the unmarked world's.
+  auto plain = rooms("four_rooms", 32);
+  Image bare = plain->renderState(s);
+  int differ = 0;
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x)
+      if (std::abs(x - 16) > 5 || std::abs(y - 16) > 5) differ += std::memcmp(bare.at(x, y), north.at(x, y), 3) != 0;
+  EXPECT_EQ(differ, 0);
 }
 
 TEST(RoomsEnv, CheckStateRefusesPosesInsideWallsOrOutsideTheWorld) {

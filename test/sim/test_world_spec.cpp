@@ -129,3 +129,42 @@ TEST(WorldSpec, UnknownWorldListsTheKnownOnes) {
     EXPECT_NE(m.find("four_rooms"), std::string::npos) << m;
   }
 }
+
+TEST(WorldSpec, ABaseWorldHoldsWhatTheFileDoesNotSay) {
+  WorldSpec base = WorldSpec::load(resolveWorldPath("four_rooms"));
+  WorldSpec marked = WorldSpec::load(resolveWorldPath("four_rooms_marked"));
+  EXPECT_EQ(marked.name, "four_rooms_marked");
+  EXPECT_DOUBLE_EQ(base.rooms.agent_marker, 0.0);  // the paper's view: agent not drawn
+  EXPECT_GT(marked.rooms.agent_marker, 0.0);
+  // Everything else is the base's: maps merge key by key (rooms.grid stays), lists carry over.
+  EXPECT_EQ(marked.rooms.rows, base.rooms.rows);
+  EXPECT_EQ(marked.rooms.connections, base.rooms.connections);
+  ASSERT_EQ(marked.goals.size(), base.goals.size());
+  EXPECT_EQ(marked.goals[3].name, base.goals[3].name);
+  EXPECT_DOUBLE_EQ(marked.success.position_l1, base.success.position_l1);
+}
+
+TEST(WorldSpec, AMissingOrCyclicBaseIsNamed) {
+  const std::string dir = testing::TempDir();
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir + "/" + name + ".yaml") << text;
+    return dir + "/" + name + ".yaml";
+  };
+  auto error = [](const std::string& path) -> std::string {
+    try {
+      WorldSpec::load(path);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  std::string msg = error(write("orphan", "base: nowhere\nname: orphan\n"));
+  EXPECT_NE(msg.find("orphan.yaml"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("nowhere.yaml"), std::string::npos) << msg;
+  write("loop_a", "base: loop_b\n");
+  msg = error(write("loop_b", "base: loop_a\n"));
+  EXPECT_NE(msg.find("cycle"), std::string::npos) << msg;
+  std::string marker = std::regex_replace(readWorld("four_rooms"), std::regex("  view_size: 5.0"),
+                                          "  view_size: 5.0\n  agent_marker: 4.0");
+  EXPECT_NE(parseError(marker).find("agent_marker"), std::string::npos) << parseError(marker);
+}

@@ -74,6 +74,9 @@ struct WorldModelConfig {
   KlConfig kl;                      ///< KL loss
   double image_scale = 1.0;         ///< image loss scale
   double embed_scale = 1.0;         ///< embedding-head loss scale
+  /// Scale of a second image loss decoded from the one-step prior (0: none, as the paper): the
+  /// state before frame t must then predict frame t, not only carry what the frame shows.
+  double prior_image_scale = 0.0;
   OptimConfig opt;                  ///< model optimizer
   int batch = 50;                   ///< sequences per batch
   int length = 50;                  ///< steps per sequence

@@ -16,6 +16,12 @@ struct FloorStyle {
   double contrast = 0.0;  ///< darkening of odd tiles, 0..1
 };
 
+/// An arrow drawn on top of a top-down view: tip `length` * 0.6 ahead of (x, y) along `yaw`.
+struct Marker {
+  double x = 0, y = 0, yaw = 0, length = 0;
+  Color color{1.0f, 1.0f, 1.0f};
+};
+
 /// Owns a GL context with the scene compiled once into display lists; each render only moves
 /// the camera. Faces are shaded by orientation (top 1.0, x faces 0.8, y faces 0.65) so that
 /// walls and corners stay visible without lights.
@@ -32,7 +38,8 @@ class Renderer {
 
   /// Orthographic view straight down, world-aligned (+x right, +y up in the image), showing
   /// [cx - half_w, cx + half_w] x [cy - half_h, cy + half_h].
-  Image topDown(double cx, double cy, double half_w, double half_h);
+  /// With `marker`, draws its arrow over the scene.
+  Image topDown(double cx, double cy, double half_w, double half_h, const Marker* marker = nullptr);
   /// Perspective view from (x, y, z) looking along `yaw` (horizontal), vertical fov in degrees.
   Image firstPerson(double x, double y, double z, double yaw, double fov_deg);
   int width() const;

@@ -45,6 +45,9 @@ struct RoomsSpec {
   double floor_contrast = 0.15;  ///< darkening of the odd checker tiles
   double agent_radius = 0.25;    ///< collision radius of the agent
   double view_size = 5.0;        ///< side of the top-down window around the agent
+  /// Length of an arrow drawn at the agent along its heading (0: not drawn, as the paper).
+  /// A drawn agent makes the heading visible in every frame; see README, "Worlds".
+  double agent_marker = 0.0;
   double turn_deg = 15.0;        ///< turn per step at |action[1]| = 1
   double move = 1.0;             ///< forward move per step at |action[0]| = 1
   double step_seconds = 0.1;     ///< simulated time per step (for /clock)
@@ -164,6 +167,8 @@ struct WorldSpec {
   KitchenSpec kitchen;  ///< valid if type == Kitchen (goal joint vectors are filled by KitchenEnv)
 
   /// Loads and validates a world file; throws ConfigError naming the file, field and value.
+  /// A file with `base: NAME` holds only what differs from the world file NAME(.yaml) beside it
+  /// (or a path): its maps merge into the base's key by key, other values replace the base's.
   static WorldSpec load(const std::string& path);
   /// Parses YAML text (for tests); `name` stands in for the file name in errors.
   static WorldSpec parse(const std::string& yaml_text, const std::string& name);
