@@ -74,6 +74,7 @@ add_library(drs_sim
   src/sim/gl_context.cpp
   src/sim/renderer.cpp
   src/sim/physics.cpp
+  src/sim/world_env.cpp
   src/sim/rooms_env.cpp
   src/sim/maze_env.cpp
   src/sim/kitchen_model.cpp

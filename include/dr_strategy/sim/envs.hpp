@@ -64,7 +64,7 @@ class WorldEnv : public Env {
 
 /// 2D rooms: turn by turn_deg * a[1], then move `move` * a[0] forward; a move that would touch a
 /// wall is rejected (the turn is kept). Observation: world-aligned top-down window of
-/// view_size x view_size around the agent, agent not drawn.
+/// view_size x view_size around the agent, agent not drawn (unless rooms.agent_marker > 0).
 class RoomsEnv : public WorldEnv {
  public:
   RoomsEnv(WorldSpec spec, int image_size);
