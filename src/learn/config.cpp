@@ -158,10 +158,11 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
   }
   {
     auto s = f["loss_scales"];
-    s.onlyKeys({"image", "embed", "prior_image"});
+    s.onlyKeys({"image", "embed", "prior_image", "inverse"});
     c.image_scale = nonNegative(s["image"]);
     c.embed_scale = nonNegative(s["embed"]);
     if (s.has("prior_image")) c.prior_image_scale = nonNegative(s["prior_image"]);
+    if (s.has("inverse")) c.inverse_scale = nonNegative(s["inverse"]);
   }
   {
     auto o = f["opt"];
@@ -205,6 +206,7 @@ YAML::Node toYaml(const WorldModelConfig& c) {
   n["loss_scales"]["image"] = c.image_scale;
   n["loss_scales"]["embed"] = c.embed_scale;
   n["loss_scales"]["prior_image"] = c.prior_image_scale;
+  n["loss_scales"]["inverse"] = c.inverse_scale;
   n["opt"]["lr"] = c.opt.lr;
   n["opt"]["eps"] = c.opt.eps;
   n["opt"]["clip"] = c.opt.clip;

@@ -37,6 +37,8 @@ WorldModelImpl::WorldModelImpl(const WorldModelConfig& c) : c_(c) {
   rssm = register_module("rssm", Rssm(c.rssm, c.action_dim, c.embedDim()));
   decoder = register_module("decoder", ConvDecoder(c));
   embed_head = register_module("embed_head", Mlp(c.featDim(), c.embedDim(), c.embed_head.layers, c.embed_head.units));
+  if (c.inverse_scale > 0)
+    inverse_head = register_module("inverse_head", Mlp(2 * c.featDim(), c.action_dim, 2, 256));
 }
 
 torch::Tensor WorldModelImpl::preprocess(const torch::Tensor& image) const {
@@ -96,6 +98,14 @@ WmLoss WorldModelImpl::loss(const WmInputs& in, const RssmState* start) {
                                            target.contiguous(torch::MemoryFormat::ChannelsLast),
                                            at::Reduction::Sum) * (0.5 / static_cast<double>(B * T));
     out.total = out.total + c_.prior_image_scale * out.prior_image_loss;
+  }
+  if (c_.inverse_scale > 0 && T > 1) {
+    // action[t] led from frame t - 1 to frame t (zeros, and no such step, at is_first).
+    auto pred = inverse_head->forward(torch::cat({out.feat.narrow(1, 0, T - 1), out.feat.narrow(1, 1, T - 1)}, -1));
+    auto keep = 1 - in.is_first.narrow(1, 1, T - 1);
+    auto err = (pred - in.action.narrow(1, 1, T - 1)).square().sum(-1);
+    out.inverse_loss = (err * keep).sum() / keep.sum().clamp_min(1.0);
+    out.total = out.total + c_.inverse_scale * out.inverse_loss;
   }
   return out;
 }

@@ -182,6 +182,43 @@ TEST(WorldModel, PriorImageLossTrainsTheDynamicsToPredictTheNextFrame) {
   EXPECT_GT(gru, 0.0);
 }
 
+TEST(WorldModel, InverseDynamicsLossReadsTheActionBetweenTwoStatesAndShapesThem) {
+  auto rb = spriteReplay(300, 2);
+  std::mt19937_64 rng(0);
+  auto in = toInputs(rb.sample(4, 8, rng), torch::kCPU);
+  auto cfg = test::tinyConfig({"world_model.loss_scales.inverse=2.0"});
+  cfg.world_model.action_dim = 2;
+  torch::manual_seed(0);
+  WorldModel wm(cfg.world_model);
+  ASSERT_TRUE(wm->inverse_head);
+  torch::manual_seed(1);
+  auto l = wm->loss(in);
+  ASSERT_TRUE(l.inverse_loss.defined());
+  // Its value is the head's squared error on the steps that have a step before them.
+  {
+    torch::NoGradGuard ng;
+    const int64_t T = in.action.size(1);
+    auto pred = wm->inverse_head->forward(torch::cat({l.feat.narrow(1, 0, T - 1), l.feat.narrow(1, 1, T - 1)}, -1));
+    auto keep = 1 - in.is_first.narrow(1, 1, T - 1);
+    auto want = ((pred - in.action.narrow(1, 1, T - 1)).square().sum(-1) * keep).sum() / keep.sum();
+    EXPECT_NEAR(l.inverse_loss.item<double>(), want.item<double>(), 1e-5);
+  }
+  // It shapes the states themselves: the encoder and the recurrent cell get its gradient.
+  l.inverse_loss.backward();
+  double enc = 0, cell = 0;
+  for (const auto& p : wm->encoder->parameters()) enc += p.grad().defined() ? p.grad().abs().sum().item<double>() : 0;
+  for (const auto& p : wm->rssm->named_parameters())
+    if (p.key().find("cell") != std::string::npos && p.value().grad().defined()) cell += p.value().grad().abs().sum().item<double>();
+  EXPECT_GT(enc, 0.0);
+  EXPECT_GT(cell, 0.0);
+  // Off by default (the paper's model has no such head).
+  auto plain = test::tinyConfig();
+  plain.world_model.action_dim = 2;
+  WorldModel off(plain.world_model);
+  EXPECT_FALSE(off->inverse_head);
+  EXPECT_FALSE(off->loss(in).inverse_loss.defined());
+}
+
 TEST(WorldModel, NonFiniteUpdateIsSkippedAndCounted) {
   auto cfg = test::tinyConfig();
   WorldModelTrainer tr(cfg);

@@ -31,6 +31,7 @@ struct WmLoss {
   torch::Tensor image_loss;  ///< scalar: per-frame Gaussian NLL, 0.5 * sum of squared errors
   torch::Tensor embed_loss;  ///< scalar: per-step 0.5 * squared error of the embedding head
   torch::Tensor prior_image_loss;  ///< scalar like image_loss, decoded from the prior (if scaled)
+  torch::Tensor inverse_loss;      ///< scalar: squared error of the inverse-dynamics head (if scaled)
   RssmObservation obs;       ///< posterior and prior, [B, T, ...]
   torch::Tensor embed;       ///< [B, T, E] encoder output
   torch::Tensor feat;        ///< [B, T, F] posterior features
@@ -74,6 +75,7 @@ class WorldModelImpl : public torch::nn::Module {
   Rssm rssm{nullptr};            ///< latent dynamics
   ConvDecoder decoder{nullptr};  ///< feature -> image
   Mlp embed_head{nullptr};       ///< feature -> predicted embedding
+  Mlp inverse_head{nullptr};     ///< two successive features -> the action between (if scaled)
 
  private:
   WorldModelConfig c_;
