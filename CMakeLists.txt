@@ -95,7 +95,8 @@ include(${PROJECT_SOURCE_DIR}/cmake/learn.cmake OPTIONAL)
 include(${PROJECT_SOURCE_DIR}/cmake/agent.cmake)
 
 # ---- drs: the ROS-free command-line tool ----
-add_executable(drs src/tools/drs.cpp src/tools/cmd_render.cpp src/tools/cmd_bench_sim.cpp ${DRS_TOOL_EXTRA_SOURCES})
+add_executable(drs src/tools/drs.cpp src/tools/cmd_render.cpp src/tools/cmd_bench_sim.cpp src/tools/cmd_replay.cpp
+  ${DRS_TOOL_EXTRA_SOURCES})
 target_compile_options(drs PRIVATE ${DRS_WARN})
 target_link_libraries(drs PRIVATE drs_sim ${DRS_TOOL_EXTRA_LIBS})
 if(DRS_TOOL_EXTRA_SOURCES)
@@ -217,6 +218,9 @@ if(CATKIN_ENABLE_TESTING)
     set_tests_properties(rostest_bag_pipeline PROPERTIES TIMEOUT 300)
     add_test(NAME rostest_launch_end COMMAND ${PROJECT_SOURCE_DIR}/test/node/launch_end.sh)
     set_tests_properties(rostest_launch_end PROPERTIES TIMEOUT 120)
+    # fleet.launch: 3 actors and one trainer; per-sender replay streams, reloads, diagnostics.
+    add_test(NAME rostest_fleet COMMAND ${PROJECT_SOURCE_DIR}/test/node/fleet.sh $<TARGET_FILE:drs>)
+    set_tests_properties(rostest_fleet PROPERTIES TIMEOUT 300)
   endif()
 endif()
 

@@ -83,16 +83,18 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   identity.kind = o.kind;
   identity.seed = o.seed;
   const bool resumed = dir.resuming();
-  RunState st = dir.start(&identity, agent, &replay, out);
+  // An actor keeps no replay (its learner does) and never updates.
+  ReplayBuffer* kept = o.learn ? &replay : nullptr;
+  RunState st = dir.start(&identity, agent, kept, out);
 
-  out << "training " << o.kind << " on " << env->name() << " for " << o.frames << " frames (preset "
+  out << (o.learn ? "training " : "acting (learning off) as ") << o.kind << " on " << env->name() << " for " << o.frames << " frames (preset "
       << run.name << ", " << run.world_model.image_size << "px, " << run.threads << " threads, seed " << o.seed
       << "); run directory " << o.out << std::endl;
   std::mt19937_64 rng(o.seed * 104729 + 3);
   std::uniform_real_distribution<float> uni(-1.0f, 1.0f);
   std::vector<float> action(env->actionDim()), zeros(env->actionDim(), 0.0f);
   Observation obs = env->reset(o.seed);
-  replay.add(obs.image, zeros, true, false, stateVector(obs.state));
+  if (kept) kept->add(obs.image, zeros, true, false, stateVector(obs.state));
   if (hooks.on_step) hooks.on_step(agent, TrainStep{obs, zeros, st.frames, false, nullptr});
   agent.beginExplore();
   std::ofstream metrics(dir.files().metricsPath(), std::ios::app);
@@ -122,16 +124,18 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   auto checkpoint = [&] {
     st.seconds = wallSeconds();
     places.save(places_path);
-    dir.checkpoint(agent, &replay, st);
+    dir.checkpoint(agent, kept, st);
     if (hooks.on_checkpoint) hooks.on_checkpoint(ckpt);
   };
 
-  bool stopped = false;
+  bool stopped = false, session_start = true;
   while (st.frames < o.frames) {
     if (hooks.stop && hooks.stop()) {
       stopped = true;
       break;
     }
+    if (hooks.on_episode_start && (session_start || obs.is_first)) hooks.on_episode_start(agent);
+    session_start = false;
     const bool acting = st.frames >= static_cast<std::uint64_t>(cfg.train.seed_frames);
     if (acting) {
       action = agent.act(obs.image, obs.is_first);
@@ -143,13 +147,17 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
     ++st.frames;
     if (acting) places.add(agent.currentLandmark(), obs.state.pose);
     const std::vector<float>& stored = obs.is_first ? zeros : action;
-    replay.add(obs.image, stored, obs.is_first, obs.is_last, stateVector(obs.state));
-    const bool updated = acting && st.frames % cfg.train.train_every == 0;
+    if (kept) kept->add(obs.image, stored, obs.is_first, obs.is_last, stateVector(obs.state));
+    const bool updated = kept && acting && st.frames % cfg.train.train_every == 0;
     if (updated) last = agent.update(replay);
     if (hooks.on_step) hooks.on_step(agent, TrainStep{obs, stored, st.frames, acting, updated ? &last : nullptr});
     if (st.frames == static_cast<std::uint64_t>(cfg.train.seed_frames) && st.frames > start_frames)
-      out << "seed frames done (" << st.frames << "); learning starts" << std::endl;
+      out << "seed frames done (" << st.frames << "); " << (o.learn ? "learning" : "acting") << " starts" << std::endl;
 
+    if (!o.learn && st.frames % 100 == 0)
+      progress.update(st.frames, "acting, model of " + std::to_string(agent.updates()) + " updates | arrive " +
+                                     std::to_string(highway.arrivals) + "/" + std::to_string(highway.picks) +
+                                     " phase " + (acting ? phaseName(agent.info().phase) : "seed (random)"));
     if (st.frames % 100 == 0 && !last.empty()) {
       std::ostringstream x;
       x << "upd " << agent.updates() << " wm " << fmt(last["wm/loss"]) << " img " << fmt(last["wm/image"])
@@ -166,7 +174,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
       metrics << ", \"highway_arrivals\": " << highway.arrivals << ", \"highway_picks\": " << highway.picks << "}\n";
       metrics.flush();
     }
-    if (st.frames >= next_fidelity && acting) {
+    if (kept && st.frames >= next_fidelity && acting) {
       next_fidelity += cfg.train.fidelity_every;
       const Metrics fm = replayFidelity(agent, replay);
       if (!fm.empty()) {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 
 #include "dr_strategy/core/atomic_file.hpp"
 #include "dr_strategy/core/error.hpp"
@@ -20,10 +21,12 @@ namespace {
 
 constexpr char kMagic[8] = {'D', 'R', 'S', 'R', 'E', 'P', 'L', '1'};
 // Version 1: frames, actions, flags. Version 2 adds state_dim floats of ground truth per step
-// after the flags (state_dim in the field version 1 reserved, and may be 0).
-constexpr std::uint32_t kVersion = 2;
+// after the flags (state_dim in the field version 1 reserved, and may be 0). Version 3 adds the
+// stream id of every step (uint32) after the states.
+constexpr std::uint32_t kVersion = 3;
 
-// Header of a chunk file, followed by frames, actions, flags, states and a CRC-32 of all of it.
+// Header of a chunk file, followed by frames, actions, flags, states, streams (version 3) and a
+// CRC-32 of all of it.
 struct ChunkHeader {
   char magic[8];
   std::uint32_t version;
@@ -74,7 +77,7 @@ ReplayBuffer::ReplayBuffer(const ReplayConfig& config) : config_(config) {
 }
 
 void ReplayBuffer::add(const Image& frame, const std::vector<float>& action, bool is_first,
-                       bool is_last, const std::vector<float>& state) {
+                       bool is_last, const std::vector<float>& state, std::uint32_t stream) {
   if (frame.width != config_.image_size || frame.height != config_.image_size ||
       frame.data.size() != frame_bytes_)
     throw InvalidInput("replay: frame is " + std::to_string(frame.width) + "x" +
@@ -88,15 +91,15 @@ void ReplayBuffer::add(const Image& frame, const std::vector<float>& action, boo
     st.assign(config_.state_dim, std::nanf(""));
     std::copy_n(state.begin(), std::min<std::size_t>(state.size(), st.size()), st.begin());
   }
-  add(frame.data.data(), action.data(), is_first, is_last, st.empty() ? nullptr : st.data());
+  add(frame.data.data(), action.data(), is_first, is_last, st.empty() ? nullptr : st.data(), stream);
 }
 
 void ReplayBuffer::add(const std::uint8_t* frame, const float* action, bool is_first, bool is_last,
-                       const float* state) {
+                       const float* state, std::uint32_t stream) {
   for (int i = 0; i < config_.action_dim; ++i)
     if (!std::isfinite(action[i]))
       throw InvalidInput("replay: action[" + std::to_string(i) + "] is not finite");
-  appendStep(frame, action, is_first, is_last, state);
+  appendStep(frame, action, is_first, is_last, state, stream);
   if (!save_dir_.empty() && end_ - chunk_origin_ == config_.chunk) {
     writeChunk(next_chunk_, chunk_origin_, config_.chunk);
     ++next_chunk_;
@@ -105,7 +108,7 @@ void ReplayBuffer::add(const std::uint8_t* frame, const float* action, bool is_f
 }
 
 void ReplayBuffer::appendStep(const std::uint8_t* frame, const float* action, bool is_first,
-                              bool is_last, const float* state) {
+                              bool is_last, const float* state, std::uint32_t stream) {
   const std::size_t s = slot(end_);
   const std::size_t A = static_cast<std::size_t>(config_.action_dim);
   const std::size_t D = static_cast<std::size_t>(config_.state_dim);
@@ -118,6 +121,9 @@ void ReplayBuffer::appendStep(const std::uint8_t* frame, const float* action, bo
     actions_.resize(actions_.size() + A);
     states_.resize(states_.size() + D);
     flags_.push_back(0);
+    stream_of_.push_back(0);
+  } else if (end_ - begin_ == config_.capacity) {
+    members_[stream_of_[s]].pop_front();  // slot s holds step begin_, the oldest: dropped below
   }
   std::memcpy(framePtr(s), frame, frame_bytes_);
   std::memcpy(actions_.data() + s * A, action, A * sizeof(float));
@@ -127,7 +133,11 @@ void ReplayBuffer::appendStep(const std::uint8_t* frame, const float* action, bo
     else
       std::fill_n(states_.data() + s * D, D, std::nanf(""));
   }
-  flags_[s] = static_cast<std::uint8_t>((is_first ? 1 : 0) | (is_last ? 2 : 0));
+  // A stream's first step starts an episode: nothing before it in this buffer continues into it.
+  auto [it, new_stream] = members_.try_emplace(stream);
+  it->second.push_back(end_);
+  stream_of_[s] = stream;
+  flags_[s] = static_cast<std::uint8_t>((is_first || new_stream ? 1 : 0) | (is_last ? 2 : 0));
   ++end_;
   if (end_ - begin_ > config_.capacity) ++begin_;
 }
@@ -164,6 +174,46 @@ const float* ReplayBuffer::state(std::uint64_t g) const {
   return states_.data() + slot(g) * config_.state_dim;
 }
 
+std::uint32_t ReplayBuffer::stream(std::uint64_t g) const {
+  check(g);
+  return stream_of_[slot(g)];
+}
+
+std::vector<std::uint32_t> ReplayBuffer::streams() const {
+  std::vector<std::uint32_t> ids;
+  for (const auto& [id, steps] : members_)
+    if (!steps.empty()) ids.push_back(id);
+  return ids;
+}
+
+std::uint64_t ReplayBuffer::streamSize(std::uint32_t stream) const {
+  auto it = members_.find(stream);
+  return it == members_.end() ? 0 : it->second.size();
+}
+
+std::uint64_t ReplayBuffer::windows(int length) const {
+  std::uint64_t w = 0;
+  for (const auto& [id, steps] : members_)
+    if (length >= 1 && steps.size() >= static_cast<std::size_t>(length)) w += steps.size() - length + 1;
+  return w;
+}
+
+std::uint64_t ReplayBuffer::windowStart(std::uint64_t u, int length) const {
+  for (const auto& [id, steps] : members_) {
+    if (steps.size() < static_cast<std::size_t>(length)) continue;
+    const std::uint64_t w = steps.size() - length + 1;
+    if (u < w) return steps[u];
+    u -= w;
+  }
+  throw InvalidInput("replay: window " + std::to_string(u) + " beyond the windows held");
+}
+
+std::pair<const std::deque<std::uint64_t>*, std::size_t> ReplayBuffer::streamPosition(std::uint64_t g) const {
+  const std::deque<std::uint64_t>& steps = members_.at(stream_of_[slot(g)]);
+  const auto it = std::lower_bound(steps.begin(), steps.end(), g);
+  return {&steps, static_cast<std::size_t>(it - steps.begin())};
+}
+
 ReplayBatch ReplayBuffer::sample(int batch, int length, std::mt19937_64& rng) const {
   if (batch < 1 || length < 1)
     throw InvalidInput("replay: batch and length must be >= 1, got " + std::to_string(batch) + " x " +
@@ -171,9 +221,15 @@ ReplayBatch ReplayBuffer::sample(int batch, int length, std::mt19937_64& rng) co
   if (size() < static_cast<std::uint64_t>(length))
     throw InvalidInput("replay: " + std::to_string(size()) + " steps held, need at least " +
                        std::to_string(length));
-  std::uniform_int_distribution<std::uint64_t> dist(begin_, end_ - length);
+  const std::uint64_t w = windows(length);
+  if (w == 0)
+    throw InvalidInput("replay: no stream holds " + std::to_string(length) + " steps (" + std::to_string(size()) +
+                       " steps in " + std::to_string(streams().size()) + " streams)");
+  // One draw per sequence over all windows: with one stream this is a uniform start in
+  // [begin, end - length], the same draws as before streams existed.
+  std::uniform_int_distribution<std::uint64_t> dist(0, w - 1);
   std::vector<std::uint64_t> starts(batch);
-  for (auto& s : starts) s = dist(rng);
+  for (auto& s : starts) s = windowStart(dist(rng), length);
   return gather(starts, length);
 }
 
@@ -191,18 +247,24 @@ ReplayBatch ReplayBuffer::gather(const std::vector<std::uint64_t>& starts, int l
   b.state.resize(n * D);
   b.is_first.resize(n);
   b.is_last.resize(n);
+  b.stream.resize(n);
   b.start = starts;
   for (std::size_t i = 0; i < starts.size(); ++i) {
     check(starts[i]);
-    check(starts[i] + length - 1);
+    const auto [steps, pos] = streamPosition(starts[i]);
+    if (pos + length > steps->size())
+      throw InvalidInput("replay: stream " + std::to_string(stream_of_[slot(starts[i])]) + " holds " +
+                         std::to_string(steps->size() - pos) + " steps from step " + std::to_string(starts[i]) +
+                         ", a sequence needs " + std::to_string(length));
     for (int t = 0; t < length; ++t) {
-      const std::uint64_t g = starts[i] + t;
+      const std::uint64_t g = (*steps)[pos + t];
       const std::size_t j = i * length + t, s = slot(g);
       std::memcpy(b.frames.data() + j * frame_bytes_, framePtr(s), frame_bytes_);
       std::memcpy(b.actions.data() + j * A, actions_.data() + s * A, A * sizeof(float));
       if (D > 0) std::memcpy(b.state.data() + j * D, states_.data() + s * D, D * sizeof(float));
       b.is_first[j] = flags_[s] & 1;
       b.is_last[j] = (flags_[s] >> 1) & 1;
+      b.stream[j] = stream_of_[s];
     }
   }
   return b;
@@ -216,13 +278,16 @@ std::vector<std::pair<std::uint64_t, std::uint64_t>> ReplayBuffer::samplePairs(
   if (size() <= static_cast<std::uint64_t>(max_k))
     throw InvalidInput("replay: " + std::to_string(size()) + " steps held, pairs need more than " +
                        std::to_string(max_k));
+  if (windows(max_k + 1) == 0)
+    throw InvalidInput("replay: no stream holds more than " + std::to_string(max_k) + " steps");
   std::uniform_int_distribution<int> kd(min_k, max_k);
   std::vector<std::pair<std::uint64_t, std::uint64_t>> out(n);
   for (auto& p : out) {
     const int k = kd(rng);
-    std::uniform_int_distribution<std::uint64_t> td(begin_, end_ - 1 - k);
-    p.first = td(rng);
-    p.second = p.first + k;
+    std::uniform_int_distribution<std::uint64_t> td(0, windows(k + 1) - 1);
+    p.first = windowStart(td(rng), k + 1);
+    const auto [steps, pos] = streamPosition(p.first);
+    p.second = (*steps)[pos + k];
   }
   return out;
 }
@@ -308,7 +373,7 @@ void ReplayBuffer::writeChunk(std::uint64_t k, std::uint64_t start, std::uint64_
   h.count = count;
   const std::size_t A = config_.action_dim, D = config_.state_dim;
   std::vector<std::uint8_t> data;
-  data.reserve(sizeof h + count * (frame_bytes_ + A * 4 + 1 + D * 4) + 4);
+  data.reserve(sizeof h + count * (frame_bytes_ + A * 4 + 1 + D * 4 + 4) + 4);
   auto put = [&](const void* p, std::size_t n) {
     const auto* c = static_cast<const std::uint8_t*>(p);
     data.insert(data.end(), c, c + n);
@@ -318,6 +383,7 @@ void ReplayBuffer::writeChunk(std::uint64_t k, std::uint64_t start, std::uint64_
   for (std::uint64_t g = start; g < start + count; ++g) put(actions_.data() + slot(g) * A, A * sizeof(float));
   for (std::uint64_t g = start; g < start + count; ++g) put(&flags_[slot(g)], 1);
   for (std::uint64_t g = start; g < start + count; ++g) put(states_.data() + slot(g) * D, D * sizeof(float));
+  for (std::uint64_t g = start; g < start + count; ++g) put(&stream_of_[slot(g)], 4);
   const std::uint32_t crc = crc32(0, data.data(), data.size());
   put(&crc, 4);
   atomicWriteFile((fs::path(save_dir_) / chunkName(k)).string(), data.data(), data.size());
@@ -337,6 +403,9 @@ ReplayLoadReport ReplayBuffer::load(const std::string& dir, const ReplayMark* up
               << rep.chunks_skipped << " skipped so far)" << std::endl;
   };
   const std::size_t A = config_.action_dim;
+  // Streams whose steps continue without a gap since their last step read; after a gap (a
+  // skipped or missing chunk) none does, so each stream's next step starts an episode.
+  std::set<std::uint32_t> continuing;
   bool gap = false;
   bool have_prev = false;
   std::uint64_t prev_index = 0, prev_next = 0;
@@ -368,7 +437,8 @@ ReplayLoadReport ReplayBuffer::load(const std::string& dir, const ReplayMark* up
       continue;
     }
     const std::size_t fb = static_cast<std::size_t>(h.image_size) * h.image_size * 3;
-    const std::size_t expect = sizeof h + h.count * (fb + h.action_dim * 4 + 1 + h.state_dim * 4) + 4;
+    const std::size_t stream_bytes = h.version >= 3 ? 4 : 0;
+    const std::size_t expect = sizeof h + h.count * (fb + h.action_dim * 4 + 1 + h.state_dim * 4 + stream_bytes) + 4;
     if (h.count == 0 || data.size() != expect) {
       skip(path, "truncated or wrong size (" + std::to_string(data.size()) + " bytes, expected " +
                      std::to_string(expect) + ")");
@@ -400,13 +470,18 @@ ReplayLoadReport ReplayBuffer::load(const std::string& dir, const ReplayMark* up
     const std::uint8_t* flags = actions + h.count * A * 4;
     const std::uint8_t* states = flags + h.count;
     const std::size_t D = h.state_dim;
+    const std::uint8_t* streams = states + h.count * D * 4;  // version 3
+    if (gap) continuing.clear();
+    gap = false;
     std::vector<float> act(A), st(D);
     for (std::uint64_t i = 0; i < count; ++i) {
       std::memcpy(act.data(), actions + i * A * 4, A * sizeof(float));
       if (D > 0) std::memcpy(st.data(), states + i * D * 4, D * sizeof(float));
-      bool first = (flags[i] & 1) || gap;
-      gap = false;
-      appendStep(frames + i * fb, act.data(), first, flags[i] & 2, D > 0 ? st.data() : nullptr);
+      std::uint32_t stream = 0;
+      if (stream_bytes) std::memcpy(&stream, streams + i * 4, 4);
+      const bool first = (flags[i] & 1) || !continuing.count(stream);
+      continuing.insert(stream);
+      appendStep(frames + i * fb, act.data(), first, flags[i] & 2, D > 0 ? st.data() : nullptr, stream);
     }
     ++rep.chunks_loaded;
     rep.steps += count;

@@ -52,7 +52,7 @@ ReplayBuffer slice(const ReplayBuffer& src, std::uint64_t from, std::uint64_t to
   ReplayBuffer out(c);
   for (std::uint64_t g = from; g < to; ++g)
     out.add(src.frame(g), src.action(g), src.isFirst(g) || g == from, src.isLast(g),
-            c.state_dim > 0 ? src.state(g) : nullptr);
+            c.state_dim > 0 ? src.state(g) : nullptr, src.stream(g));
   return out;
 }
 

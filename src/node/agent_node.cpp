@@ -56,7 +56,14 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh, const AgentNodePar
     ep.image_size = agent::runConfigs(trainOptions()).first.world_model.image_size;
     env_ = std::make_unique<RosEnv>(nh_, ep);
     experience_pub_ = nh_.advertise<dr_strategy::Experience>("experience", 100);
-    checkpoint_pub_ = nh_.advertise<std_msgs::String>("checkpoint", 1, true);
+    if (params_.learn) {
+      checkpoint_pub_ = nh_.advertise<std_msgs::String>("checkpoint", 1, true);
+    } else {
+      // An actor: the trainer announces its checkpoints on `checkpoint` (latched: the newest
+      // reaches an actor that starts later).
+      loaded_pub_ = pnh_.advertise<std_msgs::String>("loaded_checkpoint", 1, true);
+      checkpoint_sub_ = nh_.subscribe("checkpoint", 1, &AgentNode::onCheckpoint, this);
+    }
   }
   service_ = nh_.advertiseService("reach_goal_image", &AgentNode::onService, this);
   action_ = std::make_unique<actionlib::SimpleActionServer<dr_strategy::ReachGoalImageAction>>(
@@ -226,6 +233,11 @@ void AgentNode::loadCheckpoint(const std::string& path) {
 }
 
 void AgentNode::onCheckpoint(const std_msgs::StringConstPtr& msg) {
+  if (!server_) {  // an actor: loaded by the training loop at the next episode start
+    std::lock_guard<std::mutex> l(pending_mutex_);
+    pending_checkpoint_ = msg->data;
+    return;
+  }
   if (!server_->announce(msg->data))
     ROS_INFO("dr_strategy: checkpoint %s announced during a goal; loading it before the next goal", msg->data.c_str());
 }
@@ -241,6 +253,7 @@ agent::TrainOptions AgentNode::trainOptions() const {
   o.overrides = params_.overrides;
   o.threads = params_.threads;
   o.final_eval = false;
+  o.learn = params_.learn;
   return o;
 }
 
@@ -250,11 +263,31 @@ int AgentNode::trainLoop() {
   // SIGINT ends ros::ok(); SIGTERM stops here too: both end with a checkpoint.
   StopSignals sigterm({SIGTERM});
   hooks.stop = [] { return !ros::ok() || StopSignals::requested(); };
-  hooks.on_checkpoint = [this](const std::string& path) {
-    std_msgs::String m;
-    m.data = path;
-    checkpoint_pub_.publish(m);
-  };
+  if (params_.learn) {
+    hooks.on_checkpoint = [this](const std::string& path) {
+      std_msgs::String m;
+      m.data = path;
+      checkpoint_pub_.publish(m);
+    };
+  } else {
+    hooks.on_episode_start = [this](agent::Agent& ag) {
+      std::string path;
+      {
+        std::lock_guard<std::mutex> l(pending_mutex_);
+        path.swap(pending_checkpoint_);
+      }
+      if (path.empty()) return;
+      try {
+        ag.load(path);
+        std_msgs::String m;
+        m.data = path + " (" + std::to_string(ag.updates()) + " updates)";
+        loaded_pub_.publish(m);
+        ROS_INFO("dr_strategy: loaded the learner's checkpoint %s", m.data.c_str());
+      } catch (const std::exception& e) {
+        ROS_ERROR("dr_strategy: checkpoint %s not loaded, keeping the current model: %s", path.c_str(), e.what());
+      }
+    };
+  }
   auto t0 = std::chrono::steady_clock::now(), last_diag = t0;
   std::uint64_t frames_at_diag = 0;
   bool have_frames0 = false, seeded = false;

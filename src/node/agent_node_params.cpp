@@ -21,6 +21,7 @@ AgentNodeParams AgentNodeParams::fromParams(const ros::NodeHandle& pnh) {
   pnh.param("max_steps", p.max_steps, p.max_steps);
   pnh.param("reach_distance", p.reach_distance, p.reach_distance);
   pnh.param("reload", p.reload, p.reload);
+  pnh.param("learn", p.learn, p.learn);
   pnh.param("exit_when_done", p.exit_when_done, p.exit_when_done);
   pnh.param("frame_id", p.frame_id, p.frame_id);
   pnh.param("viz_every", p.viz_every, p.viz_every);

@@ -56,9 +56,10 @@ std::uint32_t u32(const std::string& s) {
 // recorder wrote before it was killed, up to the first incomplete or malformed one.
 struct Scanner {
   const std::string& topic;
-  const std::function<void(const dr_strategy::Experience&)>& fn;
+  const ExperienceFn& fn;
   BagReadReport& rep;
   std::map<std::uint32_t, bool> conns;  // connection id -> on our topic with our type
+  std::map<std::uint32_t, std::string> callers;  // connection id -> the publisher's caller id
 
   // Parses records in [p, p + len); returns the offset where parsing stopped.
   std::size_t records(const char* p, std::size_t len, bool top_level, std::string& err) {
@@ -96,6 +97,7 @@ struct Scanner {
         Fields c;
         parseFields(data, dl, c);
         conns[u32(f["conn"])] = f["topic"] == topic && c["type"] == "dr_strategy/Experience";
+        callers[u32(f["conn"])] = c["callerid"];
       } else if (op == 0x02) {  // message data
         const std::uint32_t conn = u32(f["conn"]);
         if (conns[conn]) {
@@ -106,7 +108,7 @@ struct Scanner {
           } catch (const std::exception& e) {
             return err = std::string("bad message: ") + e.what(), off;
           }
-          fn(m);
+          fn(m, callers[conn]);
           ++rep.read;
         }
       }
@@ -116,8 +118,7 @@ struct Scanner {
   }
 };
 
-BagReadReport scanUnindexed(const std::string& path, const std::string& topic,
-                            const std::function<void(const dr_strategy::Experience&)>& fn) {
+BagReadReport scanUnindexed(const std::string& path, const std::string& topic, const ExperienceFn& fn) {
   BagReadReport rep;
   rep.indexed = false;
   std::ifstream f(path, std::ios::binary);
@@ -125,7 +126,7 @@ BagReadReport scanUnindexed(const std::string& path, const std::string& topic,
   const std::string magic = "#ROSBAG V2.0\n";
   if (buf.size() < magic.size() || std::memcmp(buf.data(), magic.data(), magic.size()) != 0)
     throw DataError(path + ": not a rosbag 2.0 file");
-  Scanner sc{topic, fn, rep, {}};
+  Scanner sc{topic, fn, rep, {}, {}};
   std::string err;
   const std::size_t len = buf.size() - magic.size();
   const std::size_t used = sc.records(buf.data() + magic.size(), len, true, err);
@@ -139,8 +140,7 @@ BagReadReport scanUnindexed(const std::string& path, const std::string& topic,
 
 }  // namespace
 
-BagReadReport readExperienceBag(const std::string& path, const std::string& topic,
-                                const std::function<void(const dr_strategy::Experience&)>& fn) {
+BagReadReport readExperienceBag(const std::string& path, const std::string& topic, const ExperienceFn& fn) {
   rosbag::Bag bag;
   try {
     bag.open(path, rosbag::bagmode::Read);
@@ -163,7 +163,7 @@ BagReadReport readExperienceBag(const std::string& path, const std::string& topi
     for (const rosbag::MessageInstance& mi : view) {
       auto m = mi.instantiate<dr_strategy::Experience>();
       if (!m) continue;  // another type on the topic
-      fn(*m);
+      fn(*m, mi.getCallerId());
       ++rep.read;
     }
   } catch (const std::exception& e) {

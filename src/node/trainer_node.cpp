@@ -7,12 +7,14 @@
 #include <sstream>
 #include <thread>
 
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <std_msgs/String.h>
 
 #include "dr_strategy/agent/learner.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/progress.hpp"
 #include "dr_strategy/core/stop_signals.hpp"
+#include "dr_strategy/node/agent_viz.hpp"
 #include "dr_strategy/node/bag_reader.hpp"
 #include "dr_strategy/node/conversions.hpp"
 #include "dr_strategy/node/params.hpp"
@@ -57,12 +59,13 @@ TrainerParams TrainerParams::fromParams(const ros::NodeHandle& pnh) {
 TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, const TrainerParams& params)
     : params_(params), nh_(nh), pnh_(pnh) {
   checkpoint_pub_ = nh_.advertise<std_msgs::String>("checkpoint", 1, true);
+  diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   if (params_.live) sub_ = nh_.subscribe(params_.topic, 1000, &TrainerNode::onExperience, this);
 }
 
-void TrainerNode::onExperience(const dr_strategy::ExperienceConstPtr& msg) {
+void TrainerNode::onExperience(const ros::MessageEvent<const dr_strategy::Experience>& event) {
   std::lock_guard<std::mutex> l(queue_mutex_);
-  queue_.push_back(msg);
+  queue_.emplace_back(event.getPublisherName(), event.getMessage());
 }
 
 void TrainerNode::open(int action_dim, int state_dim, const std::string& world) {
@@ -92,6 +95,9 @@ void TrainerNode::open(int action_dim, int state_dim, const std::string& world) 
   state_ = run_dir_->start(resume ? nullptr : &identity, *agent_, replay_.get(), log);
   checkpointed_frames_ = state_.frames;
   if (resume) ROS_INFO("trainer: %s", log.str().c_str());
+  // Senders of this session get streams after those of the replay it resumed.
+  const std::vector<std::uint32_t> held = replay_->streams();
+  next_stream_ = held.empty() ? 0 : held.back() + 1;
   image_size_ = run.world_model.image_size;
   train_every_ = params_.train_every > 0 ? params_.train_every : ac.train.train_every;
   checkpoint_seconds_ = ac.train.checkpoint_seconds;
@@ -100,7 +106,7 @@ void TrainerNode::open(int action_dim, int state_dim, const std::string& world) 
            run.name.c_str(), image_size_, rc.action_dim, run.threads, params_.out.c_str());
 }
 
-bool TrainerNode::add(const dr_strategy::Experience& m, bool force_first) {
+bool TrainerNode::add(const dr_strategy::Experience& m, const std::string& sender) {
   // A new run takes its action dimension, ground-truth size and world name from the first message.
   if (!agent_)
     open(static_cast<int>(m.action.size()), 3 + static_cast<int>(m.joints.size()), m.world.empty() ? "experience" : m.world);
@@ -110,7 +116,17 @@ bool TrainerNode::add(const dr_strategy::Experience& m, bool force_first) {
                          std::to_string(replay_->config().action_dim));
     Image img = fromImageMsg(m.image, image_size_);
     WorldState truth{{m.pose.x, m.pose.y, m.pose.theta}, m.joints};
-    replay_->add(img, m.action, m.is_first || force_first, m.is_last, stateVector(truth));
+    auto [it, is_new] = senders_.try_emplace(sender);
+    Sender& s = it->second;
+    if (is_new) {
+      s.stream = next_stream_++;
+      ROS_INFO("trainer: experience from %s into replay stream %u", sender.empty() ? "(unnamed)" : sender.c_str(), s.stream);
+    }
+    // A lost message (a gap in the sender's frame count) must not join its neighbours.
+    const bool gap = s.frames > 0 && m.frame != s.last_frame + 1;
+    replay_->add(img, m.action, m.is_first || gap, m.is_last, stateVector(truth), s.stream);
+    ++s.frames;
+    s.last_frame = m.frame;
     ++state_.frames;
     return true;
   } catch (const InvalidInput& e) {
@@ -137,6 +153,43 @@ void TrainerNode::checkpoint() {
     std::cout << line.str() << std::endl;
 }
 
+void TrainerNode::publishDiagnostics() {
+  const auto now = std::chrono::steady_clock::now();
+  const double dt = std::chrono::duration<double>(now - last_diag_).count();
+  if (dt < 1.0) return;
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", v);
+    return std::string(b);
+  };
+  const std::int64_t updates = agent_ ? agent_->updates() : 0;
+  std::uint64_t frames = 0, new_frames = 0;
+  std::vector<std::pair<std::string, std::string>> kv;
+  for (auto& [name, s] : senders_) {
+    if (name.rfind("bag ", 0) == 0) continue;  // bags were read before: not a rate
+    frames += s.frames;
+    new_frames += s.frames - s.frames_at_diag;
+  }
+  kv.push_back({"updates", std::to_string(updates)});
+  kv.push_back({"updates per second", num(static_cast<double>(updates - updates_at_diag_) / dt)});
+  kv.push_back({"replay frames", std::to_string(replay_ ? replay_->size() : 0)});
+  kv.push_back({"replay streams", std::to_string(replay_ ? replay_->streams().size() : 0)});
+  kv.push_back({"live frames", std::to_string(frames)});
+  kv.push_back({"live frames per second", num(static_cast<double>(new_frames) / dt)});
+  kv.push_back({"refused", std::to_string(refused_)});
+  for (auto& [name, s] : senders_) {
+    if (name.rfind("bag ", 0) == 0) continue;
+    kv.push_back({"frames from " + name, std::to_string(s.frames)});
+    kv.push_back({"frames per second from " + name, num(static_cast<double>(s.frames - s.frames_at_diag) / dt)});
+    kv.push_back({"stream of " + name, std::to_string(s.stream)});
+    s.frames_at_diag = s.frames;
+  }
+  const std::string message = !agent_ ? "waiting for experience" : agent_->updates() > 0 ? "learning" : "collecting";
+  diagnostics_pub_.publish(AgentViz::diagnostics(ros::this_node::getName(), "trainer", message, kv, ros::Time::now()));
+  last_diag_ = now;
+  updates_at_diag_ = updates;
+}
+
 int TrainerNode::run() {
   // SIGINT ends ros::ok(); SIGTERM (systemd, docker, a supervisor) stops here: both checkpoint.
   StopSignals sigterm({SIGTERM});
@@ -158,10 +211,9 @@ int TrainerNode::run() {
       ROS_INFO("trainer: %s: already in the run's replay (read before its checkpoint); not read again", b.c_str());
       continue;
     }
-    bool first = true;
-    BagReadReport r = readExperienceBag(b, params_.topic, [&](const dr_strategy::Experience& m) {
-      if (add(m, first)) ++bag_frames;
-      first = false;
+    // Each bag's senders are streams of their own (a bag is a recording of its own time).
+    BagReadReport r = readExperienceBag(b, params_.topic, [&](const dr_strategy::Experience& m, const std::string& caller) {
+      if (add(m, "bag " + id + " " + caller)) ++bag_frames;
     });
     if (r.damaged || !r.indexed)
       ROS_WARN("trainer: %s: %s", b.c_str(), r.summary().c_str());
@@ -189,20 +241,20 @@ int TrainerNode::run() {
   std::int64_t since_ckpt = 0;
   Progress progress("trainer", params_.live ? 0 : static_cast<std::uint64_t>(std::max<std::int64_t>(0, bag_target)),
                     std::cout, 10.0, static_cast<std::uint64_t>(std::max<std::int64_t>(0, start)));
-  bool fresh_first = true;  // the first live message after bags starts a new stream
+  last_diag_ = std::chrono::steady_clock::now();
+  updates_at_diag_ = start;
   while (!stopping()) {
-    std::deque<dr_strategy::ExperienceConstPtr> q;
+    std::deque<std::pair<std::string, dr_strategy::ExperienceConstPtr>> q;
     {
       std::lock_guard<std::mutex> l(queue_mutex_);
       q.swap(queue_);
     }
-    for (const auto& m : q) {
-      if (add(*m, fresh_first)) ++live_frames_;
-      fresh_first = false;
-    }
+    for (const auto& [sender, m] : q)
+      if (add(*m, sender)) ++live_frames_;
+    publishDiagnostics();
     const std::int64_t target = bag_target + static_cast<std::int64_t>(live_frames_ / std::max(1, train_every_));
     const std::uint64_t min_frames = params_.min_frames > 0 ? params_.min_frames : 2 * std::max(1, length_);
-    if (agent_ && agent_->updates() < target && replay_->size() >= min_frames) {
+    if (agent_ && agent_->updates() < target && replay_->size() >= min_frames && replay_->windows(length_) > 0) {
       agent::Metrics mt = agent_->update(*replay_);
       ++since_ckpt;
       char extra[160];

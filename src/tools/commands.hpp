@@ -9,5 +9,7 @@ namespace drs {
 int cmdRender(const std::vector<std::string>& args);
 /// drs bench sim --world W [--steps N] [--size 64] [--seed S]
 int cmdBenchSim(const std::vector<std::string>& args);
+/// drs replay --data DIR [--length 16] [--samples 1000] [--seed 0]
+int cmdReplay(const std::vector<std::string>& args);
 
 }  // namespace drs

@@ -22,6 +22,9 @@ const char* kUsage = R"(usage: drs COMMAND [options]
         save every goal image, a sheet of them, the start view and a full top-down map as PNGs
   bench sim --world W [--steps 20000] [--size 64] [--seed 0]
         random-policy steps per second with rendering, one thread; last line steps_per_s=<n>
+  replay --data DIR [--length 16] [--samples 1000] [--seed 0]
+        the streams a replay directory holds (one per sender of experience), and a check of
+        sampled sequences: how many cross streams and the largest move within one (poses)
 )"
 #ifdef DRS_WITH_LEARN
                      DRS_LEARN_USAGE
@@ -52,6 +55,7 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "render") return drs::cmdRender(rest);
     if (cmd == "bench sim") return drs::cmdBenchSim(rest);
+    if (cmd == "replay") return drs::cmdReplay(rest);
 #ifdef DRS_WITH_LEARN
     if (int rc = -1; drs::dispatchLearn(cmd, rest, rc)) return rc;
 #endif

@@ -358,9 +358,156 @@ TEST(Replay, VersionOneChunksLoadWithoutGroundTruth) {
   EXPECT_EQ(stepOf(rb.frame(3), 0, n, 4), 3u);
   EXPECT_FLOAT_EQ(rb.action(3)[0], 3.f);
   EXPECT_TRUE(std::isnan(rb.state(3)[0]));
+  EXPECT_EQ(rb.streams(), std::vector<std::uint32_t>{0});  // written before streams: one stream, 0
   ReplayBuffer plain(smallConfig(100, 10));
   plain.load(dir);
   EXPECT_EQ(plain.size(), n);
   EXPECT_THROW(plain.state(0), drs::InvalidInput);
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// Steps of `streams` senders interleaved one by one, as a trainer receives them from several
+// actors: step k of stream s has action {k, s} and a frame that encodes (s, k). No step is
+// marked is_first by its sender.
+void fillInterleaved(ReplayBuffer& rb, int streams, std::uint64_t per_stream) {
+  for (std::uint64_t k = 0; k < per_stream; ++k)
+    for (int s = 0; s < streams; ++s)
+      rb.add(frameFor(1000 * s + k, rb.config().image_size), {static_cast<float>(k), static_cast<float>(s)}, false,
+             false, {}, static_cast<std::uint32_t>(10 + s));
+}
+
+// Every sequence of `b` is consecutive steps of one stream (actions {k, s}: k counts up by one,
+// s is constant and matches the batch's stream ids).
+void expectWithinStreams(const drs::ReplayBatch& b) {
+  for (int i = 0; i < b.batch; ++i) {
+    const std::size_t j0 = static_cast<std::size_t>(i) * b.length;
+    const float s = b.actions[j0 * 2 + 1], k0 = b.actions[j0 * 2];
+    for (int t = 0; t < b.length; ++t) {
+      const std::size_t j = j0 + t;
+      ASSERT_EQ(b.actions[j * 2 + 1], s) << "sequence " << i << " crosses streams at t=" << t;
+      ASSERT_EQ(b.actions[j * 2], k0 + static_cast<float>(t)) << "sequence " << i << " skips a step at t=" << t;
+      ASSERT_EQ(b.stream[j], static_cast<std::uint32_t>(10 + s));
+      ASSERT_EQ(stepOf(b.frames.data() + j * 48, 1000 * static_cast<std::uint64_t>(s) + static_cast<std::uint64_t>(k0) + t,
+                       1000 * static_cast<std::uint64_t>(s) + static_cast<std::uint64_t>(k0) + t + 1, 4),
+                1000 * static_cast<std::uint64_t>(s) + static_cast<std::uint64_t>(k0) + t);
+    }
+  }
+}
+
+}  // namespace
+
+// Three senders interleaved step by step: a sampled sequence never crosses from one to another
+// (with one stream for all, almost every window of 8 would), every sender's first step starts an
+// episode, and sampling covers every stream.
+TEST(ReplayStreams, SampledSequencesNeverCrossStreams) {
+  ReplayBuffer rb(smallConfig(1000, 10));
+  fillInterleaved(rb, 3, 40);
+  EXPECT_EQ(rb.streams(), (std::vector<std::uint32_t>{10, 11, 12}));
+  EXPECT_EQ(rb.streamSize(11), 40u);
+  EXPECT_EQ(rb.windows(8), 3u * 33);
+  for (std::uint64_t g = rb.begin(); g < rb.end(); ++g) EXPECT_EQ(rb.isFirst(g), g < 3) << g;
+  std::mt19937_64 rng(7);
+  std::set<float> seen_streams, seen_k0;
+  for (int rep = 0; rep < 100; ++rep) {
+    const auto b = rb.sample(8, 8, rng);
+    expectWithinStreams(b);
+    for (int i = 0; i < 8; ++i) {
+      seen_streams.insert(b.actions[i * 8 * 2 + 1]);
+      seen_k0.insert(b.actions[i * 8 * 2]);
+    }
+  }
+  EXPECT_EQ(seen_streams.size(), 3u);
+  EXPECT_EQ(*seen_k0.begin(), 0.f);
+  EXPECT_EQ(*seen_k0.rbegin(), 32.f);  // the last window of a stream: steps 32..39
+  // gather follows the start's stream; a start too close to its stream's end is refused.
+  const std::uint64_t g5 = 3 * 5 + 1;  // step 5 of stream 11
+  expectWithinStreams(rb.gather({g5}, 8));
+  EXPECT_THROW(rb.gather({3 * 35 + 1}, 8), drs::InvalidInput);
+  // Pairs lie in one stream, k steps apart in it.
+  for (auto [a, b] : rb.samplePairs(500, 0, 15, rng)) {
+    ASSERT_EQ(rb.stream(a), rb.stream(b));
+    ASSERT_EQ(rb.action(b)[0] - rb.action(a)[0], static_cast<float>((b - a) / 3));
+  }
+}
+
+// A stream shorter than a sequence is never sampled from; none long enough is an error that says so.
+TEST(ReplayStreams, ShortStreamsAreNotSampled) {
+  ReplayBuffer rb(smallConfig(1000, 10));
+  fillInterleaved(rb, 2, 5);
+  EXPECT_EQ(rb.windows(8), 0u);
+  std::mt19937_64 rng(1);
+  try {
+    rb.sample(2, 8, rng);
+    FAIL() << "sampled 8 steps from streams of 5";
+  } catch (const drs::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("no stream holds 8 steps (10 steps in 2 streams)"), std::string::npos) << e.what();
+  }
+  for (int k = 0; k < 20; ++k)
+    rb.add(frameFor(5000 + k, 4), {static_cast<float>(k), 7.f}, k == 0, false, {}, 3);
+  EXPECT_EQ(rb.windows(8), 13u);
+  for (int rep = 0; rep < 20; ++rep) {
+    const auto b = rb.sample(4, 8, rng);
+    for (auto s : b.stream) ASSERT_EQ(s, 3u);
+  }
+}
+
+// One stream samples exactly as replay did before streams: a uniform start in [begin, end - T]
+// from the same draws (runs stay bit-for-bit reproducible across the change).
+TEST(ReplayStreams, OneStreamDrawsTheSameStartsAsBefore) {
+  ReplayBuffer rb(smallConfig(100));
+  fill(rb, 237);
+  std::mt19937_64 a(11), b(11);
+  std::uniform_int_distribution<std::uint64_t> before(rb.begin(), rb.end() - 20);
+  for (int rep = 0; rep < 20; ++rep) {
+    const auto batch = rb.sample(4, 20, a);
+    for (int i = 0; i < 4; ++i) ASSERT_EQ(batch.start[i], before(b));
+  }
+}
+
+// The ring drops the oldest steps whatever their stream; what stays is still sampled per stream.
+TEST(ReplayStreams, CapacityDropsOldestAcrossStreams) {
+  ReplayBuffer rb(smallConfig(50, 10));
+  fillInterleaved(rb, 3, 40);  // 120 steps: the newest 50 stay
+  EXPECT_EQ(rb.size(), 50u);
+  std::uint64_t held = 0;
+  for (auto s : rb.streams()) held += rb.streamSize(s);
+  EXPECT_EQ(held, 50u);
+  EXPECT_EQ(rb.windows(8), 50u - 3 * 7);
+  std::mt19937_64 rng(3);
+  for (int rep = 0; rep < 50; ++rep) {
+    const auto b = rb.sample(8, 8, rng);
+    expectWithinStreams(b);
+    for (auto g : b.start) ASSERT_GE(g, rb.begin());
+  }
+}
+
+// Streams survive save and load; after a missing chunk every stream starts an episode again.
+TEST(ReplayStreams, StreamsSurviveSaveLoadAndGapsStartEpisodesInEach) {
+  const auto dir = tempDir("streams");
+  {
+    ReplayBuffer rb(smallConfig(1000, 10));
+    rb.setSaveDir(dir);
+    fillInterleaved(rb, 3, 40);  // 12 chunks of 10 steps
+  }
+  {
+    ReplayBuffer b(smallConfig(1000, 10));
+    b.load(dir);
+    ASSERT_EQ(b.size(), 120u);
+    EXPECT_EQ(b.streams(), (std::vector<std::uint32_t>{10, 11, 12}));
+    for (std::uint64_t g = 0; g < 120; ++g) {
+      EXPECT_EQ(b.stream(g), 10 + g % 3);
+      EXPECT_EQ(b.isFirst(g), g < 3) << g;
+    }
+    std::mt19937_64 rng(5);
+    for (int rep = 0; rep < 20; ++rep) expectWithinStreams(b.sample(8, 8, rng));
+  }
+  fs::remove(fs::path(dir) / ReplayBuffer::chunkName(5));  // steps 50..59
+  ReplayBuffer c(smallConfig(1000, 10));
+  c.load(dir);
+  ASSERT_EQ(c.size(), 110u);
+  for (std::uint64_t g = 50; g < 53; ++g) EXPECT_TRUE(c.isFirst(g)) << g;  // each stream's step after the gap
+  EXPECT_FALSE(c.isFirst(53));
   fs::remove_all(dir);
 }

@@ -30,6 +30,10 @@ struct TrainOptions {
   std::vector<std::string> overrides;  ///< "a.b.c=value" on the preset
   int threads = 0;                     ///< torch threads (0 = preset)
   bool final_eval = true;              ///< evaluate at the end
+  /// false: an actor of a fleet: acts (seed frames, then the agent's strategy) and reports
+  /// every step, but keeps no replay and never updates; its model comes from
+  /// TrainHooks::on_episode_start (a learner's checkpoints).
+  bool learn = true;
 };
 
 /// The evaluation report (core's, shared with eval_goals).
@@ -54,6 +58,9 @@ struct TrainHooks {
   std::function<bool()> stop;
   /// The exit code trainOnEnv returns after a stop (none: 0), e.g. 130 after SIGINT.
   std::function<int()> stopped_exit_code;
+  /// Before the agent acts on the first observation of the session and of every episode
+  /// (is_first): the place where an actor takes its learner's newest checkpoint.
+  std::function<void(Agent&)> on_episode_start;
   /// Periodic (train.eval_every) and final evaluations writing to `dir`; none if empty.
   std::function<EvalReport(Agent&, const std::string& dir)> evaluate;
 };
@@ -72,7 +79,8 @@ Metrics replayFidelity(Agent& agent, const ReplayBuffer& replay);
 /// random actions, then the agent acts and every train_every frames updates every module;
 /// replay chunks, checkpoints (every checkpoint_every frames, every checkpoint_seconds and at
 /// the end or a stop), state.yaml and metrics.jsonl in o.out; resumes a run directory (RunDir).
-/// o.world names the run (kept in state.yaml). Returns the process exit code.
+/// o.world names the run (kept in state.yaml). With o.learn false it only acts (an actor).
+/// Returns the process exit code.
 int trainOnEnv(const TrainOptions& o, Env& env, std::ostream& out, const TrainHooks& hooks = {});
 
 /// Runs (or resumes) a training run on makeEnv(o.world); prints progress; writes checkpoints,

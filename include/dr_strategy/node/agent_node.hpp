@@ -38,6 +38,9 @@ struct AgentNodeParams {
   int max_steps = 0;                   ///< ~max_steps: default goal step limit (0 = the world's)
   double reach_distance = 0.1;         ///< ~reach_distance: "reached" below this predicted distance
   bool reload = true;                  ///< ~reload: reload checkpoints announced on `checkpoint`
+  bool learn = true;                   ///< ~learn (train): false = an actor of a fleet: acts and
+                                       ///< publishes experience, learns nothing, and loads the
+                                       ///< checkpoints a trainer announces on `checkpoint` between episodes
   bool exit_when_done = true;          ///< ~exit_when_done (train): exit when the frames are done
   std::string frame_id = "map";        ///< ~frame_id: frame of markers and the trajectory
   int viz_every = 10;                  ///< ~viz_every: steps between marker/path publications
@@ -58,7 +61,9 @@ struct AgentNodeParams {
 ///   service request are refused. Bad goal images are refused with the reason and the node keeps
 ///   serving. Each goal is an agent::reachGoal from the simulator's current state.
 /// - train: reach_goal_image refuses (success=false, "train mode"); the loop stops on shutdown
-///   with a checkpoint.
+///   with a checkpoint. With ~learn false (an actor) the newest checkpoint announced on
+///   `checkpoint` is loaded at the next episode start (and at the first observation), never
+///   during an episode; a checkpoint that does not load is logged and the current model kept.
 class AgentNode {
  public:
   /// Connects to the simulator and loads the run (serve) or checks the config (train); throws
@@ -104,6 +109,8 @@ class AgentNode {
   std::unique_ptr<actionlib::SimpleActionServer<dr_strategy::ReachGoalImageAction>> action_;
   ros::Subscriber checkpoint_sub_;
   ros::Publisher experience_pub_, checkpoint_pub_, loaded_pub_;
+  std::mutex pending_mutex_;
+  std::string pending_checkpoint_;  ///< train mode, ~learn false: announced, not loaded yet
   std::uint64_t goals_served_ = 0, goals_reached_ = 0;  ///< under viz_mutex_
 };
 

@@ -21,10 +21,13 @@ struct BagReadReport {
   std::string summary() const;
 };
 
+/// Called with each message and its sender: the caller id of the node that published it, as the
+/// bag recorded it ("" if the bag did not).
+using ExperienceFn = std::function<void(const dr_strategy::Experience&, const std::string& sender)>;
+
 /// Calls `fn` for every dr_strategy/Experience on `topic` in bag `path`, in recorded order.
 /// Throws DataError if the file cannot be opened at all; damage after the first message is
 /// reported, not thrown.
-BagReadReport readExperienceBag(const std::string& path, const std::string& topic,
-                                const std::function<void(const dr_strategy::Experience&)>& fn);
+BagReadReport readExperienceBag(const std::string& path, const std::string& topic, const ExperienceFn& fn);
 
 }  // namespace drs

@@ -1,0 +1,67 @@
+// drs replay: what a replay directory holds, stream by stream, and a check of sampled sequences.
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <random>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "dr_strategy/core/error.hpp"
+#include "dr_strategy/core/replay.hpp"
+
+namespace drs {
+
+int cmdReplay(const std::vector<std::string>& argv) {
+  Args args(argv, {"data", "length", "samples", "seed"});
+  const std::string dir = args.str("data");
+  const long long length = args.integer("length", 16), samples = args.integer("samples", 1000);
+  if (length < 1) throw std::invalid_argument("option --length expects >= 1, got " + std::to_string(length));
+  if (samples < 1) throw std::invalid_argument("option --samples expects >= 1, got " + std::to_string(samples));
+  ReplayConfig rc;
+  if (!ReplayBuffer::probe(dir, &rc.image_size, &rc.action_dim, &rc.state_dim))
+    throw DataError(dir + ": no replay chunks");
+  rc.capacity = 100000000;  // memory grows with what is loaded, not with the capacity
+  rc.chunk = 1000;
+  ReplayBuffer rb(rc);
+  const ReplayLoadReport rep = rb.load(dir);
+  const std::vector<std::uint32_t> streams = rb.streams();
+  std::cout << "replay " << dir << ": " << rb.size() << " steps in " << streams.size() << " streams from "
+            << rep.chunks_loaded << " chunks (" << rep.chunks_skipped << " skipped)\n";
+  for (std::uint32_t s : streams) {
+    std::uint64_t starts = 0;
+    for (std::uint64_t g = rb.begin(); g < rb.end(); ++g) starts += rb.stream(g) == s && rb.isFirst(g);
+    std::cout << "  stream " << s << ": " << rb.streamSize(s) << " steps, " << starts << " episode starts\n";
+  }
+  // Sequences as the learner samples them. Each is checked against the stream ids and, where
+  // the ground truth is kept, against the poses: a sequence that joined two senders' steps would
+  // jump between their places.
+  std::mt19937_64 rng(static_cast<std::uint64_t>(args.integer("seed", 0)));
+  const int T = static_cast<int>(length);
+  std::uint64_t crossing = 0;
+  double max_move = 0;
+  for (long long done = 0; done < samples;) {
+    const int B = static_cast<int>(std::min<long long>(64, samples - done));
+    const ReplayBatch b = rb.sample(B, T, rng);
+    for (int i = 0; i < B; ++i) {
+      bool crosses = false;
+      for (int t = 1; t < T; ++t) {
+        const std::size_t j = static_cast<std::size_t>(i) * T + t;
+        crosses |= b.stream[j] != b.stream[j - 1];
+        if (rc.state_dim >= 2 && !b.is_first[j]) {
+          const float* p = &b.state[j * rc.state_dim];
+          const float* q = &b.state[(j - 1) * rc.state_dim];
+          const double move = std::hypot(p[0] - q[0], p[1] - q[1]);
+          if (std::isfinite(move)) max_move = std::max(max_move, move);
+        }
+      }
+      crossing += crosses;
+    }
+    done += B;
+  }
+  std::cout << "sampled " << samples << " sequences of " << T << " steps: " << crossing << " cross streams";
+  if (rc.state_dim >= 2) std::cout << "; largest move between consecutive steps (episode starts excepted) " << max_move;
+  std::cout << "\nstreams=" << streams.size() << " crossing=" << crossing << " max_move=" << max_move << std::endl;
+  return 0;
+}
+
+}  // namespace drs

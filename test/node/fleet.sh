@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# ctest rostest_fleet (arg: the drs binary): fleet.launch with 3 actors and one trainer on the
+# tiny preset in the tiny room (200-step episodes). Checks that the trainer's /diagnostics shows
+# the frames of each actor and its updates per second, that every actor loads the trainer's
+# checkpoint (between episodes), and, after the launch ends, that the trainer's replay holds 3
+# streams and that no sampled sequence crosses two: neither by stream id nor by the ground-truth
+# poses (one step moves at most 0.5 in the tiny room; a sequence that joined two actors' steps
+# would jump between their places).
+set -uo pipefail
+DRS="$1"
+HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+TMP="$(mktemp -d /tmp/drs_fleet_test.XXXXXX)"
+PORT=$((16000 + $$ % 2000))
+export ROS_MASTER_URI="http://127.0.0.1:$PORT" ROS_HOME="$TMP/ros_home"
+PIDS=()
+cleanup() {
+  for p in "${PIDS[@]}"; do kill -INT "$p" 2>/dev/null; done
+  for p in "${PIDS[@]}"; do wait "$p" 2>/dev/null; done
+  rm -rf "$TMP"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; for f in "$TMP"/*.log; do echo "--- $f"; tail -30 "$f"; done; exit 1; }
+
+roscore -p "$PORT" > "$TMP/roscore.log" 2>&1 & PIDS+=($!)
+for i in $(seq 50); do rostopic list > /dev/null 2>&1 && break; sleep 0.2; done
+
+echo "1. fleet.launch: 3 actors, one trainer"
+roslaunch dr_strategy fleet.launch actors:=3 preset:=tiny world:="$HERE/../data/tiny_room.yaml" run:="$TMP/fleet" \
+  frames:=700 checkpoint_every:=10 > "$TMP/fleet.log" 2>&1 & lpid=$!; PIDS+=($lpid)
+
+echo "2. /diagnostics: frames per actor and updates per second"
+timeout 120 /usr/bin/python3 - > "$TMP/diagnostics.log" 2>&1 <<'PY' || fail "no trainer diagnostics with three actors and updates"
+import rospy
+from diagnostic_msgs.msg import DiagnosticArray
+rospy.init_node("fleet_test_diagnostics", anonymous=True)
+actors = ["/actor%d/dr_strategy" % i for i in range(3)]
+while not rospy.is_shutdown():
+    msg = rospy.wait_for_message("/diagnostics", DiagnosticArray, timeout=100)
+    for s in msg.status:
+        if not s.name.endswith("trainer"):
+            continue
+        v = {kv.key: kv.value for kv in s.values}
+        if all(int(v.get("frames from " + a, "0")) > 0 for a in actors) and int(v["updates"]) > 0 \
+                and float(v["updates per second"]) > 0 and v["replay streams"] == "3":
+            print(", ".join("%s: %s" % kv for kv in sorted(v.items())))
+            raise SystemExit(0)
+PY
+echo "   $(cat "$TMP/diagnostics.log")"
+
+echo "3. every actor loads the trainer's checkpoint"
+for i in 0 1 2; do
+  got=""
+  for k in $(seq 120); do
+    got=$(timeout 5 rostopic echo -n 1 -p /actor$i/dr_strategy/loaded_checkpoint 2>/dev/null | tail -1)
+    [ -n "$got" ] && break
+    sleep 0.5
+  done
+  echo "   actor$i: $got"
+  echo "$got" | grep -q "$TMP/fleet/trainer/checkpoint.pt" || fail "actor$i did not load the trainer's checkpoint"
+done
+
+echo "4. the actors finish their frames; Ctrl-C ends the fleet, the trainer checkpoints"
+for k in $(seq 240); do
+  [ "$(grep -c "training done" "$TMP/fleet.log")" -ge 3 ] && break
+  sleep 0.5
+done
+[ "$(grep -c "training done" "$TMP/fleet.log")" -ge 3 ] || fail "the actors did not finish their frames"
+kill -INT $lpid; wait $lpid 2>/dev/null
+grep -q "trainer: checkpoint .*$TMP/fleet/trainer/checkpoint.pt" "$TMP/fleet.log" || fail "the trainer wrote no checkpoint"
+for i in 0 1 2; do
+  grep -q "experience from /actor$i/dr_strategy into replay stream" "$TMP/fleet.log" || fail "no stream for actor$i"
+done
+
+echo "5. the trainer's replay: 3 streams, no sampled sequence crosses two"
+"$DRS" replay --data "$TMP/fleet/trainer/replay" --length 16 --samples 2000 > "$TMP/replay.log" 2>&1 || fail "drs replay"
+sed 's/^/   /' "$TMP/replay.log"
+grep -q "^streams=3 crossing=0 " "$TMP/replay.log" || fail "the replay does not hold 3 streams without crossings"
+/usr/bin/python3 -c "import sys; m = float(sys.argv[1]); sys.exit(0 if 0 < m <= 0.51 else 1)" \
+  "$(sed -n 's/.* max_move=\([0-9.e+-]*\)$/\1/p' "$TMP/replay.log")" || fail "a sampled sequence jumps further than one step"
+echo "PASS"
