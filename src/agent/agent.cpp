@@ -388,7 +388,8 @@ struct Agent::Impl {
     has_latent = false;
   }
 
-  void load(const std::string& path) {
+  void load(const std::string& path, bool keep_random) {
+    const std::mt19937_64 own_rng = rng, own_wm_rng = wm->rng();
     learn::CheckpointReader r(path);
     if (r.text("format") != kFormat) throw DataError(path + ": not a dr_strategy agent checkpoint");
     YamlField stored = YamlField::parse(r.text("config"), path + " (stored config)");
@@ -410,6 +411,10 @@ struct Agent::Impl {
     achiever->load(r);
     updates = r.integer("updates");
     r.rng("agent_rng", rng);
+    if (keep_random) {
+      rng = own_rng;
+      wm->rng() = own_wm_rng;
+    }
     has_latent = false;
     strategy.resetSchedule();
   }
@@ -470,7 +475,7 @@ std::vector<double> Agent::computeCuriosity() {
 
 int Agent::numLandmarks() const { return impl_->N; }
 void Agent::save(const std::string& path) const { impl_->save(path); }
-void Agent::load(const std::string& path) { impl_->load(path); }
+void Agent::load(const std::string& path, bool keep_random) { impl_->load(path, keep_random); }
 std::string Agent::configText() const { return impl_->configText(); }
 int Agent::imageSize() const { return impl_->S; }
 int Agent::actionDim() const { return impl_->A; }

@@ -278,11 +278,11 @@ int AgentNode::trainLoop() {
       }
       if (path.empty()) return;
       try {
-        ag.load(path);
+        ag.load(path, true);  // its own draws: actors do not explore in lockstep
         std_msgs::String m;
         m.data = path + " (" + std::to_string(ag.updates()) + " updates)";
         loaded_pub_.publish(m);
-        ROS_INFO("dr_strategy: loaded the learner's checkpoint %s", m.data.c_str());
+        ROS_INFO("%s: loaded the learner's checkpoint %s", ros::this_node::getName().c_str(), m.data.c_str());
       } catch (const std::exception& e) {
         ROS_ERROR("dr_strategy: checkpoint %s not loaded, keeping the current model: %s", path.c_str(), e.what());
       }

@@ -26,7 +26,7 @@ for i in $(seq 50); do rostopic list > /dev/null 2>&1 && break; sleep 0.2; done
 
 echo "1. fleet.launch: 3 actors, one trainer"
 roslaunch dr_strategy fleet.launch actors:=3 preset:=tiny world:="$HERE/../data/tiny_room.yaml" run:="$TMP/fleet" \
-  frames:=700 checkpoint_every:=10 > "$TMP/fleet.log" 2>&1 & lpid=$!; PIDS+=($lpid)
+  frames:=3000 checkpoint_every:=10 > "$TMP/fleet.log" 2>&1 & lpid=$!; PIDS+=($lpid)
 
 echo "2. /diagnostics: frames per actor and updates per second"
 timeout 120 /usr/bin/python3 - > "$TMP/diagnostics.log" 2>&1 <<'PY' || fail "no trainer diagnostics with three actors and updates"
@@ -47,28 +47,27 @@ while not rospy.is_shutdown():
 PY
 echo "   $(cat "$TMP/diagnostics.log")"
 
-echo "3. every actor loads the trainer's checkpoint"
+echo "3. every actor loads the trainer's checkpoint (at an episode start)"
 for i in 0 1 2; do
-  got=""
-  for k in $(seq 120); do
-    got=$(timeout 5 rostopic echo -n 1 -p /actor$i/dr_strategy/loaded_checkpoint 2>/dev/null | tail -1)
-    [ -n "$got" ] && break
+  for k in $(seq 240); do
+    grep -aq "/actor$i/dr_strategy: loaded the learner's checkpoint $TMP/fleet/trainer/checkpoint.pt ([1-9]" "$TMP/fleet.log" && break
     sleep 0.5
   done
+  got=$(grep -a "/actor$i/dr_strategy: loaded the learner's checkpoint" "$TMP/fleet.log" | tail -1 | sed 's/.*checkpoint //; s/\x1b\[0m//')
   echo "   actor$i: $got"
-  echo "$got" | grep -q "$TMP/fleet/trainer/checkpoint.pt" || fail "actor$i did not load the trainer's checkpoint"
+  [ -n "$got" ] || fail "actor$i did not load the trainer's checkpoint"
 done
 
 echo "4. the actors finish their frames; Ctrl-C ends the fleet, the trainer checkpoints"
 for k in $(seq 240); do
-  [ "$(grep -c "training done" "$TMP/fleet.log")" -ge 3 ] && break
+  [ "$(grep -ac "dr_strategy: training done after" "$TMP/fleet.log")" -ge 3 ] && break
   sleep 0.5
 done
-[ "$(grep -c "training done" "$TMP/fleet.log")" -ge 3 ] || fail "the actors did not finish their frames"
+[ "$(grep -ac "dr_strategy: training done after" "$TMP/fleet.log")" -ge 3 ] || fail "the actors did not finish their frames"
 kill -INT $lpid; wait $lpid 2>/dev/null
-grep -q "trainer: checkpoint .*$TMP/fleet/trainer/checkpoint.pt" "$TMP/fleet.log" || fail "the trainer wrote no checkpoint"
+grep -aq "trainer: checkpoint .*$TMP/fleet/trainer/checkpoint.pt" "$TMP/fleet.log" || fail "the trainer wrote no checkpoint"
 for i in 0 1 2; do
-  grep -q "experience from /actor$i/dr_strategy into replay stream" "$TMP/fleet.log" || fail "no stream for actor$i"
+  grep -aq "experience from /actor$i/dr_strategy into replay stream" "$TMP/fleet.log" || fail "no stream for actor$i"
 done
 
 echo "5. the trainer's replay: 3 streams, no sampled sequence crosses two"

@@ -89,7 +89,9 @@ class Agent {
   /// Writes every module, optimizer, counter, RNG and the config to `path` atomically.
   void save(const std::string& path) const;
   /// Restores a checkpoint; throws ConfigError if its architecture differs (naming fields).
-  void load(const std::string& path);
+  /// `keep_random`: keep this agent's own random generators (an actor of a fleet takes the
+  /// learner's model but goes on drawing its own landmarks and samples, not the learner's).
+  void load(const std::string& path, bool keep_random = false);
   /// Takes the world model's weights from a `drs train-wm` checkpoint (not its optimizer; every
   /// other module stays). Throws DataError if `path` is not one, ConfigError if its world-model
   /// architecture differs from this agent's (naming the fields).
