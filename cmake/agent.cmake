@@ -43,7 +43,8 @@ function(drs_agent_tests)
     ${PROJECT_SOURCE_DIR}/test/agent/test_episode_runner.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_goal_server.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_strategy.cpp
-    ${PROJECT_SOURCE_DIR}/test/agent/test_learning.cpp)
+    ${PROJECT_SOURCE_DIR}/test/agent/test_learning.cpp
+    ${PROJECT_SOURCE_DIR}/test/agent/test_actor.cpp)
   target_link_libraries(test_agent PRIVATE drs_train)
   target_precompile_headers(test_agent PRIVATE <torch/torch.h>)
 endfunction()

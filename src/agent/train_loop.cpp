@@ -87,8 +87,8 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   ReplayBuffer* kept = o.learn ? &replay : nullptr;
   RunState st = dir.start(&identity, agent, kept, out);
 
-  out << (o.learn ? "training " : "acting (learning off) as ") << o.kind << " on " << env->name() << " for " << o.frames << " frames (preset "
-      << run.name << ", " << run.world_model.image_size << "px, " << run.threads << " threads, seed " << o.seed
+  out << (o.learn ? "training " : "acting (learning off) as ") << o.kind << " on " << env->name() << " for "
+      << o.frames << " frames (preset " << run.name << ", " << run.world_model.image_size << "px, " << run.threads << " threads, seed " << o.seed
       << "); run directory " << o.out << std::endl;
   std::mt19937_64 rng(o.seed * 104729 + 3);
   std::uniform_real_distribution<float> uni(-1.0f, 1.0f);

@@ -25,8 +25,9 @@ roscore -p "$PORT" > "$TMP/roscore.log" 2>&1 & PIDS+=($!)
 for i in $(seq 50); do rostopic list > /dev/null 2>&1 && break; sleep 0.2; done
 
 echo "1. fleet.launch: 3 actors, one trainer"
+# A checkpoint after every update: the actors (fast on the tiny preset) see one while they run.
 roslaunch dr_strategy fleet.launch actors:=3 preset:=tiny world:="$HERE/../data/tiny_room.yaml" run:="$TMP/fleet" \
-  frames:=3000 checkpoint_every:=10 > "$TMP/fleet.log" 2>&1 & lpid=$!; PIDS+=($lpid)
+  frames:=4000 checkpoint_every:=1 > "$TMP/fleet.log" 2>&1 & lpid=$!; PIDS+=($lpid)
 
 echo "2. /diagnostics: frames per actor and updates per second"
 timeout 120 /usr/bin/python3 - > "$TMP/diagnostics.log" 2>&1 <<'PY' || fail "no trainer diagnostics with three actors and updates"

@@ -1,0 +1,86 @@
+// An actor of a fleet (TrainOptions::learn false): trainOnEnv acts and reports every step, but
+// keeps no replay and never updates; its model comes only through on_episode_start, which runs
+// at the session's first observation and at every episode start, never within an episode.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+#include <unistd.h>
+
+#include "dr_strategy/agent/learner.hpp"
+#include "fake_env.hpp"
+
+using namespace drs;
+using namespace drs::agent;
+namespace fs = std::filesystem;
+
+namespace {
+// FakeEnv in episodes of `period` steps (the step that starts one is is_first).
+class EpisodicFake : public test::FakeEnv {
+ public:
+  explicit EpisodicFake(int period) : FakeEnv(16), period_(period) {}
+  Observation step(const std::vector<float>& a) override {
+    Observation o = FakeEnv::step(a);
+    o.is_first = steps() % period_ == 0;
+    return o;
+  }
+
+ private:
+  int period_;
+};
+}  // namespace
+
+TEST(Actor, ActsWithoutLearningAndTakesModelsOnlyAtEpisodeStarts) {
+  const fs::path dir = fs::temp_directory_path() / ("drs_test_actor_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  // A learner's checkpoint for the actor to take.
+  const std::string learner = (dir / "learner.pt").string();
+  {
+    TrainOptions lo;
+    lo.world = "fake";
+    lo.preset = "tiny";
+    lo.out = (dir / "learner").string();
+    auto [run, cfg] = runConfigs(lo);
+    run.world_model.action_dim = 2;
+    Agent a(run, cfg);
+    a.save(learner);
+  }
+  EpisodicFake env(50);
+  TrainOptions o;
+  o.world = "fake";
+  o.preset = "tiny";
+  o.frames = 260;
+  o.threads = 1;
+  o.final_eval = false;
+  o.learn = false;
+  o.overrides = {"agent.train.seed_frames=30"};  // the policy acts from frame 30
+  o.out = (dir / "actor").string();
+  TrainHooks h;
+  std::uint64_t frames = 0;
+  bool last_first = false, updated = false, acted = false;
+  std::vector<std::uint64_t> starts;
+  h.on_step = [&](Agent&, const TrainStep& s) {
+    frames = s.frames;
+    last_first = s.obs.is_first;
+    updated |= s.update != nullptr;
+    acted |= s.acting;
+  };
+  h.on_episode_start = [&](Agent& a) {
+    EXPECT_TRUE(last_first || frames == 0) << "called within an episode at frame " << frames;
+    starts.push_back(frames);
+    if (frames == 100) a.load(learner, true);
+  };
+  std::ostringstream log;
+  ASSERT_EQ(trainOnEnv(o, env, log, h), 0) << log.str();
+  EXPECT_EQ(starts, (std::vector<std::uint64_t>{0, 50, 100, 150, 200, 250}));
+  EXPECT_TRUE(acted);
+  EXPECT_FALSE(updated);
+  EXPECT_NE(log.str().find("acting (learning off)"), std::string::npos) << log.str();
+  // Its run directory holds its checkpoint and state, no replay.
+  EXPECT_TRUE(fs::exists(dir / "actor" / "checkpoint.pt"));
+  std::size_t chunks = 0;
+  if (fs::exists(dir / "actor" / "replay"))
+    for (const auto& e : fs::directory_iterator(dir / "actor" / "replay")) chunks += e.path().extension() == ".drsr";
+  EXPECT_EQ(chunks, 0u);
+  fs::remove_all(dir);
+}
