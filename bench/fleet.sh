@@ -14,19 +14,8 @@ export PATH="/usr/bin:$PATH"
 set +u
 source "$ROOT/ws/devel/setup.bash"
 set -u
-TMP="$(mktemp -d /tmp/drs_fleet_bench.XXXXXX)"
+source "$ROOT/scripts/ros_scratch.sh" /tmp/drs_fleet_bench.XXXXXX 18000
 FLEET="${DRS_FLEET_DIR:-$TMP/fleet}"
-PORT=$((18000 + $$ % 2000))
-export ROS_MASTER_URI="http://127.0.0.1:$PORT" ROS_HOME="$TMP/ros_home"
-PIDS=()
-cleanup() {
-  for p in "${PIDS[@]}"; do kill -INT "$p" 2>/dev/null; done
-  for p in "${PIDS[@]}"; do wait "$p" 2>/dev/null; done
-  rm -rf "$TMP"
-}
-trap cleanup EXIT
-roscore -p "$PORT" > "$TMP/roscore.log" 2>&1 & PIDS+=($!)
-for i in $(seq 50); do rostopic list > /dev/null 2>&1 && break; sleep 0.2; done
 roslaunch dr_strategy fleet.launch actors:="$N" preset:="$PRESET" world:="$WORLD" run:="$FLEET" \
   threads:="${TRAINER_THREADS:-0}" > "$TMP/fleet.log" 2>&1 & PIDS+=($!)
 /usr/bin/python3 - "$N" "$SECONDS_WINDOW" <<'PY'

@@ -7,20 +7,7 @@
 # bag that starts mid-episode starts an episode in replay; offline_train.launch learns from the
 # live topic alone.
 set -uo pipefail
-TMP="$(mktemp -d /tmp/drs_bag_test.XXXXXX)"
-PORT=$((12000 + $$ % 2000))
-export ROS_MASTER_URI="http://127.0.0.1:$PORT" ROS_HOME="$TMP/ros_home"
-PIDS=()
-cleanup() {
-  for p in "${PIDS[@]}"; do kill -INT "$p" 2>/dev/null; done
-  for p in "${PIDS[@]}"; do wait "$p" 2>/dev/null; done
-  rm -rf "$TMP"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*"; for f in "$TMP"/*.log; do echo "--- $f"; tail -20 "$f"; done; exit 1; }
-
-roscore -p "$PORT" > "$TMP/roscore.log" 2>&1 & PIDS+=($!)
-for i in $(seq 50); do rostopic list > /dev/null 2>&1 && break; sleep 0.2; done
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/../../scripts/ros_scratch.sh" /tmp/drs_bag_test.XXXXXX 12000
 
 echo "1. training session with record:=true"
 timeout 120 roslaunch dr_strategy train.launch preset:=tiny frames:=300 seed:=1 record:=true run:="$TMP/run" \

@@ -9,20 +9,8 @@
 set -uo pipefail
 DRS="$1"
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-TMP="$(mktemp -d /tmp/drs_fleet_test.XXXXXX)"
-PORT=$((16000 + $$ % 2000))
-export ROS_MASTER_URI="http://127.0.0.1:$PORT" ROS_HOME="$TMP/ros_home"
-PIDS=()
-cleanup() {
-  for p in "${PIDS[@]}"; do kill -INT "$p" 2>/dev/null; done
-  for p in "${PIDS[@]}"; do wait "$p" 2>/dev/null; done
-  rm -rf "$TMP"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*"; for f in "$TMP"/*.log; do echo "--- $f"; tail -30 "$f"; done; exit 1; }
-
-roscore -p "$PORT" > "$TMP/roscore.log" 2>&1 & PIDS+=($!)
-for i in $(seq 50); do rostopic list > /dev/null 2>&1 && break; sleep 0.2; done
+FAIL_TAIL=30
+source "$HERE/../../scripts/ros_scratch.sh" /tmp/drs_fleet_test.XXXXXX 16000
 
 echo "1. fleet.launch: 3 actors, one trainer"
 # A checkpoint after every update: the actors (fast on the tiny preset) see one while they run.
