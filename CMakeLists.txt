@@ -172,7 +172,7 @@ if(CATKIN_ENABLE_TESTING)
   endfunction()
 
   drs_gtest(test_core test/core/test_image.cpp test/core/test_yaml_util.cpp test/core/test_progress.cpp
-    test/core/test_eval_report.cpp)
+    test/core/test_eval_report.cpp test/core/test_process.cpp)
   target_link_libraries(test_core PRIVATE drs_core)
   drs_gtest(test_sim test/sim/test_world_spec.cpp test/sim/test_rooms.cpp test/sim/test_maze.cpp
             test/sim/test_renderer.cpp test/sim/test_kitchen.cpp)

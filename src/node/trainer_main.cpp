@@ -7,6 +7,7 @@
 
 int main(int argc, char** argv) {
   drs::preferPassiveOpenMp(argv);  // spinning OpenMP workers starve the simulator and other nodes
+  drs::keepFreedHeapMemory();  // no page faults from libtorch's per-update allocations
   ros::init(argc, argv, "trainer");
   ros::NodeHandle nh, pnh("~");
   ros::AsyncSpinner spinner(1);

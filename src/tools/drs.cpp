@@ -41,6 +41,7 @@ twenty_five_rooms, maze_7x7, maze_15x15) or paths to world files.
 
 int main(int argc, char** argv) {
   drs::preferPassiveOpenMp(argv);
+  drs::keepFreedHeapMemory();  // no page faults from libtorch's per-update allocations
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "-h" || args[0] == "--help" || args[0] == "help") {
     std::cout << kUsage;

@@ -10,4 +10,11 @@ namespace drs {
 /// already set or the re-exec fails.
 void preferPassiveOpenMp(char** argv);
 
+/// Makes freed heap memory stay with the process: blocks up to 32 MiB come from the heap rather
+/// than fresh mappings (M_MMAP_THRESHOLD) and the heap is given back to the system only above
+/// 1 GiB of free space at its top (M_TRIM_THRESHOLD). libtorch allocates and frees its tensors
+/// every update; with glibc's defaults each of those blocks was mapped and unmapped again, which
+/// cost about 11,000 minor page faults per agent update (about 20 after). Call early in main().
+void keepFreedHeapMemory();
+
 }  // namespace drs
