@@ -38,7 +38,7 @@ WorldModelImpl::WorldModelImpl(const WorldModelConfig& c) : c_(c) {
   decoder = register_module("decoder", ConvDecoder(c));
   embed_head = register_module("embed_head", Mlp(c.featDim(), c.embedDim(), c.embed_head.layers, c.embed_head.units));
   if (c.inverse_scale > 0)
-    inverse_head = register_module("inverse_head", Mlp(2 * c.featDim(), c.action_dim, 2, 256));
+    inverse_head = register_module("inverse_head", Mlp(c.featDim() + c.rssm.stoch * c.rssm.classes, c.action_dim, 2, 256));
 }
 
 torch::Tensor WorldModelImpl::preprocess(const torch::Tensor& image) const {
@@ -71,6 +71,11 @@ torch::Tensor WorldModelImpl::decode(const torch::Tensor& feat) {
   return out.reshape(lead);
 }
 
+torch::Tensor WorldModelImpl::inverseInput(const torch::Tensor& feat, const torch::Tensor& post_stoch) {
+  const int64_t T = feat.size(1);
+  return torch::cat({feat.narrow(1, 0, T - 1), post_stoch.narrow(1, 1, T - 1).flatten(-2)}, -1);
+}
+
 WmLoss WorldModelImpl::loss(const WmInputs& in, const RssmState* start) {
   WmLoss out;
   const int64_t B = in.image.size(0), T = in.image.size(1);
@@ -100,8 +105,11 @@ WmLoss WorldModelImpl::loss(const WmInputs& in, const RssmState* start) {
     out.total = out.total + c_.prior_image_scale * out.prior_image_loss;
   }
   if (c_.inverse_scale > 0 && T > 1) {
-    // action[t] led from frame t - 1 to frame t (zeros, and no such step, at is_first).
-    auto pred = inverse_head->forward(torch::cat({out.feat.narrow(1, 0, T - 1), out.feat.narrow(1, 1, T - 1)}, -1));
+    // action[t] led from frame t - 1 to frame t (zeros, and no such step, at is_first). The head
+    // reads the whole state before the step and only the stochastic part after it: the
+    // deterministic state at t is computed from action[t] itself, so reading it would let the
+    // head copy the action instead of asking the states for heading and position.
+    auto pred = inverse_head->forward(inverseInput(out.feat, out.obs.post.stoch));
     auto keep = 1 - in.is_first.narrow(1, 1, T - 1);
     auto err = (pred - in.action.narrow(1, 1, T - 1)).square().sum(-1);
     out.inverse_loss = (err * keep).sum() / keep.sum().clamp_min(1.0);

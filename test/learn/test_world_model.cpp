@@ -198,7 +198,14 @@ TEST(WorldModel, InverseDynamicsLossReadsTheActionBetweenTwoStatesAndShapesThem)
   {
     torch::NoGradGuard ng;
     const int64_t T = in.action.size(1);
-    auto pred = wm->inverse_head->forward(torch::cat({l.feat.narrow(1, 0, T - 1), l.feat.narrow(1, 1, T - 1)}, -1));
+    // It reads state t-1 and only the stochastic part of state t: the deterministic state at t
+    // is computed from action t and would hand the head its answer.
+    auto x = WorldModelImpl::inverseInput(l.feat, l.obs.post.stoch);
+    const int64_t S = cfg.world_model.rssm.stoch * cfg.world_model.rssm.classes;
+    ASSERT_EQ(x.size(-1), cfg.world_model.featDim() + S);
+    EXPECT_TRUE(torch::equal(x.narrow(-1, 0, cfg.world_model.featDim()), l.feat.narrow(1, 0, T - 1)));
+    EXPECT_TRUE(torch::equal(x.narrow(-1, cfg.world_model.featDim(), S), l.obs.post.stoch.narrow(1, 1, T - 1).flatten(-2)));
+    auto pred = wm->inverse_head->forward(x);
     auto keep = 1 - in.is_first.narrow(1, 1, T - 1);
     auto want = ((pred - in.action.narrow(1, 1, T - 1)).square().sum(-1) * keep).sum() / keep.sum();
     EXPECT_NEAR(l.inverse_loss.item<double>(), want.item<double>(), 1e-5);

@@ -78,8 +78,9 @@ struct WorldModelConfig {
   /// state before frame t must then predict frame t, not only carry what the frame shows.
   double prior_image_scale = 0.0;
   /// Scale of an inverse-dynamics loss (0: none, as the paper): a head reads the action between
-  /// two successive posterior states, which asks the state for the heading (a move's sign shows
-  /// only against it) and for what the actions change.
+  /// two successive posterior states (all of state t-1, the stochastic part of state t), which
+  /// asks the state for the heading (a move's sign shows only against it) and for what the
+  /// actions change.
   double inverse_scale = 0.0;
   OptimConfig opt;                  ///< model optimizer
   int batch = 50;                   ///< sequences per batch

@@ -63,6 +63,10 @@ class WorldModelImpl : public torch::nn::Module {
   torch::Tensor encoderInput(const torch::Tensor& x, int64_t B, int64_t T, const torch::Tensor& is_first) const;
   /// feat [..., F] -> image mean [..., 3, S, S] in the preprocessed range.
   torch::Tensor decode(const torch::Tensor& feat);
+  /// The inverse head's input for each step t >= 1 of a [B, T] sequence: feature t-1 and the
+  /// posterior's stochastic part at t (never the deterministic state at t, which holds action t).
+  /// [B, T-1, F + stoch * classes].
+  static torch::Tensor inverseInput(const torch::Tensor& feat, const torch::Tensor& post_stoch);
   /// The training loss over a batch; `start` [B, ...] continues earlier sequences.
   WmLoss loss(const WmInputs& in, const RssmState* start = nullptr);
   /// Open-loop evaluation on sequences of length >= context + K (no gradients).
@@ -75,7 +79,7 @@ class WorldModelImpl : public torch::nn::Module {
   Rssm rssm{nullptr};            ///< latent dynamics
   ConvDecoder decoder{nullptr};  ///< feature -> image
   Mlp embed_head{nullptr};       ///< feature -> predicted embedding
-  Mlp inverse_head{nullptr};     ///< two successive features -> the action between (if scaled)
+  Mlp inverse_head{nullptr};     ///< state t-1 + stochastic part of t -> the action between (if scaled)
 
  private:
   WorldModelConfig c_;
