@@ -59,6 +59,7 @@ add_library(drs_core
   src/core/yaml_util.cpp
   src/core/progress.cpp
   src/core/plot.cpp
+  src/core/curves.cpp
   src/core/replay.cpp
   src/core/run_dir.cpp
   src/core/stop_signals.cpp)
@@ -95,7 +96,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/learn.cmake OPTIONAL)
 include(${PROJECT_SOURCE_DIR}/cmake/agent.cmake)
 
 # ---- drs: the ROS-free command-line tool ----
-add_executable(drs src/tools/drs.cpp src/tools/cmd_render.cpp src/tools/cmd_bench_sim.cpp src/tools/cmd_replay.cpp
+add_executable(drs src/tools/drs.cpp src/tools/cmd_render.cpp src/tools/cmd_bench_sim.cpp src/tools/cmd_replay.cpp src/tools/cmd_plot.cpp
   ${DRS_TOOL_EXTRA_SOURCES})
 target_compile_options(drs PRIVATE ${DRS_WARN})
 target_link_libraries(drs PRIVATE drs_sim ${DRS_TOOL_EXTRA_LIBS})
@@ -172,7 +173,7 @@ if(CATKIN_ENABLE_TESTING)
   endfunction()
 
   drs_gtest(test_core test/core/test_image.cpp test/core/test_yaml_util.cpp test/core/test_progress.cpp
-    test/core/test_eval_report.cpp test/core/test_process.cpp)
+    test/core/test_eval_report.cpp test/core/test_process.cpp test/core/test_curves.cpp)
   target_link_libraries(test_core PRIVATE drs_core)
   drs_gtest(test_sim test/sim/test_world_spec.cpp test/sim/test_rooms.cpp test/sim/test_maze.cpp
             test/sim/test_renderer.cpp test/sim/test_kitchen.cpp)

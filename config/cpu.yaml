@@ -33,3 +33,4 @@ agent:
   train:
     checkpoint_every: 10000
     fidelity_every: 5000  # frames between imagination-fidelity measurements (0: none)
+    eval_every: 20000     # frames between goal evaluations (RUN/eval_<frames>, evals.jsonl, curves.png)

@@ -13,6 +13,7 @@
 #include "dr_strategy/agent/landmark_poses.hpp"
 #include "dr_strategy/agent/learner.hpp"
 #include "dr_strategy/agent/run_dir.hpp"
+#include "dr_strategy/core/curves.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/progress.hpp"
 #include "dr_strategy/core/replay.hpp"
@@ -30,6 +31,23 @@ std::string fmt(double v) {
 }
 
 RunSpec specOf(const TrainOptions& o) { return RunSpec{o.preset, o.kind, o.seed, o.overrides}; }
+
+// Redraws RUN/curves.png from the run's logs. A picture that cannot be drawn must not end a
+// run: it is reported and training goes on.
+void drawRunCurves(const std::string& run, std::ostream& out) {
+  try {
+    writeCurves({loadCurves(run)}, run + "/curves.png");
+  } catch (const std::exception& e) {
+    out << "warning: curves.png not written: " << e.what() << std::endl;
+  }
+}
+
+// An evaluation joins RUN/evals.jsonl (frames, wall time, success at every radius, closest
+// approach, highway arrival) and the curves.
+void recordEval(const std::string& run, std::uint64_t frames, double wall_s, const EvalReport& r, std::ostream& out) {
+  appendEvalPoint(run, static_cast<double>(frames), wall_s, r);
+  drawRunCurves(run, out);
+}
 
 }  // namespace
 
@@ -183,6 +201,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
         for (const auto& [k, v] : fm) metrics << ", \"" << k << "\": " << (std::isfinite(v) ? v : -1e30);
         metrics << "}\n";
         metrics.flush();
+        drawRunCurves(o.out, out);
         if (fm.count("fidelity/pos_k15"))
           out << "fidelity at frame " << st.frames << ": imagined pose error " << std::setprecision(3)
               << fm.at("fidelity/pos_k5") << " (k=5), " << fm.at("fidelity/pos_k15") << " (k=15), share "
@@ -198,6 +217,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
       if (hooks.evaluate) {
         std::string dir = o.out + "/eval_" + std::to_string(st.frames);
         EvalReport r = hooks.evaluate(agent, dir);
+        recordEval(o.out, st.frames, wallSeconds(), r, out);
         out << "eval at frame " << st.frames << ": success " << std::fixed << std::setprecision(1)
             << 100 * r.successRate() << "%\n" << std::defaultfloat;
         agent.beginExplore();
@@ -214,6 +234,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   progress.update(st.frames, "done", true);
   if (o.final_eval && hooks.evaluate) {
     EvalReport r = hooks.evaluate(agent, o.out + "/eval");
+    recordEval(o.out, st.frames, st.seconds, r, out);
     out << "final success rate " << std::fixed << std::setprecision(1) << 100 * r.successRate() << "% ("
         << o.kind << ", " << env->name() << ", " << st.frames << " frames); details in " << o.out << "/eval\n"
         << std::defaultfloat;

@@ -61,7 +61,9 @@ void EvalReport::add(const std::string& name, const Pose2& goal, const TrialReco
   for (size_t r = 0; r < radii().size(); ++r) g.within[r] += closest < radii()[r];
   closest_sum_[i] += closest;
   g.trials++;
-  g.highway_trials += t.switch_step != 0;
+  // A highway that finds itself at the goal's landmark hands over at step 0: a highway trial
+  // that arrived, not an achiever-only one.
+  g.highway_trials += t.switch_step != 0 || t.highway_arrived;
   g.arrived += t.highway_arrived;
   g.arrived_successes += t.highway_arrived && t.success;
   if (t.switch_step >= 0 && static_cast<size_t>(t.switch_step) < t.states.size()) {
@@ -145,6 +147,11 @@ std::vector<double> EvalReport::withinShares() const {
   std::vector<double> share;
   for (int w : t.within) share.push_back(t.trials ? static_cast<double>(w) / t.trials : 0.0);
   return share;
+}
+
+double EvalReport::highwayArrivalShare() const {
+  const Totals t = totals(goals_);
+  return t.highway_trials ? static_cast<double>(t.arrived) / t.highway_trials : std::nan("");
 }
 
 std::string EvalReport::goalLine(size_t i) const {

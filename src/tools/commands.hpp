@@ -11,5 +11,7 @@ int cmdRender(const std::vector<std::string>& args);
 int cmdBenchSim(const std::vector<std::string>& args);
 /// drs replay --data DIR [--length 16] [--samples 1000] [--seed 0]
 int cmdReplay(const std::vector<std::string>& args);
+/// drs plot --run RUN [--run RUN2]... [--out PNG]
+int cmdPlot(const std::vector<std::string>& args);
 
 }  // namespace drs

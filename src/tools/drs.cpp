@@ -25,6 +25,10 @@ const char* kUsage = R"(usage: drs COMMAND [options]
   replay --data DIR [--length 16] [--samples 1000] [--seed 0]
         the streams a replay directory holds (one per sender of experience), and a check of
         sampled sequences: how many cross streams and the largest move within one (poses)
+  plot --run RUN [--run RUN2]... [--out PNG]
+        learning curves of training runs (success at 0.1 / 0.5 / 1.0, closest approach,
+        highway arrival, imagined pose error) against frames and wall minutes; default
+        RUN/curves.png (drs train keeps it up to date as it goes)
 )"
 #ifdef DRS_WITH_LEARN
                      DRS_LEARN_USAGE
@@ -57,6 +61,7 @@ int main(int argc, char** argv) {
     if (cmd == "render") return drs::cmdRender(rest);
     if (cmd == "bench sim") return drs::cmdBenchSim(rest);
     if (cmd == "replay") return drs::cmdReplay(rest);
+    if (cmd == "plot") return drs::cmdPlot(rest);
 #ifdef DRS_WITH_LEARN
     if (int rc = -1; drs::dispatchLearn(cmd, rest, rc)) return rc;
 #endif

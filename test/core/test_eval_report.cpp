@@ -132,3 +132,19 @@ TEST(EvalReport, StartsParseWorldAndNearRadiiAndRefuseTheRest) {
   for (const char* bad : {"near:", "near:0", "near:-1", "near:3x", "near:nan", "far:3", "", "3"})
     EXPECT_THROW(parseStarts(bad), InvalidInput) << bad;
 }
+
+TEST(EvalReport, AHighwayThatArrivesAtOnceCountsAsAnArrivedHighwayTrial) {
+  EvalReport r("w");
+  TrialRecord at_once = line(2, 1.0, false, true);
+  at_once.switch_step = 0;  // already at the goal's landmark when the goal came
+  TrialRecord achiever_only = line(2, 1.0, false, false);
+  achiever_only.switch_step = 0;
+  r.add("a", Pose2{3, 0, 0}, at_once);
+  r.add("a", Pose2{3, 0, 0}, achiever_only);
+  EXPECT_EQ(r.goals()[0].highway_trials, 1);
+  EXPECT_EQ(r.goals()[0].arrived, 1);
+  EXPECT_DOUBLE_EQ(r.highwayArrivalShare(), 1.0);
+  EvalReport near("w", "near:3");
+  near.add("a", Pose2{3, 0, 0}, achiever_only);
+  EXPECT_TRUE(std::isnan(near.highwayArrivalShare()));
+}

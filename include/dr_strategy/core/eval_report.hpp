@@ -36,7 +36,7 @@ struct GoalResult {
   int trials = 0, successes = 0;
   double mean_steps = 0;        ///< mean steps of the successful trials
   double highway_arrivals = 0;  ///< fraction of trials whose highway phase arrived
-  int highway_trials = 0;       ///< trials that began with the highway (switch_step != 0)
+  int highway_trials = 0;       ///< trials that began with the highway (switch_step != 0, or it arrived at once)
   int arrived = 0;              ///< trials whose highway arrived
   int arrived_successes = 0;    ///< successes among the arrived trials (the achiever after a good hand-over)
   double mean_closest = 0;      ///< closest L1 approach to the goal position, mean over trials
@@ -75,6 +75,9 @@ class EvalReport {
   double meanClosest() const;
   /// Per radius of radii(): the share of all trials whose closest approach came below it.
   std::vector<double> withinShares() const;
+  /// Trials whose highway arrived at the goal's landmark / trials that began with the highway
+  /// (NaN if none did, as with near starts).
+  double highwayArrivalShare() const;
 
   /// The printed line of row `i` (ends in a newline).
   std::string goalLine(size_t i) const;

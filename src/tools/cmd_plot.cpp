@@ -1,0 +1,26 @@
+// drs plot: the learning curves of one or more training runs (curves.png).
+#include <iostream>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "dr_strategy/core/curves.hpp"
+
+namespace drs {
+
+int cmdPlot(const std::vector<std::string>& argv) {
+  Args args(argv, {"run", "out"});
+  const std::vector<std::string> dirs = args.list("run");
+  if (dirs.empty()) throw std::invalid_argument("missing required option --run");
+  std::vector<RunCurves> runs;
+  for (const std::string& d : dirs) {
+    runs.push_back(loadCurves(d));
+    std::cout << d << ": " << runs.back().evals.size() << " evaluations, " << runs.back().fidelity.size()
+              << " fidelity points\n";
+  }
+  const std::string out = args.str("out", dirs.front() + "/curves.png");
+  writeCurves(runs, out);
+  std::cout << "wrote " << out << "\n";
+  return 0;
+}
+
+}  // namespace drs
