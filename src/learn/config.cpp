@@ -125,10 +125,19 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
   }
   {
     auto d = f["decoder"];
-    d.onlyKeys({"depth", "kernels", "kind"});
+    d.onlyKeys({"depth", "kernels", "kind", "linear_start", "channels"});
     c.decoder.depth = positiveInt(d["depth"]);
     c.decoder.kernels = kernelList(d["kernels"]);
     c.decoder.kind = d["kind"].as<std::string>();
+    if (d.has("linear_start")) c.decoder.linear_start = d["linear_start"].as<bool>();
+    if (d.has("channels")) {
+      c.decoder.channels = d["channels"].as<std::vector<int>>();
+      if (!c.decoder.channels.empty() && c.decoder.channels.size() + 1 != c.decoder.kernels.size())
+        d["channels"].fail("expected one channel count per layer but the last (" +
+                           std::to_string(c.decoder.kernels.size() - 1) + "), or [] for depth's");
+      for (int ch : c.decoder.channels)
+        if (ch < 1) d["channels"].fail("expected positive channel counts");
+    }
   }
   {
     auto r = f["rssm"];
@@ -191,6 +200,8 @@ YAML::Node toYaml(const WorldModelConfig& c) {
   n["decoder"]["depth"] = c.decoder.depth;
   n["decoder"]["kernels"] = c.decoder.kernels;
   n["decoder"]["kind"] = c.decoder.kind;
+  n["decoder"]["linear_start"] = c.decoder.linear_start;
+  n["decoder"]["channels"] = c.decoder.channels;
   n["rssm"]["deter"] = c.rssm.deter;
   n["rssm"]["hidden"] = c.rssm.hidden;
   n["rssm"]["stoch"] = c.rssm.stoch;

@@ -60,14 +60,16 @@ torch::Tensor ConvEncoderImpl::forward(const torch::Tensor& image) {
 }
 
 ConvDecoderImpl::ConvDecoderImpl(const WorldModelConfig& c)
-    : subpixel_(c.decoder.kind == "subpixel"), kernels_(c.decoder.kernels) {
+    : subpixel_(c.decoder.kind == "subpixel"), linear_start_(c.decoder.linear_start), kernels_(c.decoder.kernels) {
   const int n = static_cast<int>(kernels_.size());
-  in_channels_ = 32 * c.decoder.depth;
-  in_ = register_module("linear_in", torch::nn::Linear(c.featDim(), in_channels_));
+  // With a linear start the first layer is in_ itself: feature -> kernels[0]^2 positions.
+  in_channels_ = linear_start_ ? c.decoder.layerChannels(0, n) : 32 * c.decoder.depth;
+  const int in_side = linear_start_ ? kernels_[0] : 1;
+  in_ = register_module("linear_in", torch::nn::Linear(c.featDim(), in_channels_ * in_side * in_side));
   layers_ = register_module("layers", torch::nn::ModuleList());
   int prev = in_channels_;
-  for (int i = 0; i < n; ++i) {
-    const int out = (i == n - 1) ? 3 : (c.decoder.depth << (n - i - 2));
+  for (int i = linear_start_ ? 1 : 0; i < n; ++i) {
+    const int out = c.decoder.layerChannels(i, n);
     if (subpixel_)
       layers_->push_back(torch::nn::Conv2d(torch::nn::Conv2dOptions(prev, 4 * out, 3).padding(2)));
     else
@@ -80,10 +82,13 @@ ConvDecoderImpl::ConvDecoderImpl(const WorldModelConfig& c)
 
 torch::Tensor ConvDecoderImpl::forward(const torch::Tensor& feat) {
   const auto n = static_cast<int>(kernels_.size());
-  torch::Tensor x = in_->forward(feat).view({-1, in_channels_, 1, 1});
+  const int first = linear_start_ ? 1 : 0;
+  const int64_t in_side = linear_start_ ? kernels_[0] : 1;
+  torch::Tensor x = in_->forward(feat).view({-1, in_channels_, in_side, in_side});
+  if (linear_start_ && n > 1) x = torch::elu(x);  // the first layer's activation
   x = x.contiguous(torch::MemoryFormat::ChannelsLast);
-  for (int i = 0; i < n; ++i) {
-    const auto& l = (*layers_)[i];
+  for (int i = first; i < n; ++i) {
+    const auto& l = (*layers_)[i - first];
     const int64_t side = x.size(2);
     if (subpixel_) {
       // 3x3 conv with padding 2 gives side + 2 positions per output phase; the 2x2 phases

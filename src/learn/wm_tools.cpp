@@ -278,10 +278,12 @@ double forwardFlops(const WorldModelConfig& c) {
     in = out;
   }
   const int n = static_cast<int>(c.decoder.kernels.size());
-  f += 2.0 * c.featDim() * 32 * c.decoder.depth;
-  int side = 1, prev = 32 * c.decoder.depth;
-  for (int i = 0; i < n; ++i) {
-    const int out = (i == n - 1) ? 3 : (c.decoder.depth << (n - i - 2));
+  const bool ls = c.decoder.linear_start;
+  const int first_out = c.decoder.layerChannels(0, n), k0 = c.decoder.kernels[0];
+  f += ls ? 2.0 * c.featDim() * first_out * k0 * k0 : 2.0 * c.featDim() * 32 * c.decoder.depth;
+  int side = ls ? k0 : 1, prev = ls ? first_out : 32 * c.decoder.depth;
+  for (int i = ls ? 1 : 0; i < n; ++i) {
+    const int out = c.decoder.layerChannels(i, n);
     const int k = c.decoder.kernels[i];
     f += 2.0 * side * side * prev * out * k * k;  // transposed conv: every input pixel x kernel
     side = (side - 1) * 2 + k;

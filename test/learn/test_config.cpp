@@ -111,6 +111,14 @@ TEST(Config, DefaultsFillFieldsAStoredConfigLacks) {
 TEST(Config, DecoderThatDoesNotFitTheImageIsRefused) {
   EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {"world_model.decoder.kernels=[5, 6]"}), ConfigError);
   EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {"world_model.decoder.kind=deconv"}), ConfigError);
+  // Channel counts: one per layer but the last, positive.
+  const int n = static_cast<int>(loadRunConfig(test::presetPath("tiny")).world_model.decoder.kernels.size());
+  std::string ok = "world_model.decoder.channels=[", short_list = "world_model.decoder.channels=[8]";
+  for (int i = 0; i + 1 < n; ++i) ok += (i ? ", " : "") + std::to_string(8 * (i + 1));
+  ok += "]";
+  EXPECT_EQ(loadRunConfig(test::presetPath("tiny"), {ok}).world_model.decoder.channels.size(), static_cast<size_t>(n - 1));
+  if (n != 2) EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {short_list}), ConfigError);
+  EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {"world_model.decoder.channels=[0, 8, 8, 8, 8]"}), ConfigError);
   EXPECT_THROW(resolvePresetPath("no_such_preset_xyz"), ConfigError);
 }
 

@@ -125,6 +125,47 @@ TEST(WorldModel, SubpixelLayerEqualsKernel6TransposedConv) {
   EXPECT_TRUE(torch::equal(subpixelShuffle(z), torch::pixel_shuffle(z, 2)));
 }
 
+TEST(WorldModel, LinearStartDecoderComputesTheProjectionAndFirstLayerAsOneMap) {
+  // The paper's decoder: a dense projection, then a transposed conv of the 1x1 map, with no
+  // activation between them: one linear map. Fold random weights of the two into the linear
+  // start and compare whole decoders.
+  auto cfg = learn::loadRunConfig(test::presetPath("paper"));
+  cfg.world_model.action_dim = 2;
+  cfg.world_model.decoder.depth = 2;
+  torch::manual_seed(3);
+  ConvDecoder paper(cfg.world_model);
+  auto ls_cfg = cfg;
+  ls_cfg.world_model.decoder.linear_start = true;
+  ConvDecoder ls(ls_cfg.world_model);
+  auto P = paper->named_parameters(), L = ls->named_parameters();
+  ASSERT_EQ(L.size() + 2, P.size());  // the first transposed conv's weight and bias are folded in
+  {
+    torch::NoGradGuard ng;
+    auto A = P["linear_in.weight"], a0 = P["linear_in.bias"];  // [J, F], [J]
+    auto W0 = P["layers.0.weight"], b0 = P["layers.0.bias"];   // [J, C, k, k], [C]
+    const int64_t J = W0.size(0), C = W0.size(1), k = W0.size(2);
+    auto Wf = W0.reshape({J, C * k * k});  // row j: its contribution to (c, a, b) channel-major
+    L["linear_in.weight"].copy_(torch::matmul(Wf.t(), A));
+    L["linear_in.bias"].copy_(torch::matmul(Wf.t(), a0) + b0.repeat_interleave(k * k));
+    for (int i = 1; i < 4; ++i)
+      for (const char* w : {"weight", "bias"})
+        L["layers." + std::to_string(i - 1) + "." + w].copy_(P["layers." + std::to_string(i) + "." + w]);
+  }
+  auto feat = torch::randn({3, cfg.world_model.featDim()});
+  auto y1 = paper->forward(feat), y2 = ls->forward(feat);
+  ASSERT_EQ(y1.sizes(), y2.sizes());
+  EXPECT_TRUE(torch::allclose(y1, y2, 1e-4, 1e-4)) << (y1 - y2).abs().max().item<double>();
+  // Explicit channels, on the cpu preset's sub-pixel layers.
+  auto cpu = learn::loadRunConfig(test::presetPath("cpu"));
+  cpu.world_model.action_dim = 2;
+  cpu.world_model.decoder.linear_start = true;
+  cpu.world_model.decoder.channels = {24, 8};
+  ConvDecoder wide(cpu.world_model);
+  EXPECT_EQ(wide->forward(torch::zeros({2, cpu.world_model.featDim()})).sizes(), (std::vector<int64_t>{2, 3, 32, 32}));
+  EXPECT_EQ(wide->named_parameters()["linear_in.weight"].size(0), 24 * 5 * 5);
+  EXPECT_EQ(wide->named_parameters()["layers.0.weight"].size(0), 4 * 8);
+}
+
 TEST(WorldModel, EveryParameterGetsAGradient) {
   // Free nats 0: under free nats a fresh model's KL (the only path to the prior net) is flat.
   auto cfg = test::tinyConfig({"world_model.embed_head.grad=true", "world_model.kl.free=0.0"});

@@ -29,6 +29,19 @@ struct DecoderConfig {
   /// channels + pixel shuffle, cropped to the transposed conv's size. The sub-pixel layer spans
   /// exactly the functions of a kernel-6 stride-2 transposed conv and runs on oneDNN.
   std::string kind = "conv_transpose";
+  /// The first layer (a 1x1 input grown to kernels[0] x kernels[0]) as one linear map from the
+  /// feature. The paper's dense projection (to 32 * depth channels) and its first transposed
+  /// conv have no activation between them, so they are one linear map too: this computes the
+  /// same kind of function without the projection and without the first conv's multiplications
+  /// of padding zeros.
+  bool linear_start = false;
+  /// Output channels of every layer but the last (which gives 3); empty: depth << (n - i - 2).
+  std::vector<int> channels;
+  /// Output channels of layer i of n.
+  int layerChannels(int i, int n) const {
+    if (i == n - 1) return 3;
+    return channels.empty() ? depth << (n - i - 2) : channels[static_cast<std::size_t>(i)];
+  }
 };
 
 /// Recurrent state-space model with discrete latents.

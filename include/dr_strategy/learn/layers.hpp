@@ -69,8 +69,8 @@ class ConvDecoderImpl : public torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& feat);
 
  private:
-  bool subpixel_;
-  int in_channels_;
+  bool subpixel_, linear_start_;
+  int in_channels_;  ///< channels of the map that in_ produces
   std::vector<int> kernels_;
   torch::nn::Linear in_{nullptr};
   torch::nn::ModuleList layers_;
