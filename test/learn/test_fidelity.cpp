@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "dr_strategy/core/error.hpp"
 #include "dr_strategy/learn/fidelity_torch.hpp"
 #include "dr_strategy/learn/wm_trainer.hpp"
 #include "test_util.hpp"
@@ -168,6 +169,39 @@ TEST(Fidelity, MeasuresATinyModelWithAndWithoutPoses) {
   EXPECT_FALSE(r2.has_pose);
   EXPECT_EQ(r2.rows.size(), 2u);
   EXPECT_EQ(fidelityJson(r2).find("\"pos_error\""), std::string::npos);
+}
+
+// The encoder's view: the floor reads the last observed frame's embedding, so it does not depend
+// on the latent at all; the imagined rows read the frames the model draws.
+TEST(Fidelity, TheEncodersViewReadsFramesNotTheLatent) {
+  auto cfg = test::tinyConfig();
+  ReplayConfig rc;
+  rc.capacity = 10000;
+  rc.image_size = 16;
+  rc.action_dim = 2;
+  rc.state_dim = 3;
+  ReplayBuffer data(rc);
+  test::fillSpriteWorld(data, 1200, 5);
+  WorldModelTrainer tr(cfg);
+  FidelitySpec spec;
+  spec.context = 3;
+  spec.horizons = {1, 5};
+  spec.sequences = 8;
+  spec.probe_states = 500;
+  spec.probe = "knn";
+  spec.probe_input = "embed";
+  auto before = measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, spec);
+  ASSERT_TRUE(before.has_pose);
+  for (const auto& row : before.rows) EXPECT_TRUE(std::isfinite(row.pos_error));
+  {
+    torch::NoGradGuard ng;
+    for (auto& p : tr.model()->rssm->parameters()) p.uniform_(-1, 1);
+  }
+  auto after = measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, spec);
+  EXPECT_DOUBLE_EQ(after.floor_pos, before.floor_pos);
+  EXPECT_NE(after.rows[1].pos_error, before.rows[1].pos_error);  // other latents draw other frames
+  spec.probe_input = "pixels";
+  EXPECT_THROW(measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, spec), InvalidInput);
 }
 
 // After a short training the tiny model's imagined positions beat "nothing moves" (the copy-last

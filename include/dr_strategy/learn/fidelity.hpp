@@ -22,7 +22,10 @@ struct FidelitySpec {
   int probe_states = 20000;                ///< posterior latents the probe holds (from the probe range)
   int probe_k = 5;                         ///< neighbours averaged by the k-NN probe
   std::string probe = "mlp";               ///< "mlp" (a regressor fitted on the probe latents) or "knn"
-  std::string probe_input = "deter";       ///< "deter" (the GRU state) or "feat" (stoch ++ deter)
+  /// "deter" (the GRU state), "feat" (stoch ++ deter) or "embed" (the encoder's embedding of a
+  /// frame, before the latent: k = 0 reads the last observed frame, k > 0 the imagined frames
+  /// encoded again; it shows whether the encoder or the latent loses the pose)
+  std::string probe_input = "deter";
   bool sample = false;                     ///< sample the prior while imagining (false: its mode)
   int strip_sequences = 4;                 ///< sequences drawn in the frame strip
   std::uint64_t seed = 0;                  ///< picks the probe's sequences
