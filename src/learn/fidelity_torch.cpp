@@ -126,9 +126,14 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
     throw InvalidInput("fidelity: horizons must be >= 1");
   if (spec.probe != "mlp" && spec.probe != "knn")
     throw InvalidInput("fidelity: probe must be mlp or knn, got '" + spec.probe + "'");
-  const bool by_embed = spec.probe_input == "embed";
-  if (spec.probe_input != "deter" && spec.probe_input != "feat" && !by_embed)
-    throw InvalidInput("fidelity: probe input must be deter, feat or embed, got '" + spec.probe_input + "'");
+  const bool by_embed = spec.probe_input == "embed", by_pixels = spec.probe_input == "pixels";
+  if (spec.probe_input != "deter" && spec.probe_input != "feat" && !by_embed && !by_pixels)
+    throw InvalidInput("fidelity: probe input must be deter, feat, embed or pixels, got '" + spec.probe_input + "'");
+  // Frames [B, T, S, S, 3] (0..255) as the probe reads them when it reads frames, not latents.
+  auto frameKeys = [&](const torch::Tensor& frames) {
+    if (by_embed) return model.encode(frames, torch::zeros({frames.size(0), frames.size(1)}, frames.options().dtype(torch::kFloat32)));
+    return frames.to(torch::kFloat32).div(255.0).flatten(2);
+  };
   const int C = spec.context, L = C + K;
   auto starts = fidelityStarts(held, L, spec.sequences);
   if (starts.empty())
@@ -189,9 +194,10 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
       for (auto& s : ps) s = pick(rng);
       ReplayBatch pb = probe.buffer->gather(ps, PL);
       auto pin = toInputs(pb, dev);
-      auto pe = model.encode(pin.image, pin.is_first);
-      auto z = (by_embed ? pe : latent(rssm, rssm.observe(pe, pin.action, pin.is_first, nullptr, false).post,
-                                       spec.probe_input)).narrow(1, warm, PL - warm);
+      auto z = (by_embed || by_pixels
+                    ? frameKeys(pin.image)
+                    : latent(rssm, rssm.observe(model.encode(pin.image, pin.is_first), pin.action, pin.is_first, nullptr, false).post,
+                             spec.probe_input)).narrow(1, warm, PL - warm);
       auto p = poses(pb).to(dev).narrow(1, warm, PL - warm);
       z = z.reshape({-1, z.size(-1)});
       p = p.reshape({-1, 3});
@@ -211,12 +217,12 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
   pr.k = spec.probe_k;
   if (spec.probe == "mlp") pr.fit(1500, spec.seed);
   r.probe_states = static_cast<int>(pr.keys.size(0));
-  if (by_embed) {
-    // The encoder's view: the last context frame's embedding, and the embeddings of the
-    // imagined frames (where the frames the model draws place the agent).
+  if (by_embed || by_pixels) {
+    // Frames, not latents: the last context frame, and the imagined frames (where the frames
+    // the model draws place the agent), through the encoder or as pixels.
     auto drawn = pred.mul(255.0).permute({0, 1, 3, 4, 2});  // [B, K, S, S, 3] as replay frames
-    auto imagined = model.encode(drawn, torch::zeros({B, K}, drawn.options()));
-    scorePoses(pr, embed.select(1, C - 1), imagined, hp, C, r);
+    auto seen = in.image.narrow(1, C - 1, 1);
+    scorePoses(pr, frameKeys(seen).select(1, 0), frameKeys(drawn), hp, C, r);
   } else {
     scorePoses(pr, latent(rssm, start, spec.probe_input), latent(rssm, prior, spec.probe_input), hp, C, r);
   }

@@ -200,7 +200,11 @@ TEST(Fidelity, TheEncodersViewReadsFramesNotTheLatent) {
   auto after = measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, spec);
   EXPECT_DOUBLE_EQ(after.floor_pos, before.floor_pos);
   EXPECT_NE(after.rows[1].pos_error, before.rows[1].pos_error);  // other latents draw other frames
+  // The frames themselves as the probe's input (the yardstick of a perfect encoder).
   spec.probe_input = "pixels";
+  auto pixels = measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, spec);
+  EXPECT_TRUE(std::isfinite(pixels.floor_pos));
+  spec.probe_input = "voxels";
   EXPECT_THROW(measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, spec), InvalidInput);
 }
 

@@ -24,7 +24,8 @@ struct FidelitySpec {
   std::string probe = "mlp";               ///< "mlp" (a regressor fitted on the probe latents) or "knn"
   /// "deter" (the GRU state), "feat" (stoch ++ deter) or "embed" (the encoder's embedding of a
   /// frame, before the latent: k = 0 reads the last observed frame, k > 0 the imagined frames
-  /// encoded again; it shows whether the encoder or the latent loses the pose)
+  /// encoded again; it shows whether the encoder or the latent loses the pose) or "pixels" (the
+  /// frames themselves: the floor that a perfect encoder would reach through this probe)
   std::string probe_input = "deter";
   bool sample = false;                     ///< sample the prior while imagining (false: its mode)
   int strip_sequences = 4;                 ///< sequences drawn in the frame strip
