@@ -35,8 +35,8 @@ std::unique_ptr<ReplayBuffer> loadReplay(const std::string& dir) {
 int cmdFidelity(const std::vector<std::string>& args) {
   const std::string usage =
       "usage: drs fidelity --run RUN [--data DIR] [--probe-data DIR] [--out DIR] [--context 5]\n"
-      "                    [--sequences 64] [--probe-states 20000] [--probe-k 5]\n"
-      "                    [--probe mlp|knn] [--probe-input deter|feat|embed|pixels] [--sample] [--threads T]\n"
+      "                    [--sequences 64] [--probe-states 80000] [--probe-k 5]\n"
+      "                    [--probe knn|mlp] [--probe-input deter|feat|embed|pixels] [--sample] [--threads T]\n"
       "Observes --context frames of held-out sequences, imagines 1, 3, 5, 10, 15 steps under the\n"
       "recorded actions and reports image MSE (and copying the last frame), the pose error of the\n"
       "imagined latents in world units (a probe fitted on posterior latents of the probe data with\n"

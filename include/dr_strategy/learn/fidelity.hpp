@@ -19,9 +19,13 @@ struct FidelitySpec {
   int context = 5;                         ///< observed steps before imagining (C)
   std::vector<int> horizons{1, 3, 5, 10, 15};  ///< imagined steps k reported (max = rollout length)
   int sequences = 64;                      ///< held-out sequences, spread evenly over the held range
-  int probe_states = 20000;                ///< posterior latents the probe holds (from the probe range)
+  /// Posterior latents the probe holds (from the probe range). The k-NN probe needs density: on
+  /// four_rooms' raw frames it reads 0.65 units from 20,000 states and 0.14 from 80,000.
+  int probe_states = 80000;
   int probe_k = 5;                         ///< neighbours averaged by the k-NN probe
-  std::string probe = "mlp";               ///< "mlp" (a regressor fitted on the probe latents) or "knn"
+  /// "knn" (the mean pose of the probe_k nearest latents) or "mlp" (a small regressor fitted
+  /// for 1,500 steps: it underfits, 1.56 units on four_rooms' raw frames, so it is not the default)
+  std::string probe = "knn";
   /// "deter" (the GRU state), "feat" (stoch ++ deter) or "embed" (the encoder's embedding of a
   /// frame, before the latent: k = 0 reads the last observed frame, k > 0 the imagined frames
   /// encoded again; it shows whether the encoder or the latent loses the pose) or "pixels" (the
