@@ -36,7 +36,7 @@ RunSpec specOf(const TrainOptions& o) { return RunSpec{o.preset, o.kind, o.seed,
 // run: it is reported and training goes on.
 void drawRunCurves(const std::string& run, std::ostream& out) {
   try {
-    writeCurves({loadCurves(run)}, run + "/curves.png");
+    writeCurves({loadCurves(run)}, RunDirectory(run).curvesPath());
   } catch (const std::exception& e) {
     out << "warning: curves.png not written: " << e.what() << std::endl;
   }

@@ -11,6 +11,7 @@
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/image.hpp"
 #include "dr_strategy/core/plot.hpp"
+#include "dr_strategy/core/run_dir.hpp"
 
 namespace drs {
 
@@ -57,8 +58,6 @@ std::string radiusText(double r) {
 
 }  // namespace
 
-std::string evalsPath(const std::string& run) { return run + "/evals.jsonl"; }
-
 void appendEvalPoint(const std::string& run, double frames, double wall_s, const EvalReport& report) {
   Json j;
   j["frames"] = frames;
@@ -70,10 +69,11 @@ void appendEvalPoint(const std::string& run, double frames, double wall_s, const
   j["closest"] = report.meanClosest();
   const double arrival = report.highwayArrivalShare();
   if (std::isfinite(arrival)) j["highway_arrival"] = arrival;
-  std::ofstream out(evalsPath(run), std::ios::app);
+  const std::string path = RunDirectory(run).evalsPath();
+  std::ofstream out(path, std::ios::app);
   out << j.dump() << "\n";
   out.flush();
-  if (!out) throw DataError(evalsPath(run) + ": cannot append");
+  if (!out) throw DataError(path + ": cannot append");
 }
 
 RunCurves loadCurves(const std::string& run) {
@@ -81,7 +81,7 @@ RunCurves loadCurves(const std::string& run) {
   RunCurves c;
   c.label = fs::path(run).lexically_normal().filename().string();
   if (c.label.empty() || c.label == ".") c.label = fs::path(run).lexically_normal().parent_path().filename().string();
-  forEachLine(evalsPath(run), [&](const Json& j) {
+  forEachLine(RunDirectory(run).evalsPath(), [&](const Json& j) {
     if (j.value("starts", std::string("world")) != "world") return;  // near-start evaluations are another rung
     EvalPoint p;
     p.frames = number(j, "frames");
@@ -93,7 +93,7 @@ RunCurves loadCurves(const std::string& run) {
       for (const auto& w : j["within"]) p.within.push_back(w.is_number() ? w.get<double>() : kNaN);
     c.evals.push_back(p);
   });
-  forEachLine(run + "/metrics.jsonl", [&](const Json& j) {
+  forEachLine(RunDirectory(run).metricsPath(), [&](const Json& j) {
     if (!j.contains("fidelity/pos_k15")) return;
     FidelityPoint p;
     p.frames = number(j, "frames");

@@ -4,6 +4,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "dr_strategy/core/curves.hpp"
+#include "dr_strategy/core/run_dir.hpp"
 
 namespace drs {
 
@@ -17,7 +18,7 @@ int cmdPlot(const std::vector<std::string>& argv) {
     std::cout << d << ": " << runs.back().evals.size() << " evaluations, " << runs.back().fidelity.size()
               << " fidelity points\n";
   }
-  const std::string out = args.str("out", dirs.front() + "/curves.png");
+  const std::string out = args.str("out", RunDirectory(dirs.front()).curvesPath());
   writeCurves(runs, out);
   std::cout << "wrote " << out << "\n";
   return 0;

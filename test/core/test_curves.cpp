@@ -10,25 +10,12 @@
 #include "dr_strategy/core/curves.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/plot.hpp"
+#include "trials.hpp"
 
 using namespace drs;
 namespace fs = std::filesystem;
 
 namespace {
-
-// A straight trial from (0, 0) along +x: `steps` steps of `dx`, beginning with the highway.
-TrialRecord line(int steps, double dx, bool success, bool arrived) {
-  TrialRecord t;
-  for (int k = 0; k <= steps; ++k) {
-    t.states.push_back(WorldState{Pose2{k * dx, 0, 0}, {}});
-    t.phases.push_back(k <= 1 ? Phase::Highway : Phase::Achiever);
-  }
-  t.steps = steps;
-  t.success = success;
-  t.highway_arrived = arrived;
-  t.switch_step = 1;
-  return t;
-}
 
 std::string tempRun(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("drs_curves_" + std::to_string(::getpid())) / name;
@@ -51,10 +38,10 @@ bool hasColour(const Image& im, int k) {
 TEST(Curves, EvaluationsAndFidelityPointsComeBackFromTheRunsLogs) {
   const std::string run = tempRun("a");
   EvalReport early("w"), late("w"), near("w", "near:3");
-  early.add("g", Pose2{3, 0, 0}, line(2, 1.1, false, false));  // closest 0.8: within 1.0 only
-  early.add("g", Pose2{3, 0, 0}, line(1, 1.0, false, true));   // closest 2
-  late.add("g", Pose2{3, 0, 0}, line(3, 1.0, true, true));     // reaches it
-  near.add("g", Pose2{3, 0, 0}, line(3, 1.0, true, false));
+  early.add("g", Pose2{3, 0, 0}, test::straightTrial(2, 1.1, false, false));  // closest 0.8: within 1.0 only
+  early.add("g", Pose2{3, 0, 0}, test::straightTrial(1, 1.0, false, true));   // closest 2
+  late.add("g", Pose2{3, 0, 0}, test::straightTrial(3, 1.0, true, true));     // reaches it
+  near.add("g", Pose2{3, 0, 0}, test::straightTrial(3, 1.0, true, false));
   appendEvalPoint(run, 10000, 600, early);
   appendEvalPoint(run, 20000, 1500, near);  // another rung: not on the run's curves
   appendEvalPoint(run, 20000, 1200, late);
@@ -90,7 +77,7 @@ TEST(Curves, EvaluationsAndFidelityPointsComeBackFromTheRunsLogs) {
 TEST(Curves, APictureHoldsEachRunInItsColourAndARunWithoutLogsIsEmpty) {
   const std::string a = tempRun("a"), b = tempRun("b");
   EvalReport r("w");
-  r.add("g", Pose2{3, 0, 0}, line(2, 1.1, false, true));
+  r.add("g", Pose2{3, 0, 0}, test::straightTrial(2, 1.1, false, true));
   appendEvalPoint(a, 1000, 60, r);
   appendEvalPoint(a, 2000, 120, r);
   const RunCurves empty = loadCurves(b);

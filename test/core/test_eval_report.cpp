@@ -7,33 +7,16 @@
 
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/eval_report.hpp"
+#include "trials.hpp"
 
 using namespace drs;
-
-namespace {
-
-// A straight trial from (0, 0) towards +x, `steps` steps of `dx`.
-TrialRecord line(int steps, double dx, bool success, bool arrived = false) {
-  TrialRecord t;
-  for (int k = 0; k <= steps; ++k) {
-    t.states.push_back(WorldState{Pose2{k * dx, 0, 0}, {}});
-    t.phases.push_back(k <= 1 ? Phase::Highway : Phase::Achiever);
-  }
-  t.steps = steps;
-  t.success = success;
-  t.highway_arrived = arrived;
-  t.switch_step = 1;
-  return t;
-}
-
-}  // namespace
 
 TEST(EvalReport, RowsCountTrialsSuccessesClosestApproachAndRadii) {
   EvalReport r("w");
   const Pose2 a{3, 0, 0}, b{0, 4, 0};
-  r.add("a", a, line(3, 1.0, true, true));   // reaches x = 3: closest 0
-  r.add("a", a, line(2, 1.1, false));        // ends at 2.2: closest 0.8
-  r.add("b", b, line(2, 1.0, false, true));  // closest |dx| + |dy| from (0, 0) = 4
+  r.add("a", a, test::straightTrial(3, 1.0, true, true));   // reaches x = 3: closest 0
+  r.add("a", a, test::straightTrial(2, 1.1, false));        // ends at 2.2: closest 0.8
+  r.add("b", b, test::straightTrial(2, 1.0, false, true));  // closest |dx| + |dy| from (0, 0) = 4
   ASSERT_EQ(r.goals().size(), 2u);
   const GoalResult& g = r.goals()[0];
   EXPECT_EQ(g.trials, 2);
@@ -54,8 +37,8 @@ TEST(EvalReport, RowsCountTrialsSuccessesClosestApproachAndRadii) {
 
 TEST(EvalReport, JsonHasTheWorldTheRatesAndEveryGoal) {
   EvalReport r("four_rooms");
-  r.add("a", Pose2{3, 0, 0}, line(3, 1.0, true));
-  r.add("b", Pose2{0, 4, 0}, line(1, 1.0, false));
+  r.add("a", Pose2{3, 0, 0}, test::straightTrial(3, 1.0, true));
+  r.add("b", Pose2{0, 4, 0}, test::straightTrial(1, 1.0, false));
   auto j = nlohmann::json::parse(r.json());
   EXPECT_EQ(j["world"], "four_rooms");
   EXPECT_DOUBLE_EQ(j["success_rate"].get<double>(), 0.5);
@@ -70,7 +53,7 @@ TEST(EvalReport, JsonHasTheWorldTheRatesAndEveryGoal) {
 
 TEST(EvalReport, TrajectoriesAreDrawnByPhaseWithTheEndBySuccess) {
   EvalReport r("w");
-  r.add("a", Pose2{3, 0, 0}, line(3, 1.0, true));
+  r.add("a", Pose2{3, 0, 0}, test::straightTrial(3, 1.0, true));
   Image map(40, 10);
   r.drawTrajectories(map, [](const Pose2& p) { return std::make_pair(5 + 10 * p.x, 5.0); });
   auto px = [&](int x) { return std::vector<int>{map.at(x, 5)[0], map.at(x, 5)[1], map.at(x, 5)[2]}; };
@@ -83,9 +66,9 @@ TEST(EvalReport, TheHighwaysArrivalIsSplitFromTheAchieversResultAfterTheHandOver
   EvalReport r("w");
   const Pose2 a{3, 0, 0};
   // Arrived and succeeded; arrived and failed, ending at 2.2 (achiever closest 0.8); never handed over.
-  r.add("a", a, line(3, 1.0, true, true));
-  r.add("a", a, line(2, 1.1, false, true));
-  TrialRecord never = line(2, 0.5, false);
+  r.add("a", a, test::straightTrial(3, 1.0, true, true));
+  r.add("a", a, test::straightTrial(2, 1.1, false, true));
+  TrialRecord never = test::straightTrial(2, 0.5, false);
   never.switch_step = -1;
   r.add("a", a, never);
   const GoalResult& g = r.goals()[0];
@@ -105,7 +88,7 @@ TEST(EvalReport, TheHighwaysArrivalIsSplitFromTheAchieversResultAfterTheHandOver
 
 TEST(EvalReport, AchieverOnlyTrialsFromNearStartsHaveNoHighwayColumn) {
   EvalReport r("w", "near:3");
-  TrialRecord t = line(3, 0.5, false);  // ends at x = 1.5
+  TrialRecord t = test::straightTrial(3, 0.5, false);  // ends at x = 1.5
   t.switch_step = 0;
   r.add("a", Pose2{3, 0, 0}, t);
   EXPECT_EQ(r.goals()[0].highway_trials, 0);
@@ -116,7 +99,7 @@ TEST(EvalReport, AchieverOnlyTrialsFromNearStartsHaveNoHighwayColumn) {
   EXPECT_EQ(j["starts"], "near:3");
   // A row without hand-overs has no achiever result: null in JSON, not NaN.
   EvalReport none("w");
-  TrialRecord n = line(1, 1.0, false);
+  TrialRecord n = test::straightTrial(1, 1.0, false);
   n.switch_step = -1;
   none.add("a", Pose2{3, 0, 0}, n);
   EXPECT_TRUE(std::isnan(none.goals()[0].mean_achiever_closest));
@@ -135,9 +118,9 @@ TEST(EvalReport, StartsParseWorldAndNearRadiiAndRefuseTheRest) {
 
 TEST(EvalReport, AHighwayThatArrivesAtOnceCountsAsAnArrivedHighwayTrial) {
   EvalReport r("w");
-  TrialRecord at_once = line(2, 1.0, false, true);
+  TrialRecord at_once = test::straightTrial(2, 1.0, false, true);
   at_once.switch_step = 0;  // already at the goal's landmark when the goal came
-  TrialRecord achiever_only = line(2, 1.0, false, false);
+  TrialRecord achiever_only = test::straightTrial(2, 1.0, false, false);
   achiever_only.switch_step = 0;
   r.add("a", Pose2{3, 0, 0}, at_once);
   r.add("a", Pose2{3, 0, 0}, achiever_only);

@@ -46,6 +46,27 @@ FidelityResult rowsFor(std::vector<int> ks) {
   return r;
 }
 
+// Replay for 16 px sprite walks with their poses (test::fillSpriteWorld).
+ReplayConfig spriteConfig(std::uint64_t capacity) {
+  ReplayConfig rc;
+  rc.capacity = capacity;
+  rc.image_size = 16;
+  rc.action_dim = 2;
+  rc.state_dim = 3;
+  return rc;
+}
+
+// A small measurement of a tiny model: 8 windows of 3 + 5 steps, a k-NN probe of 500 states.
+FidelitySpec smallSpec() {
+  FidelitySpec spec;
+  spec.context = 3;
+  spec.horizons = {1, 5};
+  spec.sequences = 8;
+  spec.probe_states = 500;
+  spec.probe = "knn";
+  return spec;
+}
+
 }  // namespace
 
 // A model that copies its input (imagines that nothing moves) has zero probe error at k = 0 and,
@@ -134,20 +155,11 @@ TEST(Fidelity, StartsAvoidEpisodeBoundaries) {
 // no ground truth in the data, image errors only.
 TEST(Fidelity, MeasuresATinyModelWithAndWithoutPoses) {
   auto cfg = test::tinyConfig();
-  ReplayConfig rc;
-  rc.capacity = 10000;
-  rc.image_size = 16;
-  rc.action_dim = 2;
-  rc.state_dim = 3;
+  ReplayConfig rc = spriteConfig(10000);
   ReplayBuffer data(rc);
   test::fillSpriteWorld(data, 1200, 5);
   WorldModelTrainer tr(cfg);
-  FidelitySpec spec;
-  spec.context = 3;
-  spec.horizons = {1, 5};
-  spec.sequences = 8;
-  spec.probe_states = 500;
-  spec.probe = "knn";
+  FidelitySpec spec = smallSpec();
   auto r = measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, spec);
   ASSERT_TRUE(r.has_pose);
   EXPECT_EQ(r.rows.size(), 2u);
@@ -175,20 +187,11 @@ TEST(Fidelity, MeasuresATinyModelWithAndWithoutPoses) {
 // on the latent at all; the imagined rows read the frames the model draws.
 TEST(Fidelity, TheEncodersViewReadsFramesNotTheLatent) {
   auto cfg = test::tinyConfig();
-  ReplayConfig rc;
-  rc.capacity = 10000;
-  rc.image_size = 16;
-  rc.action_dim = 2;
-  rc.state_dim = 3;
+  ReplayConfig rc = spriteConfig(10000);
   ReplayBuffer data(rc);
   test::fillSpriteWorld(data, 1200, 5);
   WorldModelTrainer tr(cfg);
-  FidelitySpec spec;
-  spec.context = 3;
-  spec.horizons = {1, 5};
-  spec.sequences = 8;
-  spec.probe_states = 500;
-  spec.probe = "knn";
+  FidelitySpec spec = smallSpec();
   spec.probe_input = "embed";
   auto before = measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, spec);
   ASSERT_TRUE(before.has_pose);
@@ -212,11 +215,7 @@ TEST(Fidelity, TheEncodersViewReadsFramesNotTheLatent) {
 // error) on held-out sprite walks, 5 steps ahead, by a margin.
 TEST(Fidelity, TrainingMakesImaginedPositionsBeatCopyingTheLastOne) {
   auto cfg = test::tinyConfig();
-  ReplayConfig rc;
-  rc.capacity = 100000;
-  rc.image_size = 16;
-  rc.action_dim = 2;
-  rc.state_dim = 3;
+  ReplayConfig rc = spriteConfig(100000);
   ReplayBuffer train(rc), held(rc);
   test::fillSpriteWorld(train, 4000, 11);
   test::fillSpriteWorld(held, 800, 12345);

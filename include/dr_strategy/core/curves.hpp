@@ -32,8 +32,6 @@ struct RunCurves {
   std::vector<FidelityPoint> fidelity;
 };
 
-/// Path of the evaluation log in run directory `run`: RUN/evals.jsonl.
-std::string evalsPath(const std::string& run);
 /// Appends one evaluation to RUN/evals.jsonl (one JSON object per line, flushed).
 void appendEvalPoint(const std::string& run, double frames, double wall_s, const EvalReport& report);
 /// Reads RUN/evals.jsonl and the fidelity lines of RUN/metrics.jsonl. Missing files give empty

@@ -58,6 +58,10 @@ class RunDirectory {
   std::string replayDir() const { return dir_ + "/replay"; }
   /// dir/metrics.jsonl.
   std::string metricsPath() const { return dir_ + "/metrics.jsonl"; }
+  /// dir/evals.jsonl: one line per evaluation during a run (core/curves.hpp).
+  std::string evalsPath() const { return dir_ + "/evals.jsonl"; }
+  /// dir/curves.png: the run's learning curves (core/curves.hpp).
+  std::string curvesPath() const { return dir_ + "/curves.png"; }
 
   /// True if the directory holds a run to resume: checkpoint.pt, config.yaml and state.yaml.
   bool resumable() const;
