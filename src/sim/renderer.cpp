@@ -109,14 +109,18 @@ Renderer::~Renderer() {
 int Renderer::width() const { return width_; }
 int Renderer::height() const { return height_; }
 
-Image Renderer::topDown(double cx, double cy, double half_w, double half_h, const Marker* marker) {
+Image Renderer::topDown(double cx, double cy, double half_w, double half_h, const Marker* marker,
+                        const double* up_yaw) {
   ctx_->makeCurrent();
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
-  glOrtho(cx - half_w, cx + half_w, cy - half_h, cy + half_h, -10.0, 10.0);
+  glOrtho(-half_w, half_w, -half_h, half_h, -10.0, 10.0);
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
+  // Turning by 90 deg - up_yaw maps the direction (cos up_yaw, sin up_yaw) to +y, up.
+  if (up_yaw) glRotated(90.0 - *up_yaw * 180.0 / M_PI, 0.0, 0.0, 1.0);
+  glTranslated(-cx, -cy, 0.0);
   glCallList(top_list_);
   if (marker && marker->length > 0) {
     // A dart: tip ahead, two rear corners and a notch, so that its direction reads at 32 px.

@@ -39,13 +39,14 @@ void RoomsEnv::advance(const std::vector<float>& a) {
 
 Image RoomsEnv::renderState(const WorldState& s) {
   const double h = spec_.rooms.view_size / 2;
-  if (spec_.rooms.agent_marker <= 0) return renderer_->topDown(s.pose.x, s.pose.y, h, h);
+  const double* up = spec_.rooms.view_turns ? &s.pose.yaw : nullptr;
+  if (spec_.rooms.agent_marker <= 0) return renderer_->topDown(s.pose.x, s.pose.y, h, h, nullptr, up);
   Marker m;
   m.x = s.pose.x;
   m.y = s.pose.y;
   m.yaw = s.pose.yaw;
   m.length = spec_.rooms.agent_marker;
-  return renderer_->topDown(s.pose.x, s.pose.y, h, h, &m);
+  return renderer_->topDown(s.pose.x, s.pose.y, h, h, &m, up);
 }
 
 }  // namespace drs

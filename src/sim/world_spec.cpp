@@ -78,6 +78,7 @@ void parseRooms(const YamlField& root, WorldSpec& w) {
   r.agent_marker = f.get<double>("agent_marker", r.agent_marker);
   if (!(r.agent_marker >= 0) || r.agent_marker > r.view_size / 2)
     f["agent_marker"].fail("expected 0 (no marker) or an arrow length up to half the view");
+  r.view_turns = f.get<bool>("view_turns", r.view_turns);
   r.turn_deg = positive(f, "turn_deg", r.turn_deg);
   r.move = positive(f, "move", r.move);
   r.step_seconds = positive(f, "step_seconds", r.step_seconds);

@@ -238,6 +238,45 @@ TEST(RoomsEnv, TheMarkedVariantDrawsTheAgentPointingAlongItsHeading) {
   EXPECT_EQ(differ, 0);
 }
 
+TEST(RoomsEnv, TheEgoVariantTurnsTheViewSoThatTheHeadingPointsUp) {
+  auto ego = rooms("four_rooms_ego", 32);
+  auto plain = rooms("four_rooms", 32);
+  WorldState s;
+  s.pose = Pose2{5.0, 5.0, 0.0};  // a box and the checker in view
+  const Image world = plain->renderState(s);
+  // Heading north: up is +y in both views.
+  s.pose.yaw = M_PI / 2;
+  const Image north = ego->renderState(s);
+  // Heading east: +x is up, so the ego pixel (c, r) shows what the world-aligned pixel
+  // (31 - r, c) shows (a quarter turn of the image).
+  s.pose.yaw = 0.0;
+  const Image east = ego->renderState(s);
+  EXPECT_NE(east.data, world.data);
+  int north_off = 0, east_off = 0;
+  for (int r = 0; r < 32; ++r)
+    for (int c = 0; c < 32; ++c)
+      for (int k = 0; k < 3; ++k) {
+        north_off += std::abs(int(north.at(c, r)[k]) - int(world.at(c, r)[k])) > 12;
+        east_off += std::abs(int(east.at(c, r)[k]) - int(world.at(31 - r, c)[k])) > 12;
+      }
+  EXPECT_LE(north_off, 32);  // edges may land a sample apart; the scene is the same
+  EXPECT_LE(east_off, 32);
+  // Moving forward, what was ahead comes down the view: 2.5 units ahead (16 pixels at 5 units
+  // per 32) the top half of the view is the bottom half, whichever way the agent heads.
+  for (double yaw : {0.0, 2.0}) {
+    s.pose = Pose2{5.0, 5.0, yaw};
+    const Image here = ego->renderState(s);
+    s.pose.x += 2.5 * std::cos(yaw);
+    s.pose.y += 2.5 * std::sin(yaw);
+    const Image ahead = ego->renderState(s);
+    int off = 0;
+    for (int r = 16; r < 32; ++r)
+      for (int c = 0; c < 32; ++c)
+        for (int k = 0; k < 3; ++k) off += std::abs(int(ahead.at(c, r)[k]) - int(here.at(c, r - 16)[k])) > 12;
+    EXPECT_LE(off, 48) << "yaw " << yaw;
+  }
+}
+
 TEST(RoomsEnv, CheckStateRefusesPosesInsideWallsOrOutsideTheWorld) {
   auto env = rooms();
   WorldState free_pose;

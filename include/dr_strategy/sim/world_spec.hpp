@@ -48,6 +48,9 @@ struct RoomsSpec {
   /// Length of an arrow drawn at the agent along its heading (0: not drawn, as the paper).
   /// A drawn agent makes the heading visible in every frame; see README, "Worlds".
   double agent_marker = 0.0;
+  /// The top-down view turns with the agent, its heading up in every frame (false: world-aligned,
+  /// as the paper). Like a robot's own camera, it shows the heading; see README, "Worlds".
+  bool view_turns = false;
   double turn_deg = 15.0;        ///< turn per step at |action[1]| = 1
   double move = 1.0;             ///< forward move per step at |action[0]| = 1
   double step_seconds = 0.1;     ///< simulated time per step (for /clock)
