@@ -141,12 +141,13 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
   }
   {
     auto r = f["rssm"];
-    r.onlyKeys({"deter", "hidden", "stoch", "classes", "update_bias"});
+    r.onlyKeys({"deter", "hidden", "stoch", "classes", "update_bias", "discrete"});
     c.rssm.deter = positiveInt(r["deter"]);
     c.rssm.hidden = positiveInt(r["hidden"]);
     c.rssm.stoch = positiveInt(r["stoch"]);
     c.rssm.classes = positiveInt(r["classes"]);
     c.rssm.update_bias = r["update_bias"].as<double>();
+    if (r.has("discrete")) c.rssm.discrete = r["discrete"].as<bool>();
   }
   {
     auto h = f["embed_head"];
@@ -207,6 +208,7 @@ YAML::Node toYaml(const WorldModelConfig& c) {
   n["rssm"]["stoch"] = c.rssm.stoch;
   n["rssm"]["classes"] = c.rssm.classes;
   n["rssm"]["update_bias"] = c.rssm.update_bias;
+  n["rssm"]["discrete"] = c.rssm.discrete;
   n["embed_head"]["layers"] = c.embed_head.layers;
   n["embed_head"]["units"] = c.embed_head.units;
   n["embed_head"]["grad"] = c.embed_head_grad;
@@ -325,7 +327,8 @@ std::vector<std::string> architectureDiff(const WorldModelConfig& a, const World
                              {"decoder", "depth"},     {"decoder", "kernels"},
                              {"decoder", "kind"},      {"rssm", "deter"},
                              {"rssm", "hidden"},       {"rssm", "stoch"},
-                             {"rssm", "classes"},      {"embed_head", "layers"},
+                             {"rssm", "classes"},      {"rssm", "discrete"},
+                             {"embed_head", "layers"},
                              {"embed_head", "units"}};
   for (const auto& f : fields) {
     YAML::Node u = f[1] ? x[f[0]][f[1]] : x[f[0]];

@@ -215,7 +215,7 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
   pr.keys = torch::cat(keys).narrow(0, 0, std::min<int64_t>(have, spec.probe_states)).contiguous();
   pr.poses = torch::cat(kp).narrow(0, 0, pr.keys.size(0)).contiguous();
   pr.k = spec.probe_k;
-  if (spec.probe == "mlp") pr.fit(1500, spec.seed);
+  if (spec.probe == "mlp") pr.fit(spec.probe_steps, spec.seed);
   r.probe_states = static_cast<int>(pr.keys.size(0));
   if (by_embed || by_pixels) {
     // Frames, not latents: the last context frame, and the imagined frames (where the frames

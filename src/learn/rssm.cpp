@@ -18,19 +18,40 @@ RssmState RssmState::at(int64_t t) const {
 
 RssmImpl::RssmImpl(const RssmConfig& c, int action_dim, int embed_dim)
     : c_(c), action_dim_(action_dim), embed_dim_(embed_dim) {
-  const int sc = c.stoch * c.classes;
+  const int sc = c.stochDim(), params = c.stoch * c.paramsPer();
   img_in_ = register_module("img_in", torch::nn::Linear(sc + action_dim, c.hidden));
   cell_ = register_module("cell", GruCell(c.hidden, c.deter, c.update_bias));
   img_out_ = register_module("img_out", torch::nn::Linear(c.deter, c.hidden));
-  img_dist_ = register_module("img_dist", torch::nn::Linear(c.hidden, sc));
+  img_dist_ = register_module("img_dist", torch::nn::Linear(c.hidden, params));
   obs_out_ = register_module("obs_out", torch::nn::Linear(c.deter + embed_dim, c.hidden));
-  obs_dist_ = register_module("obs_dist", torch::nn::Linear(c.hidden, sc));
+  obs_dist_ = register_module("obs_dist", torch::nn::Linear(c.hidden, params));
 }
 
 RssmState RssmImpl::initial(int64_t n) const {
   auto opt = img_in_->weight.options().requires_grad(false);
-  return {torch::zeros({n, c_.stoch, c_.classes}, opt), torch::zeros({n, c_.stoch, c_.classes}, opt),
+  return {torch::zeros({n, c_.stoch, c_.paramsPer()}, opt), torch::zeros({n, c_.stoch, c_.stochPer()}, opt),
           torch::zeros({n, c_.deter}, opt)};
+}
+
+namespace {
+constexpr double kMinStd = 0.1;  // DreamerV1's floor under the softplus
+torch::Tensor gaussianStd(const torch::Tensor& params) {
+  return F::softplus(params.select(-1, 1)) + kMinStd;
+}
+}  // namespace
+
+torch::Tensor RssmImpl::sampleGaussian(const torch::Tensor& params, bool sample) {
+  auto mean = params.select(-1, 0);
+  if (!sample) return mean.unsqueeze(-1);
+  return (mean + gaussianStd(params) * normalLike(mean)).unsqueeze(-1);
+}
+
+torch::Tensor RssmImpl::draw(const torch::Tensor& params, bool sample) const {
+  return c_.discrete ? sampleStraightThrough(params, sample) : sampleGaussian(params, sample);
+}
+
+torch::Tensor RssmImpl::expected(const torch::Tensor& params) const {
+  return c_.discrete ? torch::softmax(params, -1) : params.narrow(-1, 0, 1);
 }
 
 torch::Tensor RssmImpl::sampleStraightThrough(const torch::Tensor& logits, bool sample) {
@@ -51,9 +72,9 @@ RssmState RssmImpl::priorFromDeter(const torch::Tensor& deter, bool sample) {
   auto h = torch::elu(img_out_->forward(deter));
   auto shape = deter.sizes().vec();
   shape.back() = c_.stoch;
-  shape.push_back(c_.classes);
+  shape.push_back(c_.paramsPer());
   auto logits = img_dist_->forward(h).view(shape);
-  return {logits, sampleStraightThrough(logits, sample), deter};
+  return {logits, draw(logits, sample), deter};
 }
 
 RssmState RssmImpl::imgStep(const RssmState& prev, const torch::Tensor& action, bool sample) {
@@ -69,15 +90,15 @@ RssmObservation RssmImpl::obsStep(const RssmState& prev, const torch::Tensor& ac
   RssmState p{prev.logits, prev.stoch * m.unsqueeze(-1), prev.deter * m};
   RssmState prior = imgStep(p, action * m, sample);
   auto h = torch::elu(obs_out_->forward(torch::cat({prior.deter, embed}, -1)));
-  auto logits = obs_dist_->forward(h).view({-1, c_.stoch, c_.classes});
-  return {{logits, sampleStraightThrough(logits, sample), prior.deter}, prior};
+  auto logits = obs_dist_->forward(h).view({-1, c_.stoch, c_.paramsPer()});
+  return {{logits, draw(logits, sample), prior.deter}, prior};
 }
 
 RssmObservation RssmImpl::observe(const torch::Tensor& embed, const torch::Tensor& action,
                                   const torch::Tensor& is_first, const RssmState* start,
                                   bool sample) {
   const int64_t B = embed.size(0), T = embed.size(1);
-  const int sc = c_.stoch * c_.classes;
+  const int sc = c_.stochDim();
   // Project the per-step inputs (actions, embeddings) for all steps at once: the loop then does
   // only the recurrent matmuls. Same function as obsStep, without concatenations.
   auto w_in = img_in_->weight;
@@ -103,10 +124,10 @@ RssmObservation RssmImpl::observe(const torch::Tensor& embed, const torch::Tenso
     auto x = torch::elu(torch::addmm(pre_a_t[t], state.stoch.flatten(1), w_stoch_t) * m + img_in_->bias);
     auto deter = cell_->forwardProjected(torch::matmul(x, gru_x_t), state.deter * m);
     auto prior_h = torch::elu(img_out_->forward(deter));
-    prior_logits.push_back(img_dist_->forward(prior_h).view({B, c_.stoch, c_.classes}));
+    prior_logits.push_back(img_dist_->forward(prior_h).view({B, c_.stoch, c_.paramsPer()}));
     auto h = torch::elu(torch::addmm(pre_e_t[t], deter, w_deter_t));
-    auto logits = obs_dist_->forward(h).view({B, c_.stoch, c_.classes});
-    auto stoch = sampleStraightThrough(logits, sample);
+    auto logits = obs_dist_->forward(h).view({B, c_.stoch, c_.paramsPer()});
+    auto stoch = draw(logits, sample);
     post_logits.push_back(logits);
     post_stoch.push_back(stoch);
     deters.push_back(deter);
@@ -161,10 +182,19 @@ torch::Tensor RssmImpl::kl(const torch::Tensor& lhs_logits, const torch::Tensor&
   return (lp.exp() * (lp - lq)).sum(-1).sum(-1);
 }
 
-KlTerms RssmImpl::klLoss(const RssmState& post, const RssmState& prior, const KlConfig& c) {
+torch::Tensor RssmImpl::klGaussian(const torch::Tensor& lhs, const torch::Tensor& rhs) {
+  auto m1 = lhs.select(-1, 0), s1 = gaussianStd(lhs), m2 = rhs.select(-1, 0), s2 = gaussianStd(rhs);
+  auto v = (s1 / s2).square();
+  return (0.5 * (v + ((m1 - m2) / s2).square() - 1.0 - v.log())).sum(-1);
+}
+
+KlTerms RssmImpl::klLoss(const RssmState& post, const RssmState& prior, const KlConfig& c, bool discrete) {
   // DreamerV2 with forward = false: lhs = post, rhs = prior, mix = 1 - balance.
-  auto value_lhs = kl(post.logits, prior.logits.detach());  // trains the posterior
-  auto value_rhs = kl(post.logits.detach(), prior.logits);  // trains the prior
+  auto div = [discrete](const torch::Tensor& a, const torch::Tensor& b) {
+    return discrete ? kl(a, b) : klGaussian(a, b);
+  };
+  auto value_lhs = div(post.logits, prior.logits.detach());  // trains the posterior
+  auto value_rhs = div(post.logits.detach(), prior.logits);  // trains the prior
   const double mix = 1.0 - c.balance;
   torch::Tensor loss_lhs, loss_rhs;
   if (c.free_avg) {

@@ -290,9 +290,9 @@ double forwardFlops(const WorldModelConfig& c) {
     prev = out;
   }
   const auto& r = c.rssm;
-  const double sc = r.stoch * r.classes, E = c.embedDim();
+  const double sc = r.stochDim(), E = c.embedDim();
   f += 2.0 * ((sc + c.action_dim) * r.hidden + (r.hidden + r.deter) * 3 * r.deter + r.deter * r.hidden +
-              r.hidden * sc + (r.deter + E) * r.hidden + r.hidden * sc);
+              r.hidden * r.stoch * r.paramsPer() + (r.deter + E) * r.hidden + r.hidden * r.stoch * r.paramsPer());
   double last = c.featDim();
   for (int i = 0; i < c.embed_head.layers; ++i) {
     f += 2.0 * last * c.embed_head.units;

@@ -38,7 +38,7 @@ WorldModelImpl::WorldModelImpl(const WorldModelConfig& c) : c_(c) {
   decoder = register_module("decoder", ConvDecoder(c));
   embed_head = register_module("embed_head", Mlp(c.featDim(), c.embedDim(), c.embed_head.layers, c.embed_head.units));
   if (c.inverse_scale > 0)
-    inverse_head = register_module("inverse_head", Mlp(c.featDim() + c.rssm.stoch * c.rssm.classes, c.action_dim, 2, 256));
+    inverse_head = register_module("inverse_head", Mlp(c.featDim() + c.rssm.stochDim(), c.action_dim, 2, 256));
 }
 
 torch::Tensor WorldModelImpl::preprocess(const torch::Tensor& image) const {
@@ -82,7 +82,7 @@ WmLoss WorldModelImpl::loss(const WmInputs& in, const RssmState* start) {
   auto target = preprocess(in.image);  // [B*T, 3, S, S]
   out.embed = encoder->forward(encoderInput(target, B, T, in.is_first)).view({B, T, -1});
   out.obs = rssm->observe(out.embed, in.action, in.is_first, start);
-  auto kl = RssmImpl::klLoss(out.obs.post, out.obs.prior, c_.kl);
+  auto kl = RssmImpl::klLoss(out.obs.post, out.obs.prior, c_.kl, rssm->config().discrete);
   out.kl_loss = kl.loss;
   out.kl_value = kl.value.mean();
   out.feat = rssm->feat(out.obs.post);  // [B, T, F]
@@ -97,7 +97,7 @@ WmLoss WorldModelImpl::loss(const WmInputs& in, const RssmState* start) {
   if (c_.prior_image_scale > 0) {
     // The frame as the prior predicts it: the deterministic state with the prior's class
     // probabilities in place of a sample, so that the loss reaches the dynamics directly.
-    auto probs = torch::softmax(out.obs.prior.logits, -1);
+    auto probs = rssm->expected(out.obs.prior.logits);
     auto prior_feat = torch::cat({probs.flatten(-2), out.obs.prior.deter}, -1).flatten(0, 1);
     out.prior_image_loss = torch::mse_loss(decoder->forward(prior_feat),
                                            target.contiguous(torch::MemoryFormat::ChannelsLast),

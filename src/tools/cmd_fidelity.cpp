@@ -36,7 +36,8 @@ int cmdFidelity(const std::vector<std::string>& args) {
   const std::string usage =
       "usage: drs fidelity --run RUN [--data DIR] [--probe-data DIR] [--out DIR] [--context 5]\n"
       "                    [--sequences 64] [--probe-states 80000] [--probe-k 5]\n"
-      "                    [--probe knn|mlp] [--probe-input deter|feat|embed|pixels] [--sample] [--threads T]\n"
+      "                    [--probe knn|mlp] [--probe-steps 1500] [--probe-input deter|feat|embed|pixels]\n"
+      "                    [--sample] [--threads T]\n"
       "Observes --context frames of held-out sequences, imagines 1, 3, 5, 10, 15 steps under the\n"
       "recorded actions and reports image MSE (and copying the last frame), the pose error of the\n"
       "imagined latents in world units (a probe fitted on posterior latents of the probe data with\n"
@@ -49,7 +50,7 @@ int cmdFidelity(const std::vector<std::string>& args) {
       "Writes OUT (default RUN/fidelity)/fidelity.json and fidelity.png.";
   auto a = tool::Args::parse(args,
                              {"run", "data", "probe-data", "out", "context", "sequences", "probe-states",
-                              "probe-k", "probe-input", "probe", "threads"},
+                              "probe-k", "probe-input", "probe", "probe-steps", "threads"},
                              {"sample"}, usage);
   const std::string run = a.str("run", usage);
   if (!fs::is_directory(run)) throw InvalidInput("--run: no such directory: " + run);
@@ -58,11 +59,12 @@ int cmdFidelity(const std::vector<std::string>& args) {
   spec.sequences = static_cast<int>(a.integer("sequences", spec.sequences));
   spec.probe_states = static_cast<int>(a.integer("probe-states", spec.probe_states));
   spec.probe_k = static_cast<int>(a.integer("probe-k", spec.probe_k));
+  spec.probe_steps = static_cast<int>(a.integer("probe-steps", spec.probe_steps));
   if (a.has("probe-input")) spec.probe_input = a.str("probe-input", usage);
   if (a.has("probe")) spec.probe = a.str("probe", usage);
   spec.sample = a.flag("sample");
-  if (spec.context < 1 || spec.sequences < 1 || spec.probe_states < 1 || spec.probe_k < 1)
-    throw InvalidInput("--context, --sequences, --probe-states and --probe-k must be >= 1\n" + usage);
+  if (spec.context < 1 || spec.sequences < 1 || spec.probe_states < 1 || spec.probe_k < 1 || spec.probe_steps < 1)
+    throw InvalidInput("--context, --sequences, --probe-states, --probe-k and --probe-steps must be >= 1\n" + usage);
   const int threads = static_cast<int>(a.integer("threads", 0));
   const std::string out = a.has("out") ? a.str("out", usage) : (fs::path(run) / "fidelity").string();
 

@@ -148,3 +148,42 @@ TEST(Rssm, FastObserveMatchesStepwiseObsStep) {
                              fresh_first, nullptr, false);
   EXPECT_TRUE(torch::allclose(fresh.post.deter[0], obs.post.deter[1].narrow(0, 2, 3), 1e-5, 1e-5));
 }
+
+TEST(Rssm, GaussianLatentsHaveTheirShapesKlAndReparameterisedSamples) {
+  // KL(N(1, 0.5^2) || N(0, 1^2)) = ln(1 / 0.5) + (0.25 + 1) / 2 - 0.5, summed over variables.
+  auto raw = [](double std) { return std::log(std::exp(std - 0.1) - 1.0); };  // softplus^-1(std - 0.1)
+  auto lhs = torch::tensor({1.0, raw(0.5), 0.0, raw(1.0)}, torch::kFloat64).view({1, 2, 2});
+  auto rhs = torch::tensor({0.0, raw(1.0), 0.0, raw(1.0)}, torch::kFloat64).view({1, 2, 2});
+  EXPECT_NEAR(RssmImpl::klGaussian(lhs, rhs).item<double>(), std::log(2.0) + 1.25 / 2 - 0.5, 1e-9);
+  EXPECT_NEAR(RssmImpl::klGaussian(rhs, rhs).item<double>(), 0.0, 1e-12);
+
+  torch::manual_seed(5);
+  auto params = torch::tensor({2.0, raw(0.5)}, torch::kFloat64).view({1, 1, 2}).expand({20000, 1, 2}).clone();
+  params.requires_grad_(true);
+  auto s = RssmImpl::sampleGaussian(params, true);
+  EXPECT_EQ(s.sizes(), (std::vector<int64_t>{20000, 1, 1}));
+  EXPECT_NEAR(s.mean().item<double>(), 2.0, 0.02);
+  EXPECT_NEAR(s.std().item<double>(), 0.5, 0.02);
+  s.sum().backward();  // reparameterised: the mean gets a gradient of one per sample
+  EXPECT_NEAR(params.grad().select(-1, 0).mean().item<double>(), 1.0, 1e-9);
+  EXPECT_TRUE(torch::equal(RssmImpl::sampleGaussian(params, false).squeeze(-1), params.select(-1, 0)));
+
+  RssmConfig rc;
+  rc.deter = 20;
+  rc.hidden = 12;
+  rc.stoch = 6;
+  rc.classes = 5;  // unused by Gaussian latents
+  rc.discrete = false;
+  Rssm rssm(rc, 3, 7);
+  const int B = 2, T = 4;
+  auto obs = rssm->observe(torch::randn({B, T, 7}), torch::randn({B, T, 3}), torch::zeros({B, T}));
+  EXPECT_EQ(obs.post.logits.sizes(), (std::vector<int64_t>{B, T, 6, 2}));
+  EXPECT_EQ(obs.post.stoch.sizes(), (std::vector<int64_t>{B, T, 6, 1}));
+  EXPECT_EQ(rssm->feat(obs.post).sizes(), (std::vector<int64_t>{B, T, 6 + 20}));
+  auto open = rssm->imagineActions(obs.post.at(T - 1), torch::randn({B, 3, 3}));
+  EXPECT_EQ(open.stoch.sizes(), (std::vector<int64_t>{B, 3, 6, 1}));
+  KlConfig kc;
+  auto kl = RssmImpl::klLoss(obs.post, obs.prior, kc, false);
+  EXPECT_EQ(kl.value.sizes(), (std::vector<int64_t>{B, T}));
+  EXPECT_GT(kl.value.min().item<double>(), 0.0);
+}

@@ -182,6 +182,27 @@ TEST(WorldModel, EveryParameterGetsAGradient) {
   }
 }
 
+TEST(WorldModel, GaussianLatentsGiveEveryParameterAGradient) {
+  // rssm.discrete false: the same model over Gaussian latents, with the prior-decoded image loss
+  // (which reads the prior's expected latent) on, so every path is exercised.
+  auto cfg = test::tinyConfig({"world_model.rssm.discrete=false", "world_model.kl.free=0.0",
+                               "world_model.loss_scales.prior_image=1.0"});
+  cfg.world_model.action_dim = 2;
+  torch::manual_seed(0);
+  WorldModel wm(cfg.world_model);
+  EXPECT_EQ(cfg.world_model.featDim(), cfg.world_model.rssm.stoch + cfg.world_model.rssm.deter);
+  auto rb = spriteReplay(300, 2);
+  std::mt19937_64 rng(0);
+  auto l = wm->loss(toInputs(rb.sample(4, 8, rng), torch::kCPU));
+  EXPECT_TRUE(std::isfinite(l.total.item<double>()));
+  EXPECT_GT(l.kl_value.mean().item<double>(), 0.0);
+  l.total.backward();
+  for (const auto& p : wm->named_parameters()) {
+    ASSERT_TRUE(p.value().grad().defined()) << p.key();
+    EXPECT_GT(p.value().grad().abs().sum().item<double>(), 0.0) << p.key();
+  }
+}
+
 TEST(WorldModel, EmbedHeadDoesNotShapeTheStateByDefault) {
   auto cfg = test::tinyConfig();
   torch::manual_seed(0);

@@ -44,13 +44,22 @@ struct DecoderConfig {
   }
 };
 
-/// Recurrent state-space model with discrete latents.
+/// Recurrent state-space model with discrete latents (or Gaussian ones, `discrete` false).
 struct RssmConfig {
   int deter = 200;            ///< GRU state size
   int hidden = 200;           ///< hidden layer size of the transition and representation nets
-  int stoch = 32;             ///< categorical variables
-  int classes = 32;           ///< classes per variable
+  int stoch = 32;             ///< stochastic variables: categorical, or Gaussian with `discrete` false
+  int classes = 32;           ///< classes per categorical variable (unused by Gaussian latents)
   double update_bias = -1.0;  ///< added to the GRU update gate before the sigmoid
+  /// true: categorical latents with straight-through samples (DreamerV2, the paper); false:
+  /// diagonal Gaussian latents with reparameterised samples, std = softplus + 0.1 (DreamerV1).
+  bool discrete = true;
+  /// Values per variable in a state's stochastic part ([..., S, stochPer()]) and in its
+  /// distribution parameters ([..., S, paramsPer()]: logits, or mean and raw std).
+  int stochPer() const { return discrete ? classes : 1; }
+  int paramsPer() const { return discrete ? classes : 2; }
+  /// Size of the stochastic part of the feature.
+  int stochDim() const { return stoch * stochPer(); }
 };
 
 /// Multi-layer perceptron with ELU.
@@ -103,8 +112,8 @@ struct WorldModelConfig {
   int encoderOutSide() const;
   /// Size of the encoder embedding (channels x side^2 of the last conv).
   int embedDim() const;
-  /// Size of the model state feature: stoch * classes + deter.
-  int featDim() const { return rssm.stoch * rssm.classes + rssm.deter; }
+  /// Size of the model state feature: the stochastic part (stoch * classes) + deter.
+  int featDim() const { return rssm.stochDim() + rssm.deter; }
   /// Side of the decoder output; must equal image_size (checked by validate()).
   int decoderOutSide() const;
   /// Throws ConfigError naming the field if sizes are inconsistent (e.g. decoder output size).

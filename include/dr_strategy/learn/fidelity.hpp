@@ -24,8 +24,12 @@ struct FidelitySpec {
   int probe_states = 80000;
   int probe_k = 5;                         ///< neighbours averaged by the k-NN probe
   /// "knn" (the mean pose of the probe_k nearest latents) or "mlp" (a small regressor fitted
-  /// for 1,500 steps: it underfits, 1.56 units on four_rooms' raw frames, so it is not the default)
+  /// for probe_steps: at 1,500 it underfits, 1.56 units on four_rooms' raw frames, so it is not
+  /// the default; it is the probe for views that turn with the agent, where one place has as many
+  /// looks as headings and no k-NN over 80,000 states is dense enough: 2.36 on four_rooms_ego's
+  /// raw frames)
   std::string probe = "knn";
+  int probe_steps = 1500;                  ///< Adam steps (batch 256) fitting the MLP probe
   /// "deter" (the GRU state), "feat" (stoch ++ deter) or "embed" (the encoder's embedding of a
   /// frame, before the latent: k = 0 reads the last observed frame, k > 0 the imagined frames
   /// encoded again; it shows whether the encoder or the latent loses the pose) or "pixels" (the

@@ -15,8 +15,8 @@ namespace drs::learn {
 
 /// Latent state (or a sequence of them: leading dims vary, trailing dims are fixed).
 struct RssmState {
-  torch::Tensor logits;  ///< [..., S, C] categorical logits of the stochastic part
-  torch::Tensor stoch;   ///< [..., S, C] one-hot sample with straight-through gradients
+  torch::Tensor logits;  ///< [..., S, C] categorical logits of the stochastic part (Gaussian: [..., S, 2], mean and raw std)
+  torch::Tensor stoch;   ///< [..., S, C] one-hot sample with straight-through gradients (Gaussian: [..., S, 1])
   torch::Tensor deter;   ///< [..., D] GRU state
 
   /// The same state with every tensor detached.
@@ -81,10 +81,19 @@ class RssmImpl : public torch::nn::Module {
   torch::Tensor feat(const RssmState& s) const;
   /// KL(lhs || rhs) between categorical states given logits [..., S, C], summed over S -> [...].
   static torch::Tensor kl(const torch::Tensor& lhs_logits, const torch::Tensor& rhs_logits);
-  /// KL balancing with free nats over [B, T] states.
-  static KlTerms klLoss(const RssmState& post, const RssmState& prior, const KlConfig& c);
+  /// KL(lhs || rhs) between diagonal Gaussians given [..., S, 2] (mean, raw std), summed over S.
+  static torch::Tensor klGaussian(const torch::Tensor& lhs, const torch::Tensor& rhs);
+  /// KL balancing with free nats over [B, T] states, categorical or (discrete false) Gaussian.
+  static KlTerms klLoss(const RssmState& post, const RssmState& prior, const KlConfig& c, bool discrete = true);
   /// One-hot sample with straight-through gradients (sample + probs - sg(probs)); or the mode.
   static torch::Tensor sampleStraightThrough(const torch::Tensor& logits, bool sample);
+  /// Gaussian latents from [..., S, 2] (mean, raw std): mean + std * noise (reparameterised), or
+  /// the mean; [..., S, 1].
+  static torch::Tensor sampleGaussian(const torch::Tensor& params, bool sample);
+  /// The stochastic part drawn from distribution parameters (logits, or mean and raw std).
+  torch::Tensor draw(const torch::Tensor& params, bool sample) const;
+  /// The expected stochastic part: class probabilities, or the mean; shaped like a sample.
+  torch::Tensor expected(const torch::Tensor& params) const;
 
   /// Sizes.
   const RssmConfig& config() const { return c_; }
