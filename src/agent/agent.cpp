@@ -8,6 +8,7 @@
 #include <numeric>
 #include <random>
 
+#include <ATen/record_function.h>
 #include <torch/csrc/autograd/profiler_legacy.h>
 #include <torch/csrc/profiler/api.h>
 #include <torch/torch.h>
@@ -186,6 +187,7 @@ struct Agent::Impl {
     RssmState post;
     torch::Tensor embed, feat;  // [B, T, E], [B, T, F]
     if (scope == UpdateScope::All) {
+      RECORD_USER_SCOPE("phase:world_model");
       learn::WmUpdate u = wm->update(in);
       for (const auto& [k, v] : u.metrics) m["wm/" + k] = v;
       post = u.out.obs.post.detach();
@@ -217,9 +219,13 @@ struct Agent::Impl {
     }
 
     // Landmarks: VQ-VAE on the deterministic states.
-    learn::LandmarkOut lo = landmarks->forward(flat.deter);
-    lm_opt->step(lo.loss);
-    landmarks->emaUpdate(lo.z, lo.index);
+    learn::LandmarkOut lo;
+    {
+      RECORD_USER_SCOPE("phase:landmarks");
+      lo = landmarks->forward(flat.deter);
+      lm_opt->step(lo.loss);
+      landmarks->emaUpdate(lo.z, lo.index);
+    }
     m["landmarks/recon_mse"] = lo.recon_mse.item<double>();
     m["landmarks/in_use"] = (landmarks->usage() > 0).sum().item<double>();
     if ((updates + 1) % cfg.landmarks.resample_every == 0) {
@@ -228,7 +234,10 @@ struct Agent::Impl {
     }
     lap("landmarks");
 
-    m["ensemble/loss"] = explorer->learnEnsemble(feat, in.action, embed);
+    {
+      RECORD_USER_SCOPE("phase:ensemble");
+      m["ensemble/loss"] = explorer->learnEnsemble(feat, in.action, embed);
+    }
     lap("ensemble");
 
     {
@@ -245,6 +254,7 @@ struct Agent::Impl {
       Metrics m_hw, m_ex, m_ach;
       using Clock = std::chrono::steady_clock;
       auto timed = [](Metrics& mm, const char* name, auto&& body) {
+        RECORD_USER_SCOPE(std::string("phase:") + name);  // a scope of the profiler's trace
         auto t0 = Clock::now();
         body();
         mm[std::string("time/") + name] = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -278,7 +288,10 @@ struct Agent::Impl {
     }
 
     // Temporal distance on the achiever's own imagined rollouts.
-    m["temporal_distance/loss"] = achiever->learnTemporalDistance(embed, rng);
+    {
+      RECORD_USER_SCOPE("phase:temporal_distance");
+      m["temporal_distance/loss"] = achiever->learnTemporalDistance(embed, rng);
+    }
     lap("temporal_distance");
     recent_goals = achiever->deterGoals() ? flat.deter : embed.reshape({-1, E});
     ++updates;

@@ -2,9 +2,12 @@
 // checkpoints.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 
 #include "dr_strategy/agent/agent.hpp"
@@ -155,6 +158,62 @@ TEST(Agent, PolicyPhasesSideBySideGiveTheSameUpdateAsOneAfterTheOther) {
   EXPECT_EQ(side1["policies/side_by_side"], 1.0);
   EXPECT_NEAR(first["achiever/return"], side1["achiever/return"], 1e-4 * (1 + std::abs(side1["achiever/return"])));
   EXPECT_NEAR(first["explorer/return"], side1["explorer/return"], 1e-4 * (1 + std::abs(side1["explorer/return"])));
+}
+
+namespace {
+// Every metric of the tiny preset's first updates and the actions that follow, exploring and
+// reaching a goal: what the agent learned, as numbers.
+std::vector<std::pair<std::string, double>> tinyRunNumbers() {
+  auto [run, cfg] = tiny();
+  auto replay = syntheticReplay(run.world_model.image_size, 400, 6);
+  Agent a(run, cfg);
+  std::vector<std::pair<std::string, double>> out;
+  for (int i = 0; i < 4; ++i)
+    for (const auto& [k, v] : a.update(replay))
+      if (k.rfind("time/", 0) != 0) out.emplace_back("update" + std::to_string(i) + "/" + k, v);
+  const int S = run.world_model.image_size;
+  Image obs(S, S), goal(S, S);
+  for (int p = 0; p < 3; ++p) goal.at(3 + p, 4)[0] = goal.at(3 + p, 4)[1] = 255;
+  auto acts = [&](const std::string& what, int steps) {
+    for (int i = 0; i < steps; ++i) {
+      const auto action = a.act(obs, i == 0);
+      for (std::size_t j = 0; j < action.size(); ++j)
+        out.emplace_back(what + std::to_string(i) + "/" + std::to_string(j), action[j]);
+    }
+  };
+  a.beginExplore();
+  acts("explore", 12);
+  a.beginGoal(goal);
+  acts("goal", 12);
+  return out;
+}
+}  // namespace
+
+TEST(Agent, TinyPresetLearnsTheStoredNumbers) {
+  // Speed work must not change what is learned: the same seed gives the numbers that the code of
+  // 2026-12-17 (before the imagination and actor-loss speed changes) computed, up to float
+  // rounding. Regenerate only for a change that is meant to alter learning, and say so:
+  //   DRS_WRITE_AGENT_NUMBERS=FILE test_agent --gtest_filter=Agent.TinyPresetLearnsTheStoredNumbers
+  const auto got = tinyRunNumbers();
+  if (const char* w = std::getenv("DRS_WRITE_AGENT_NUMBERS")) {
+    std::ofstream f(w);
+    f.precision(9);
+    for (const auto& [k, v] : got) f << k << " " << v << "\n";
+    GTEST_SKIP() << "wrote " << got.size() << " numbers to " << w;
+  }
+  const char* src = std::getenv("DRS_SOURCE_DIR");
+  ASSERT_NE(src, nullptr) << "DRS_SOURCE_DIR is set by ctest";
+  std::ifstream f(std::string(src) + "/test/data/agent_numbers_tiny.txt");
+  ASSERT_TRUE(f.good());
+  std::map<std::string, double> want;
+  std::string k;
+  double v;
+  while (f >> k >> v) want[k] = v;
+  ASSERT_EQ(want.size(), got.size());
+  for (const auto& [key, value] : got) {
+    ASSERT_TRUE(want.count(key)) << key;
+    EXPECT_NEAR(value, want[key], 1e-3 * (1 + std::abs(want[key]))) << key;
+  }
 }
 
 TEST(Agent, HighwaySwitchesToTheAchieverAtTheThresholdOrAtTL) {
