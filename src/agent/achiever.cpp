@@ -49,7 +49,9 @@ std::map<std::string, double> Achiever::learn(const ImagineBatch& b, learn::Worl
   // Pure REINFORCE needs no gradient through the imagination.
   std::optional<torch::NoGradGuard> no_grad;
   if (cfg_.reinforce >= 1) no_grad.emplace();
-  auto traj = b.rssm.imagine(b.start, [&](const torch::Tensor& f) { return act(f, cond); }, H);
+  learn::ActorRecord actor;  // the actor's distribution along the rollout, for the actor loss
+  auto traj = b.rssm.imagine(
+      b.start, [&](const torch::Tensor& f) { return ac_.act(torch::cat({f, cond}, -1), actor); }, H);
   const bool td_reward = cfg_.reward == "temporal_distance";
   torch::Tensor reward, pred;
   // L2 distance of the imagined deters to the goal's deter; progress = how much closer a
@@ -85,7 +87,8 @@ std::map<std::string, double> Achiever::learn(const ImagineBatch& b, learn::Worl
   }
   auto input = torch::cat({traj.feat, cond.unsqueeze(0).expand({H + 1, n, cond.size(1)})}, -1);
   no_grad.reset();
-  for (const auto& [k, v] : ac_.update(input, reward, traj.action)) m[k] = v;
+  // Under pure REINFORCE the rollout ran without gradients: update() runs the actor again.
+  for (const auto& [k, v] : ac_.update(input, reward, traj.action, &actor)) m[k] = v;
   imagined_ = pred.detach();
   return m;
 }

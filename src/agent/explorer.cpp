@@ -39,10 +39,11 @@ std::map<std::string, double> Explorer::learn(const ImagineBatch& b, const torch
   RssmState lstart = select(b.rssm.priorFromDeter(landmark_deters, true), landmark_starts);
   RssmState both{torch::cat({lstart.logits, b.start.logits}), torch::cat({lstart.stoch, b.start.stoch}),
                  torch::cat({lstart.deter, b.start.deter})};
-  auto traj = b.rssm.imagine(both, [&](const torch::Tensor& f) { return ac_.act(f); }, H);
+  learn::ActorRecord actor;  // the actor's distribution along the rollout, for the actor loss
+  auto traj = b.rssm.imagine(both, [&](const torch::Tensor& f) { return ac_.act(f, actor); }, H);
   auto x = torch::cat({traj.feat.slice(0, 0, H), traj.action.slice(0, 1, H + 1)}, -1);
   auto reward = ensemble_->disagreement(x);  // [H, n + N]
-  return ac_.update(traj.feat, reward);
+  return ac_.update(traj.feat, reward, torch::Tensor(), &actor);
 }
 
 std::vector<double> Explorer::curiosity(learn::RssmImpl& rssm, const torch::Tensor& landmark_deters, int horizon) {

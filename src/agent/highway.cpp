@@ -21,14 +21,16 @@ std::map<std::string, double> Highway::learn(const ImagineBatch& b, const torch:
   auto pick = learn::randomIndex(b.B * b.T, b.B * b.T, device_);
   target = torch::where(same, assignment.index_select(0, pick), target).index_select(0, b.sel);
   auto cond = F::one_hot(target, N_).to(torch::kFloat);
-  auto traj = b.rssm.imagine(b.start, [&](const torch::Tensor& f) { return ac_.act(torch::cat({f, cond}, -1)); }, H);
+  learn::ActorRecord actor;  // the actor's distribution along the rollout, for the actor loss
+  auto traj = b.rssm.imagine(
+      b.start, [&](const torch::Tensor& f) { return ac_.act(torch::cat({f, cond}, -1), actor); }, H);
   auto goal = landmark_deters.index_select(0, target);           // [n, D]
   auto deters = traj.state.deter.slice(0, 1, H + 1);            // [H, n, D]
   auto reach = -(deters - goal.unsqueeze(0)).norm(2, -1);        // [H, n]
   auto knn = learn::particleReward(deters.reshape({H * n, D}), cfg_.knn).reshape({H, n});
   auto reward = reach + cfg_.knn_scale * knn;
   auto input = torch::cat({traj.feat, cond.unsqueeze(0).expand({H + 1, n, N_})}, -1);
-  auto m = ac_.update(input, reward);
+  auto m = ac_.update(input, reward, torch::Tensor(), &actor);
   m["highway/reach"] = reach.mean().item<double>();
   m["highway/knn"] = knn.mean().item<double>();
   return m;

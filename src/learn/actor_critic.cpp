@@ -21,14 +21,23 @@ std::pair<torch::Tensor, torch::Tensor> ActorImpl::dist(const torch::Tensor& inp
   return {torch::tanh(mu), std};
 }
 
-torch::Tensor ActorImpl::act(const torch::Tensor& input, bool sample) {
-  auto [mean, std] = dist(input);
+torch::Tensor ActorImpl::act(const torch::Tensor& input, bool sample, ActorRecord* record) {
+  auto [mu, std] = rawDist(input);
+  if (record) {
+    record->mu.push_back(mu);
+    record->std.push_back(std);
+  }
+  auto mean = torch::tanh(mu);
   if (!sample) return mean;
   // A Normal clipped to the action range. The clip's own gradient (zero outside the range) is
   // the exact reparameterised gradient of this distribution, point masses at +-1 included.
   // A straight-through clip instead hides from the std what saturated samples cost, and the std
   // then drifts up to its maximum (measured: highway std 1.1 -> 2.1 in 10k frames).
   return (mean + std * normalLike(mean)).clamp(-1.0, 1.0);
+}
+
+torch::Tensor ActorCritic::act(const torch::Tensor& input, ActorRecord& record) {
+  return actor->act(input, true, &record);
 }
 
 torch::Tensor ActorImpl::logProb(const torch::Tensor& mean, const torch::Tensor& std, const torch::Tensor& action) {
@@ -76,7 +85,7 @@ void ActorCritic::copySlow() {
 }
 
 std::map<std::string, double> ActorCritic::update(const torch::Tensor& input, const torch::Tensor& reward,
-                                                  const torch::Tensor& action) {
+                                                  const torch::Tensor& action, const ActorRecord* record) {
   const int64_t h = reward.size(0);
   // Discount weights: the weight of step t is γ^t (no learned continuation here).
   auto weight = torch::pow(torch::full({h, 1}, spec_.discount, reward.options()),
@@ -84,7 +93,14 @@ std::map<std::string, double> ActorCritic::update(const torch::Tensor& input, co
   auto value = slow_critic->forward(input).squeeze(-1);  // [H + 1, N], graph through input
   if (!spec_.value_grad) value = value.detach();
   auto ret = lambdaReturn(reward, value, spec_.discount, spec_.lambda);
-  auto [mu, std] = actor->rawDist(input.slice(0, 0, h).detach());
+  torch::Tensor mu, std;
+  if (record && static_cast<int64_t>(record->mu.size()) == h && h > 0 && record->mu[0].requires_grad() &&
+      torch::GradMode::is_enabled()) {
+    mu = torch::stack(record->mu, 0);  // [H, N, A], the rollout's actor passes
+    std = torch::stack(record->std, 0);
+  } else {
+    std::tie(mu, std) = actor->rawDist(input.slice(0, 0, h).detach());
+  }
   auto entropy = torch::log(std).sum(-1);  // Gaussian entropy up to a constant
   const double mix = spec_.reinforce;
   auto objective = ret;

@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <torch/torch.h>
 
@@ -39,6 +40,18 @@ struct ActorCriticSpec {
   OptimConfig actor_opt, critic_opt;
 };
 
+/// The actor's raw distribution {mu, std} at each state of an imagination rollout, kept while
+/// imagining so that update() need not run the actor a second time over the same inputs. The
+/// policy sees detached inputs, so these are the same function of the actor's parameters as a
+/// second pass, and the actor loss and its gradients are the same.
+struct ActorRecord {
+  std::vector<torch::Tensor> mu, std;  ///< one [N, A] each per step, in rollout order
+  void clear() {
+    mu.clear();
+    std.clear();
+  }
+};
+
 /// Truncated-normal policy: mean = tanh(mu), std = 2 sigmoid(s / 2) + min_std.
 class ActorImpl : public torch::nn::Module {
  public:
@@ -48,7 +61,8 @@ class ActorImpl : public torch::nn::Module {
   /// {mu, std}: the mean before the tanh.
   std::pair<torch::Tensor, torch::Tensor> rawDist(const torch::Tensor& input);
   /// A reparameterised sample clipped to [-1, 1] (the clip's gradient, exact for a clipped Normal), or the mean.
-  torch::Tensor act(const torch::Tensor& input, bool sample);
+  /// With `record`, appends the raw distribution {mu, std} at `input` to it.
+  torch::Tensor act(const torch::Tensor& input, bool sample, ActorRecord* record = nullptr);
   /// Log-likelihood of actions under the clipped Normal of act(): a density inside (-1, 1), the
   /// mass of the clipped tail at +-1. mean, std, action [N..., A] -> [N...] (summed over A).
   static torch::Tensor logProb(const torch::Tensor& mean, const torch::Tensor& std, const torch::Tensor& action);
@@ -72,14 +86,20 @@ class ActorCritic {
   /// Action for inputs [N, I] -> [N, A] (sampled, or the mean if !sample). No gradient tracking
   /// is changed: call under NoGradGuard when acting.
   torch::Tensor act(const torch::Tensor& input, bool sample = true) { return actor->act(input, sample); }
+  /// A sampled action like act(input), the same numbers and random draws; appends the actor's
+  /// {mu, std} at `input` to `record` for update().
+  torch::Tensor act(const torch::Tensor& input, ActorRecord& record);
 
   /// One update from an imagined trajectory. `input` [H + 1, N, I] keeps its graph through the
   /// dynamics to the actions; `reward` [H, N] too (reward of reaching state t + 1). Only the
   /// actor's and critic's parameters change. `action` [H + 1, N, A] (action t + 1 taken in state
   /// t, as ImaginedTrajectory::action) is needed when spec.reinforce > 0. Returns metrics
-  /// prefixed with the name.
+  /// prefixed with the name. `record`, if given, holds the actor's distribution at the first H
+  /// inputs, recorded by act(input, record) during the rollout with gradients on; without it (or
+  /// if it was recorded without gradients) the actor runs again over input[0, H).
   std::map<std::string, double> update(const torch::Tensor& input, const torch::Tensor& reward,
-                                       const torch::Tensor& action = torch::Tensor());
+                                       const torch::Tensor& action = torch::Tensor(),
+                                       const ActorRecord* record = nullptr);
 
   /// Mean λ-return of trajectories (no gradients): input [H + 1, N, I], reward [H, N] -> [N].
   torch::Tensor meanReturn(const torch::Tensor& input, const torch::Tensor& reward);
