@@ -1,11 +1,10 @@
 #include "dr_strategy/agent/highway.hpp"
 
 #include "dr_strategy/learn/explore.hpp"
+#include "dr_strategy/learn/layers.hpp"
 #include "dr_strategy/learn/random.hpp"
 
 namespace drs::agent {
-
-namespace F = torch::nn::functional;
 
 Highway::Highway(const AgentConfig& cfg, const learn::ActorCriticSpec& spec, int landmarks, torch::Device device)
     : cfg_(cfg.highway), N_(landmarks), device_(device), ac_("highway", spec, device) {}
@@ -20,7 +19,7 @@ std::map<std::string, double> Highway::learn(const ImagineBatch& b, const torch:
   auto same = target == assignment;
   auto pick = learn::randomIndex(b.B * b.T, b.B * b.T, device_);
   target = torch::where(same, assignment.index_select(0, pick), target).index_select(0, b.sel);
-  auto cond = F::one_hot(target, N_).to(torch::kFloat);
+  auto cond = learn::oneHot(target, N_, torch::kFloat);
   learn::ActorRecord actor;  // the actor's distribution along the rollout, for the actor loss
   auto traj = b.rssm.imagine(
       b.start, [&](const torch::Tensor& f) { return ac_.act(torch::cat({f, cond}, -1), actor); }, H);
@@ -38,7 +37,7 @@ std::map<std::string, double> Highway::learn(const ImagineBatch& b, const torch:
 
 torch::Tensor Highway::act(const torch::Tensor& feat, int landmark, bool sample) {
   auto l = torch::full({1}, landmark, torch::TensorOptions().dtype(torch::kInt64).device(device_));
-  return ac_.act(torch::cat({feat, F::one_hot(l, N_).to(torch::kFloat)}, -1), sample);
+  return ac_.act(torch::cat({feat, learn::oneHot(l, N_, torch::kFloat)}, -1), sample);
 }
 
 }  // namespace drs::agent

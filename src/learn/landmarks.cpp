@@ -1,5 +1,7 @@
 #include "dr_strategy/learn/landmarks.hpp"
 
+#include "dr_strategy/learn/layers.hpp"
+
 namespace drs::learn {
 
 LnMlpImpl::LnMlpImpl(int in, int out, int layers, int units) {
@@ -59,7 +61,7 @@ torch::Tensor LandmarksImpl::assign(const torch::Tensor& deter) {
 void LandmarksImpl::emaUpdate(const torch::Tensor& z_in, const torch::Tensor& index) {
   torch::NoGradGuard ng;
   auto z = z_in.detach();
-  auto onehot = torch::one_hot(index, s_.codes).to(z.dtype());  // [M, N]
+  auto onehot = oneHot(index, s_.codes, z.options());  // [M, N]
   auto counts = onehot.sum(0);
   ema_count.mul_(s_.decay).add_(counts, 1 - s_.decay);
   ema_sum.mul_(s_.decay).add_(torch::matmul(onehot.t(), z), 1 - s_.decay);

@@ -30,9 +30,16 @@ torch::Tensor GruCellImpl::forward(const torch::Tensor& x, const torch::Tensor& 
   return forwardProjected(torch::matmul(x, layer_->weight.narrow(1, 0, in_).t()), h);
 }
 
+torch::Tensor GruCellImpl::hiddenWeightT() const { return layer_->weight.narrow(1, in_, size_).t(); }
+
 torch::Tensor GruCellImpl::forwardProjected(const torch::Tensor& xw, const torch::Tensor& h) {
+  return forwardProjected(xw, h, hiddenWeightT());
+}
+
+torch::Tensor GruCellImpl::forwardProjected(const torch::Tensor& xw, const torch::Tensor& h,
+                                            const torch::Tensor& w_h_t) {
   // parts = W_x x + W_h h + b, without concatenating [x, h].
-  auto parts = torch::addmm(xw + layer_->bias, h, layer_->weight.narrow(1, in_, size_).t());
+  auto parts = torch::addmm(xw + layer_->bias, h, w_h_t);
   parts = norm_->forward(parts);
   auto chunks = parts.chunk(3, -1);
   auto reset = torch::sigmoid(chunks[0]);
@@ -112,6 +119,13 @@ torch::Tensor subpixelShuffle(const torch::Tensor& x) {
   auto nhwc = x.permute({0, 2, 3, 1});  // a view when x is channels-last
   auto out = nhwc.reshape({N, H, W, C, 2, 2}).permute({0, 1, 4, 2, 5, 3}).reshape({N, 2 * H, 2 * W, C});
   return out.permute({0, 3, 1, 2});  // NCHW sizes, channels-last strides
+}
+
+torch::Tensor oneHot(const torch::Tensor& index, int64_t classes, const torch::TensorOptions& options) {
+  auto shape = index.sizes().vec();
+  shape.push_back(classes);
+  return torch::zeros(shape, options.device(index.device()).requires_grad(false))
+      .scatter_(-1, index.unsqueeze(-1), 1.0);
 }
 
 void toChannelsLast(torch::nn::Module& m) {

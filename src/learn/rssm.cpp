@@ -43,7 +43,7 @@ torch::Tensor RssmImpl::sampleStraightThrough(const torch::Tensor& logits, bool 
   } else {
     idx = logits.detach().argmax(-1);
   }
-  auto onehot = F::one_hot(idx, logits.size(-1)).to(logits.scalar_type());
+  auto onehot = oneHot(idx, logits.size(-1), logits.options());
   return onehot + probs - probs.detach();
 }
 
@@ -57,7 +57,11 @@ RssmState RssmImpl::priorFromDeter(const torch::Tensor& deter, bool sample) {
 }
 
 RssmState RssmImpl::imgStep(const RssmState& prev, const torch::Tensor& action, bool sample) {
-  auto x = torch::elu(img_in_->forward(torch::cat({prev.stoch.flatten(-2), action}, -1)));
+  // img_in([stoch, action]) as two products, without concatenating the inputs.
+  const int sc = c_.stoch * c_.classes;
+  const auto& w = img_in_->weight;
+  auto x = torch::elu(torch::addmm(F::linear(action, w.narrow(1, sc, action_dim_), img_in_->bias),
+                                   prev.stoch.flatten(-2), w.narrow(1, 0, sc).t()));
   auto deter = cell_->forward(x, prev.deter);
   return priorFromDeter(deter, sample);
 }
@@ -88,6 +92,7 @@ RssmObservation RssmImpl::observe(const torch::Tensor& embed, const torch::Tenso
   auto pre_e = F::linear(embed.transpose(0, 1), w_obs.narrow(1, c_.deter, embed_dim_), obs_out_->bias);
   auto mask = (1 - is_first.transpose(0, 1).to(embed.scalar_type())).unsqueeze(-1);  // [T,B,1]
   auto gru_x_t = cell_->layer()->weight.narrow(1, 0, c_.hidden).t();
+  auto gru_h_t = cell_->hiddenWeightT();  // once: a narrow per step costs a full-size gradient each
 
   RssmState state = start ? *start : initial(B);
   std::vector<torch::Tensor> post_logits, post_stoch, deters, prior_logits;
@@ -101,7 +106,7 @@ RssmObservation RssmImpl::observe(const torch::Tensor& embed, const torch::Tenso
   for (int64_t t = 0; t < T; ++t) {
     const auto& m = mask_t[t];
     auto x = torch::elu(torch::addmm(pre_a_t[t], state.stoch.flatten(1), w_stoch_t) * m + img_in_->bias);
-    auto deter = cell_->forwardProjected(torch::matmul(x, gru_x_t), state.deter * m);
+    auto deter = cell_->forwardProjected(torch::matmul(x, gru_x_t), state.deter * m, gru_h_t);
     auto prior_h = torch::elu(img_out_->forward(deter));
     prior_logits.push_back(img_dist_->forward(prior_h).view({B, c_.stoch, c_.classes}));
     auto h = torch::elu(torch::addmm(pre_e_t[t], deter, w_deter_t));
@@ -132,21 +137,26 @@ RssmState RssmImpl::imagineActions(const RssmState& start, const torch::Tensor& 
 }
 
 ImaginedTrajectory RssmImpl::imagine(const RssmState& start, const LatentPolicy& policy, int horizon) {
-  std::vector<torch::Tensor> l{start.logits}, s{start.stoch}, d{start.deter}, f{feat(start)}, a;
+  std::vector<torch::Tensor> l{start.logits}, s{start.stoch}, d{start.deter}, a;
+  for (auto* v : {&l, &s, &d, &a}) v->reserve(horizon + 1);
   a.push_back(torch::zeros({start.deter.size(0), action_dim_}, start.deter.options()));
   RssmState state = start;
   for (int k = 0; k < horizon; ++k) {
-    auto action = policy(f.back().detach());
+    torch::Tensor f;
+    {
+      torch::NoGradGuard ng;  // the policy sees the feature detached: no graph for it per step
+      f = feat(state);
+    }
+    auto action = policy(f);
     state = imgStep(state, action, true);
     l.push_back(state.logits);
     s.push_back(state.stoch);
     d.push_back(state.deter);
-    f.push_back(feat(state));
     a.push_back(action);
   }
   ImaginedTrajectory out;
   out.state = {torch::stack(l, 0), torch::stack(s, 0), torch::stack(d, 0)};
-  out.feat = torch::stack(f, 0);
+  out.feat = feat(out.state);  // one concatenation for all steps, with the graph
   out.action = torch::stack(a, 0);
   return out;
 }

@@ -6,6 +6,8 @@
 #include "dr_strategy/learn/actor_critic.hpp"
 #include "dr_strategy/learn/explore.hpp"
 #include "dr_strategy/learn/landmarks.hpp"
+#include "dr_strategy/learn/layers.hpp"
+#include "dr_strategy/learn/rssm.hpp"
 
 using namespace drs::learn;
 
@@ -77,6 +79,22 @@ TEST(Landmarks, ResamplingRevivesUnusedCodes) {
     EXPECT_TRUE(matches) << "code " << c << " was not replaced by an encoder output";
   }
   EXPECT_EQ(lm->usage().sum().item<int64_t>(), 0);  // counting starts again
+}
+
+TEST(Sampling, OneHotByScatterIsTorchsOneHot) {
+  auto idx = torch::randint(7, {4, 3, 5}, torch::kInt64);
+  auto want = torch::nn::functional::one_hot(idx, 7).to(torch::kFloat);
+  EXPECT_TRUE(torch::equal(oneHot(idx, 7, torch::kFloat), want));
+  // The straight-through sample: its value is the one-hot of the argmax; its gradient the softmax's.
+  auto logits = torch::randn({6, 4, 7}).requires_grad_(true);
+  auto s = RssmImpl::sampleStraightThrough(logits, false);
+  auto probs = torch::softmax(logits, -1);
+  auto ref = torch::nn::functional::one_hot(logits.argmax(-1), 7).to(torch::kFloat) + probs - probs.detach();
+  EXPECT_TRUE(torch::equal(s, ref));
+  auto w = torch::randn({6, 4, 7});
+  auto g = torch::autograd::grad({(s * w).sum()}, {logits})[0];
+  auto g_ref = torch::autograd::grad({(ref * w).sum()}, {logits})[0];
+  EXPECT_TRUE(torch::allclose(g, g_ref));
 }
 
 TEST(Rewards, ParticleRewardOnKnownPoints) {

@@ -33,6 +33,11 @@ class GruCellImpl : public torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& h);
   /// Same with the input part of the gate pre-activation given: xw = x W_x^T, [B, 3 size].
   torch::Tensor forwardProjected(const torch::Tensor& xw, const torch::Tensor& h);
+  /// Same with the state part of the weight given too: w_h_t = hiddenWeightT(). A loop over steps
+  /// takes it once, so that the weight's gradient is narrowed back once, not once per step.
+  torch::Tensor forwardProjected(const torch::Tensor& xw, const torch::Tensor& h, const torch::Tensor& w_h_t);
+  /// W_h^T: the state columns of the gate layer's weight, transposed, [size, 3 size] (a view).
+  torch::Tensor hiddenWeightT() const;
   /// The fused gate layer, weight [3 size, in + size] (input columns first).
   torch::nn::Linear& layer() { return layer_; }
 
@@ -79,6 +84,11 @@ TORCH_MODULE(ConvDecoder);
 
 /// pixel_shuffle(x, 2) for channels-last x [N, 4C, H, W] -> [N, C, 2H, 2W] (channels-last).
 torch::Tensor subpixelShuffle(const torch::Tensor& x);
+
+/// One-hot rows: index [...] (int64, each in [0, classes)) -> [..., classes] of `options`'s
+/// dtype on the index's device, by one scatter into zeros (F::one_hot builds int64 rows, reads
+/// the index's min and max, then converts). Same values as F::one_hot(index, classes).to(dtype).
+torch::Tensor oneHot(const torch::Tensor& index, int64_t classes, const torch::TensorOptions& options);
 
 /// Moves the 4-d weights of `m` to channels-last so convs take oneDNN's fast path.
 void toChannelsLast(torch::nn::Module& m);
