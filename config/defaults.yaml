@@ -56,7 +56,7 @@ agent:
     commit: 1.0e-4
     resample_every: 200
     opt: {lr: 8.0e-5, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}
-  highway: {target_offset: 15, knn: 30, knn_scale: 1.0}
+  highway: {target_offset: 15, knn: 30, knn_scale: 1.0, knn_block: 4096}  # knn_block: distance rows at a time (0: one matrix)
   explorer:
     members: 5
     hidden: 0                  # 0: the embedding size (1536)

@@ -88,10 +88,11 @@ AgentConfig parseAgent(const YamlField& f) {
   }
   if (f.has("highway")) {
     YamlField g = f["highway"];
-    g.onlyKeys({"target_offset", "knn", "knn_scale"});
+    g.onlyKeys({"target_offset", "knn", "knn_scale", "knn_block"});
     readPos(g, "target_offset", c.highway.target_offset);
     readPos(g, "knn", c.highway.knn);
     readNum(g, "knn_scale", c.highway.knn_scale, 0, 1e3);
+    readNonNeg(g, "knn_block", c.highway.knn_block);
   }
   if (f.has("explorer")) {
     YamlField g = f["explorer"];
@@ -215,6 +216,7 @@ YAML::Node toYaml(const AgentConfig& c) {
   hw["target_offset"] = c.highway.target_offset;
   hw["knn"] = c.highway.knn;
   hw["knn_scale"] = c.highway.knn_scale;
+  hw["knn_block"] = c.highway.knn_block;
   n["highway"] = hw;
   YAML::Node ex;
   ex["members"] = c.explorer.members;

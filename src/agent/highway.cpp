@@ -26,7 +26,7 @@ std::map<std::string, double> Highway::learn(const ImagineBatch& b, const torch:
   auto goal = landmark_deters.index_select(0, target);           // [n, D]
   auto deters = traj.state.deter.slice(0, 1, H + 1);            // [H, n, D]
   auto reach = -(deters - goal.unsqueeze(0)).norm(2, -1);        // [H, n]
-  auto knn = learn::particleReward(deters.reshape({H * n, D}), cfg_.knn).reshape({H, n});
+  auto knn = learn::particleReward(deters.reshape({H * n, D}), cfg_.knn, cfg_.knn_block).reshape({H, n});
   auto reward = reach + cfg_.knn_scale * knn;
   auto input = torch::cat({traj.feat, cond.unsqueeze(0).expand({H + 1, n, N_})}, -1);
   auto m = ac_.update(input, reward, torch::Tensor(), &actor);

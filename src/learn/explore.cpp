@@ -1,6 +1,7 @@
 #include "dr_strategy/learn/explore.hpp"
 
 #include <cmath>
+#include <vector>
 
 namespace drs::learn {
 
@@ -98,12 +99,29 @@ TdPairs sequenceTdPairs(const torch::Tensor& seq, int horizon, int positives, in
   return pl.gather(seq.reshape({n * steps, seq.size(2)}));
 }
 
-torch::Tensor particleReward(const torch::Tensor& points, int k) {
+torch::Tensor particleReward(const torch::Tensor& points, int k, int64_t rows) {
   const int64_t m = points.size(0);
   const int64_t kk = std::min<int64_t>(k + 1, m);
-  auto d = torch::cdist(points, points);
-  auto nearest = std::get<0>(d.topk(kk, -1, /*largest=*/false, /*sorted=*/true));
-  return (nearest.slice(-1, 1, kk).mean(-1) - 1e-4).clamp_min(0.0);  // drop the point itself
+  if (rows <= 0 || rows >= m) {
+    auto d = torch::cdist(points, points);
+    auto nearest = std::get<0>(d.topk(kk, -1, /*largest=*/false, /*sorted=*/true));
+    return (nearest.slice(-1, 1, kk).mean(-1) - 1e-4).clamp_min(0.0);  // drop the point itself
+  }
+  torch::Tensor idx;  // [M, kk - 1]: each point's neighbours, nearest first, itself dropped
+  {
+    torch::NoGradGuard ng;
+    const auto p = points.detach();
+    std::vector<torch::Tensor> parts;
+    for (int64_t r = 0; r < m; r += rows) {
+      auto d = torch::cdist(p.narrow(0, r, std::min(rows, m - r)), p);
+      parts.push_back(std::get<1>(d.topk(kk, -1, /*largest=*/false, /*sorted=*/true)).narrow(1, 1, kk - 1));
+    }
+    idx = torch::cat(parts, 0);
+  }
+  const int64_t D = points.size(1);
+  auto neighbours = points.index_select(0, idx.reshape({-1})).view({m, kk - 1, D});
+  auto nearest = (neighbours - points.unsqueeze(1)).norm(2, -1);  // [M, kk - 1]
+  return (nearest.mean(-1) - 1e-4).clamp_min(0.0);
 }
 
 torch::Tensor shiftTime(const torch::Tensor& x, int offset) {

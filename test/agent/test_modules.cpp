@@ -110,6 +110,24 @@ TEST(Rewards, ParticleRewardOnKnownPoints) {
   EXPECT_EQ(same.abs().sum().item<double>(), 0.0);  // clipped at 0
 }
 
+TEST(Rewards, BlockedParticleRewardGivesTheSameRewardsAndGradients) {
+  torch::manual_seed(11);
+  auto p = torch::randn({300, 8});
+  auto full_in = p.clone().requires_grad_(true), blocked_in = p.clone().requires_grad_(true);
+  auto w = torch::rand({300});  // a weighted sum, so every point's gradient counts
+  auto full = particleReward(full_in, 5);
+  auto blocked = particleReward(blocked_in, 5, 64);  // 64 rows at a time, the last block 44
+  (full * w).sum().backward();
+  (blocked * w).sum().backward();
+  EXPECT_TRUE(torch::allclose(blocked, full, 1e-5, 1e-5));
+  EXPECT_TRUE(torch::allclose(blocked_in.grad(), full_in.grad(), 1e-4, 1e-5));
+  EXPECT_TRUE(torch::allclose(particleReward(p, 5, 300), full.detach()));  // rows >= M: one matrix
+  // The known points of ParticleRewardOnKnownPoints, one row at a time.
+  auto r = particleReward(torch::tensor({{0.f}, {1.f}, {3.f}, {7.f}}), 1, 1);
+  EXPECT_NEAR(r[2].item<double>(), 2.0 - 1e-4, 1e-5);
+  EXPECT_NEAR(r[3].item<double>(), 4.0 - 1e-4, 1e-5);
+}
+
 TEST(Rewards, DisagreementIsZeroWhenMembersAgree) {
   torch::manual_seed(0);
   Ensemble e(4, 3, 8, 5);

@@ -51,6 +51,9 @@ struct HighwayConfig {
   int target_offset = 15;     ///< target = landmark of the state this many steps later
   int knn = 30;               ///< neighbours of the particle term
   double knn_scale = 1.0;     ///< weight of the particle term
+  /// Rows of the particle term's distance matrix at a time (0: the whole matrix); more imagined
+  /// states than this are blocked (learn::particleReward: same numbers, far less memory).
+  int knn_block = 4096;
 };
 
 /// Explorer: Plan2Explore disagreement of an ensemble predicting the next embedding.
