@@ -6,6 +6,8 @@
 #include "dr_strategy/learn/actor_critic.hpp"
 #include "dr_strategy/learn/explore.hpp"
 #include "dr_strategy/learn/landmarks.hpp"
+#include "dr_strategy/learn/layers.hpp"
+#include "dr_strategy/learn/rssm.hpp"
 
 using namespace drs::learn;
 
@@ -79,6 +81,22 @@ TEST(Landmarks, ResamplingRevivesUnusedCodes) {
   EXPECT_EQ(lm->usage().sum().item<int64_t>(), 0);  // counting starts again
 }
 
+TEST(Sampling, OneHotByScatterIsTorchsOneHot) {
+  auto idx = torch::randint(7, {4, 3, 5}, torch::kInt64);
+  auto want = torch::nn::functional::one_hot(idx, 7).to(torch::kFloat);
+  EXPECT_TRUE(torch::equal(oneHot(idx, 7, torch::kFloat), want));
+  // The straight-through sample: its value is the one-hot of the argmax; its gradient the softmax's.
+  auto logits = torch::randn({6, 4, 7}).requires_grad_(true);
+  auto s = RssmImpl::sampleStraightThrough(logits, false);
+  auto probs = torch::softmax(logits, -1);
+  auto ref = torch::nn::functional::one_hot(logits.argmax(-1), 7).to(torch::kFloat) + probs - probs.detach();
+  EXPECT_TRUE(torch::equal(s, ref));
+  auto w = torch::randn({6, 4, 7});
+  auto g = torch::autograd::grad({(s * w).sum()}, {logits})[0];
+  auto g_ref = torch::autograd::grad({(ref * w).sum()}, {logits})[0];
+  EXPECT_TRUE(torch::allclose(g, g_ref));
+}
+
 TEST(Rewards, ParticleRewardOnKnownPoints) {
   auto p = torch::tensor({{0.f}, {1.f}, {3.f}, {7.f}});
   auto r = particleReward(p, 1);
@@ -90,6 +108,24 @@ TEST(Rewards, ParticleRewardOnKnownPoints) {
   EXPECT_NEAR(r2[0].item<double>(), 2.0 - 1e-4, 1e-5);  // (1 + 3) / 2
   auto same = particleReward(torch::zeros({5, 3}), 2);
   EXPECT_EQ(same.abs().sum().item<double>(), 0.0);  // clipped at 0
+}
+
+TEST(Rewards, BlockedParticleRewardGivesTheSameRewardsAndGradients) {
+  torch::manual_seed(11);
+  auto p = torch::randn({300, 8});
+  auto full_in = p.clone().requires_grad_(true), blocked_in = p.clone().requires_grad_(true);
+  auto w = torch::rand({300});  // a weighted sum, so every point's gradient counts
+  auto full = particleReward(full_in, 5);
+  auto blocked = particleReward(blocked_in, 5, 64);  // 64 rows at a time, the last block 44
+  (full * w).sum().backward();
+  (blocked * w).sum().backward();
+  EXPECT_TRUE(torch::allclose(blocked, full, 1e-5, 1e-5));
+  EXPECT_TRUE(torch::allclose(blocked_in.grad(), full_in.grad(), 1e-4, 1e-5));
+  EXPECT_TRUE(torch::allclose(particleReward(p, 5, 300), full.detach()));  // rows >= M: one matrix
+  // The known points of ParticleRewardOnKnownPoints, one row at a time.
+  auto r = particleReward(torch::tensor({{0.f}, {1.f}, {3.f}, {7.f}}), 1, 1);
+  EXPECT_NEAR(r[2].item<double>(), 2.0 - 1e-4, 1e-5);
+  EXPECT_NEAR(r[3].item<double>(), 4.0 - 1e-4, 1e-5);
 }
 
 TEST(Rewards, DisagreementIsZeroWhenMembersAgree) {
