@@ -79,7 +79,7 @@ RssmState RssmImpl::priorFromDeter(const torch::Tensor& deter, bool sample) {
 
 RssmState RssmImpl::imgStep(const RssmState& prev, const torch::Tensor& action, bool sample) {
   // img_in([stoch, action]) as two products, without concatenating the inputs.
-  const int sc = c_.stoch * c_.classes;
+  const int sc = c_.stochDim();
   const auto& w = img_in_->weight;
   auto x = torch::elu(torch::addmm(F::linear(action, w.narrow(1, sc, action_dim_), img_in_->bias),
                                    prev.stoch.flatten(-2), w.narrow(1, 0, sc).t()));
