@@ -57,8 +57,7 @@ Metrics replayFidelity(Agent& agent, const ReplayBuffer& replay) {
   learn::FidelitySpec spec;
   spec.horizons = {1, 5, 15};
   spec.sequences = 32;
-  spec.probe_states = 80000;  // dense enough to read 0.15 units (pixels: 0.14)
-  spec.probe = "knn";  // cheap enough for every few thousand frames (the MLP probe adds ~30 s)
+  // The spec's default probe, k-NN over 80,000 latents: cheap enough for every few thousand frames.
   spec.strip_sequences = 0;
   learn::FidelityResult r;
   try {

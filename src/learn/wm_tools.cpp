@@ -140,8 +140,7 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
     spec.context = tw.eval_context;
     spec.horizons = {1, 3, 5, 10, 15};
     spec.sequences = 64;
-    spec.probe_states = 80000;  // dense enough to read 0.15 units (pixels: 0.14)
-    spec.probe = "knn";  // cheap enough for every point (the MLP probe adds ~30 s)
+    // The spec's default probe, k-NN over 80,000 latents: cheap enough for every point.
     spec.strip_sequences = 0;
     auto r = measureFidelity(*trainer.model(), {&train, train.begin(), train.end()}, {&held, held.begin(), held.end()}, spec);
     trainer.model()->train();

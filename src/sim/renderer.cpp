@@ -110,7 +110,7 @@ int Renderer::width() const { return width_; }
 int Renderer::height() const { return height_; }
 
 Image Renderer::topDown(double cx, double cy, double half_w, double half_h, const Marker* marker,
-                        const double* up_yaw) {
+                        std::optional<double> up_yaw) {
   ctx_->makeCurrent();
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glMatrixMode(GL_PROJECTION);

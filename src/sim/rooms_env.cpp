@@ -39,7 +39,7 @@ void RoomsEnv::advance(const std::vector<float>& a) {
 
 Image RoomsEnv::renderState(const WorldState& s) {
   const double h = spec_.rooms.view_size / 2;
-  const double* up = spec_.rooms.view_turns ? &s.pose.yaw : nullptr;
+  const std::optional<double> up = spec_.rooms.view_turns ? std::optional<double>(s.pose.yaw) : std::nullopt;
   if (spec_.rooms.agent_marker <= 0) return renderer_->topDown(s.pose.x, s.pose.y, h, h, nullptr, up);
   Marker m;
   m.x = s.pose.x;

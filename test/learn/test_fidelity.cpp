@@ -67,6 +67,14 @@ FidelitySpec smallSpec() {
   return spec;
 }
 
+// A fresh tiny model and 1,200 steps of the sprite world (the first 1,000 to probe, the rest held out).
+struct TinyModelAndData {
+  RunConfig cfg = test::tinyConfig();
+  ReplayBuffer data{spriteConfig(10000)};
+  WorldModelTrainer tr{cfg};
+  TinyModelAndData() { test::fillSpriteWorld(data, 1200, 5); }
+};
+
 }  // namespace
 
 // A model that copies its input (imagines that nothing moves) has zero probe error at k = 0 and,
@@ -154,11 +162,8 @@ TEST(Fidelity, StartsAvoidEpisodeBoundaries) {
 // The whole measurement on a tiny model: finite rows for every horizon, the probe filled; with
 // no ground truth in the data, image errors only.
 TEST(Fidelity, MeasuresATinyModelWithAndWithoutPoses) {
-  auto cfg = test::tinyConfig();
-  ReplayConfig rc = spriteConfig(10000);
-  ReplayBuffer data(rc);
-  test::fillSpriteWorld(data, 1200, 5);
-  WorldModelTrainer tr(cfg);
+  TinyModelAndData t;
+  auto& [cfg, data, tr] = t;
   FidelitySpec spec = smallSpec();
   auto r = measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, spec);
   ASSERT_TRUE(r.has_pose);
@@ -174,6 +179,7 @@ TEST(Fidelity, MeasuresATinyModelWithAndWithoutPoses) {
   EXPECT_NE(fidelityJson(r).find("\"pos_error\""), std::string::npos);
   EXPECT_GT(fidelityPlot(r, "t").width, 0);
 
+  ReplayConfig rc = spriteConfig(10000);
   rc.state_dim = 0;
   ReplayBuffer blind(rc);
   test::fillSpriteWorld(blind, 300, 6);
@@ -186,11 +192,8 @@ TEST(Fidelity, MeasuresATinyModelWithAndWithoutPoses) {
 // The encoder's view: the floor reads the last observed frame's embedding, so it does not depend
 // on the latent at all; the imagined rows read the frames the model draws.
 TEST(Fidelity, TheEncodersViewReadsFramesNotTheLatent) {
-  auto cfg = test::tinyConfig();
-  ReplayConfig rc = spriteConfig(10000);
-  ReplayBuffer data(rc);
-  test::fillSpriteWorld(data, 1200, 5);
-  WorldModelTrainer tr(cfg);
+  TinyModelAndData t;
+  auto& [cfg, data, tr] = t;
   FidelitySpec spec = smallSpec();
   spec.probe_input = "embed";
   auto before = measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, spec);

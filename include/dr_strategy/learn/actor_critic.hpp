@@ -46,10 +46,6 @@ struct ActorCriticSpec {
 /// second pass, and the actor loss and its gradients are the same.
 struct ActorRecord {
   std::vector<torch::Tensor> mu, std;  ///< one [N, A] each per step, in rollout order
-  void clear() {
-    mu.clear();
-    std.clear();
-  }
 };
 
 /// Truncated-normal policy: mean = tanh(mu), std = 2 sigmoid(s / 2) + min_std.

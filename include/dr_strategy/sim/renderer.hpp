@@ -1,6 +1,7 @@
 #pragma once
 // Renders a static scene of coloured boxes offscreen, top-down (orthographic) or first person.
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "dr_strategy/core/types.hpp"
@@ -39,9 +40,9 @@ class Renderer {
   /// Orthographic view straight down, world-aligned (+x right, +y up in the image), showing
   /// [cx - half_w, cx + half_w] x [cy - half_h, cy + half_h].
   /// With `marker`, draws its arrow over the scene. With `up_yaw`, the view turns about its
-  /// centre so that the world direction `*up_yaw` (radians from +x) points up in the image.
+  /// centre so that the world direction `up_yaw` (radians from +x) points up in the image.
   Image topDown(double cx, double cy, double half_w, double half_h, const Marker* marker = nullptr,
-                const double* up_yaw = nullptr);
+                std::optional<double> up_yaw = std::nullopt);
   /// Perspective view from (x, y, z) looking along `yaw` (horizontal), vertical fov in degrees.
   Image firstPerson(double x, double y, double z, double yaw, double fov_deg);
   int width() const;
