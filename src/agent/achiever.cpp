@@ -87,10 +87,33 @@ std::map<std::string, double> Achiever::learn(const ImagineBatch& b, learn::Worl
   }
   auto input = torch::cat({traj.feat, cond.unsqueeze(0).expand({H + 1, n, cond.size(1)})}, -1);
   no_grad.reset();
+  torch::Tensor bc;
+  if (cfg_.replay_bc > 0) {
+    bc = replayCloningLoss(b);
+    m["achiever/bc_nll"] = bc.item<double>();
+    bc = cfg_.replay_bc * bc;
+  }
   // Under pure REINFORCE the rollout ran without gradients: update() runs the actor again.
-  for (const auto& [k, v] : ac_.update(input, reward, traj.action, &actor)) m[k] = v;
+  for (const auto& [k, v] : ac_.update(input, reward, traj.action, &actor, bc)) m[k] = v;
   imagined_ = pred.detach();
   return m;
+}
+
+torch::Tensor Achiever::replayCloningLoss(const ImagineBatch& b) {
+  const std::int64_t B = b.B, T = b.T, K = cfg_.goal_offset;
+  // Every state t of the batch with a later one in its sequence; the goal k steps later.
+  auto rows = torch::arange(B * T, torch::TensorOptions().dtype(torch::kLong).device(device_))
+                  .view({B, T}).slice(1, 0, T - 1).reshape({-1});
+  auto room = (T - 1 - rows.remainder(T)).clamp_max(K);  // the most steps ahead within the sequence
+  auto k = (torch::rand({rows.size(0)}, torch::TensorOptions().device(device_)) * room.to(torch::kFloat))
+               .floor().to(torch::kLong).clamp_max(room - 1) + 1;
+  auto goal_rows = rows + k;
+  auto feat = b.rssm.feat(select(b.flat, rows)).detach();
+  auto goal = deterGoals() ? b.flat.deter.index_select(0, goal_rows)
+                           : b.embed.reshape({B * T, -1}).index_select(0, goal_rows);
+  auto action = b.action.reshape({B * T, -1}).index_select(0, rows + 1);  // action t + 1 is taken in state t
+  auto [mu, std] = ac_.actor->rawDist(torch::cat({feat, goal.detach()}, -1));
+  return -learn::ActorImpl::logProb(torch::tanh(mu), std, action).mean();
 }
 
 double Achiever::learnTemporalDistance(const torch::Tensor& embed, std::mt19937_64& rng) {

@@ -106,7 +106,7 @@ AgentConfig parseAgent(const YamlField& f) {
   if (f.has("achiever")) {
     YamlField g = f["achiever"];
     g.onlyKeys({"goal_offset", "focused", "td_layers", "td_units", "positives", "negatives", "reward",
-                "td_replay", "condition", "value_grad", "reinforce", "td_opt"});
+                "td_replay", "condition", "value_grad", "reinforce", "replay_bc", "td_opt"});
     readPos(g, "goal_offset", c.achiever.goal_offset);
     read(g, "focused", c.achiever.focused);
     readPos(g, "td_layers", c.achiever.td_layers);
@@ -120,6 +120,7 @@ AgentConfig parseAgent(const YamlField& f) {
     read(g, "condition", c.achiever.condition);
     read(g, "value_grad", c.achiever.value_grad);
     readNum(g, "reinforce", c.achiever.reinforce, 0, 1);
+    readNum(g, "replay_bc", c.achiever.replay_bc, 0, 1e6);
     if (c.achiever.condition != "embed" && c.achiever.condition != "deter")
       g["condition"].fail("expected embed or deter");
     readOpt(g, "td_opt", c.achiever.td_opt);
@@ -236,6 +237,7 @@ YAML::Node toYaml(const AgentConfig& c) {
   ach["condition"] = c.achiever.condition;
   ach["value_grad"] = c.achiever.value_grad;
   ach["reinforce"] = c.achiever.reinforce;
+  ach["replay_bc"] = c.achiever.replay_bc;
   ach["td_opt"] = opt(c.achiever.td_opt);
   n["achiever"] = ach;
   YAML::Node st;

@@ -13,6 +13,7 @@
 #include "dr_strategy/agent/agent.hpp"
 #include "dr_strategy/agent/episode_runner.hpp"
 #include "dr_strategy/agent/learner.hpp"
+#include "dr_strategy/agent/run_dir.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/progress.hpp"
 #include "dr_strategy/core/run_dir.hpp"
@@ -104,12 +105,13 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
   run_dir.create();
   run_dir.removeTemps(out);
   const bool resume = run_dir.resumable();
-  learn::RunConfig run = learn::loadRunConfig(resume ? run_dir.configPath() : wm.configPath(), o.overrides);
+  // The wm run's config may predate an agent field: storedConfigs fills in its default.
+  auto configs = storedConfigs(resume ? run_dir.configPath() : wm.configPath(), o.overrides);
+  learn::RunConfig& run = configs.first;
+  const AgentConfig& cfg = configs.second;
   if (o.threads > 0) run.threads = o.threads;
   if (!resume) run.seed = o.seed;
   ReplayBuffer replay = learn::loadReplayData(run, data, out);
-  AgentConfig cfg;
-  if (run.root["agent"]) cfg = parseAgent(YamlField(run.root["agent"], run.name, "agent"));
 
   Agent agent(run, cfg);
   RunState st;
@@ -150,7 +152,8 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
     j["success_rate"] = r.successRate();
     j["within"] = r.withinShares();
     j["mean_closest"] = r.meanClosest();
-    for (const char* k : {"achiever/return", "achiever/progress", "achiever/replay_progress", "temporal_distance/loss"})
+    for (const char* k : {"achiever/return", "achiever/progress", "achiever/replay_progress", "achiever/bc_nll",
+                          "temporal_distance/loss"})
       if (last.count(k) && std::isfinite(last[k])) j[k] = last[k];
     log << j.dump() << "\n";
     log.flush();
@@ -182,6 +185,7 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
     x << "ach ret " << fmt(last["achiever/return"]) << " progress " << fmt(last["achiever/progress"])
       << " replay progress " << fmt(last.count("achiever/replay_progress") ? last["achiever/replay_progress"] : NAN)
       << " td " << fmt(last["temporal_distance/loss"]);
+    if (last.count("achiever/bc_nll")) x << " bc nll " << fmt(last["achiever/bc_nll"]);
     progress.update(static_cast<std::uint64_t>(agent.updates() - start_updates), x.str());
     if (agent.updates() % o.eval_every == 0 && agent.updates() < o.updates) {
       evaluateNow(false);

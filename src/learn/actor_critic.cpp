@@ -85,7 +85,8 @@ void ActorCritic::copySlow() {
 }
 
 std::map<std::string, double> ActorCritic::update(const torch::Tensor& input, const torch::Tensor& reward,
-                                                  const torch::Tensor& action, const ActorRecord* record) {
+                                                  const torch::Tensor& action, const ActorRecord* record,
+                                                  const torch::Tensor& extra_loss) {
   const int64_t h = reward.size(0);
   // Discount weights: the weight of step t is γ^t (no learned continuation here).
   auto weight = torch::pow(torch::full({h, 1}, spec_.discount, reward.options()),
@@ -113,6 +114,7 @@ std::map<std::string, double> ActorCritic::update(const torch::Tensor& input, co
   }
   auto actor_loss = -(weight * objective).mean() - spec_.entropy * (weight * entropy).mean();
   if (spec_.mean_bound > 0) actor_loss = actor_loss + (mu.abs() - spec_.mean_bound).relu().pow(2).mean();
+  if (extra_loss.defined()) actor_loss = actor_loss + extra_loss;
   StepResult a = actor_opt_->step(actor_loss);
 
   auto v = critic->forward(input.slice(0, 0, h).detach()).squeeze(-1);

@@ -357,6 +357,46 @@ TEST(Agent, AchieverScopeTrainsTheAchieverAloneOnAFrozenWorldModel) {
   for (size_t i = 0; i < la.size(); ++i) EXPECT_EQ(la[i].data, lb[i].data) << "landmark " << i;
 }
 
+TEST(Agent, ReplayCloningLearnsTheActionsThatReachedTheGoals) {
+  // achiever.replay_bc: the actor also fits the replay's actions towards the states they led to.
+  // Here each frame shows the square where the action that led to it put it, so the goal frame
+  // (one step ahead) tells the action. A Normal that ignores the goal can fit the uniform
+  // actions no better than 2 x 0.5 log(2 pi e / 3) = 1.74 nats; learning from the goal must.
+  auto [run, cfg] = tiny({"agent.achiever.replay_bc=10", "agent.achiever.goal_offset=1",
+                          "agent.actor_critic.actor_opt.lr=3.0e-3"});
+  const int n = run.world_model.image_size;
+  ReplayConfig rc;
+  rc.image_size = n;
+  rc.action_dim = 2;
+  rc.capacity = rc.chunk = 400;
+  ReplayBuffer replay(rc);
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<float> u(-1, 1);
+  for (int i = 0; i < 400; ++i) {
+    const std::vector<float> a = {u(rng), u(rng)};
+    const double x = n / 2.0 + a[0] * (n / 2.0 - 3), y = n / 2.0 + a[1] * (n / 2.0 - 3);
+    Image img(n, n);
+    for (int py = 0; py < n; ++py)
+      for (int px = 0; px < n; ++px)
+        if (std::abs(px - x) < 2 && std::abs(py - y) < 2) img.at(px, py)[0] = img.at(px, py)[1] = 255;
+    replay.add(img, a, i == 0, false);
+  }
+  Agent a(run, cfg);
+  a.update(replay);
+  double first = 0, last = 0;
+  const int updates = 40;
+  for (int i = 0; i < updates; ++i) {
+    Metrics m = a.update(replay, UpdateScope::Achiever);
+    ASSERT_TRUE(m.count("achiever/bc_nll"));
+    if (i < 3) first += m["achiever/bc_nll"] / 3;
+    if (i >= updates - 5) last += m["achiever/bc_nll"] / 5;
+  }
+  EXPECT_LT(last, 1.6) << "first " << first << " last " << last;
+  auto [run0, cfg0] = tiny();
+  Agent b(run0, cfg0);
+  EXPECT_FALSE(b.update(replay).count("achiever/bc_nll")) << "off by default (the paper)";
+}
+
 TEST(Agent, LoadWorldModelTakesATrainWmCheckpointAndRefusesOthers) {
   auto [run, cfg] = tiny();
   auto replay = syntheticReplay(run.world_model.image_size, 400, 6);

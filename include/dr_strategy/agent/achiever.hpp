@@ -48,6 +48,10 @@ class Achiever {
   void load(learn::CheckpointReader& r);
 
  private:
+  /// Hindsight behaviour cloning (achiever.replay_bc): minus the mean log-likelihood of the
+  /// replay's actions towards the states they reached 1..goal_offset steps later.
+  torch::Tensor replayCloningLoss(const ImagineBatch& b);
+
   AchieverConfig cfg_;
   torch::Device device_;
   learn::TemporalDistance td_;

@@ -87,6 +87,11 @@ struct AchieverConfig {
   /// Share of REINFORCE in the achiever's actor gradient (learn::ActorCriticSpec::reinforce):
   /// 0 = through the dynamics only (the paper), 1 = REINFORCE only.
   double reinforce = 0;
+  /// Weight of hindsight behaviour cloning on real replay (0: off, the paper). The actor also
+  /// maximises the likelihood of the replay's action taken in state t with, as its goal, the
+  /// state k steps later in the same sequence (k uniform in 1..goal_offset): what the recorded
+  /// actions did reach, learned without imagination.
+  double replay_bc = 0;
   learn::OptimConfig td_opt{3e-4, 1e-5, 100, 1e-6};
 };
 

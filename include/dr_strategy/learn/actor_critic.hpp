@@ -92,10 +92,12 @@ class ActorCritic {
   /// t, as ImaginedTrajectory::action) is needed when spec.reinforce > 0. Returns metrics
   /// prefixed with the name. `record`, if given, holds the actor's distribution at the first H
   /// inputs, recorded by act(input, record) during the rollout with gradients on; without it (or
-  /// if it was recorded without gradients) the actor runs again over input[0, H).
+  /// if it was recorded without gradients) the actor runs again over input[0, H). `extra_loss`,
+  /// if defined, is a scalar added to the actor's loss (one optimizer step for both).
   std::map<std::string, double> update(const torch::Tensor& input, const torch::Tensor& reward,
                                        const torch::Tensor& action = torch::Tensor(),
-                                       const ActorRecord* record = nullptr);
+                                       const ActorRecord* record = nullptr,
+                                       const torch::Tensor& extra_loss = torch::Tensor());
 
   /// Mean λ-return of trajectories (no gradients): input [H + 1, N, I], reward [H, N] -> [N].
   torch::Tensor meanReturn(const torch::Tensor& input, const torch::Tensor& reward);
