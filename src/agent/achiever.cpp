@@ -104,6 +104,13 @@ torch::Tensor Achiever::replayCloningLoss(const ImagineBatch& b) {
   // Every state t of the batch with a later one in its sequence; the goal k steps later.
   auto rows = torch::arange(B * T, torch::TensorOptions().dtype(torch::kLong).device(device_))
                   .view({B, T}).slice(1, 0, T - 1).reshape({-1});
+  // Only decisions: where the next action differs from the one that led to the state. The state
+  // knows its own last action, and an action held for several steps (drs collect --repeat) would
+  // otherwise be cloned as "keep doing what you did", without a look at the goal.
+  auto actions = b.action.reshape({B * T, -1});
+  auto changed = (actions.index_select(0, rows + 1) - actions.index_select(0, rows)).abs().amax(-1) > 1e-6;
+  rows = rows.index_select(0, changed.nonzero().squeeze(1));
+  if (rows.numel() == 0) return torch::zeros({}, actions.options());
   auto room = (T - 1 - rows.remainder(T)).clamp_max(K);  // the most steps ahead within the sequence
   auto k = (torch::rand({rows.size(0)}, torch::TensorOptions().device(device_)) * room.to(torch::kFloat))
                .floor().to(torch::kLong).clamp_max(room - 1) + 1;
@@ -111,7 +118,7 @@ torch::Tensor Achiever::replayCloningLoss(const ImagineBatch& b) {
   auto feat = b.rssm.feat(select(b.flat, rows)).detach();
   auto goal = deterGoals() ? b.flat.deter.index_select(0, goal_rows)
                            : b.embed.reshape({B * T, -1}).index_select(0, goal_rows);
-  auto action = b.action.reshape({B * T, -1}).index_select(0, rows + 1);  // action t + 1 is taken in state t
+  auto action = actions.index_select(0, rows + 1);  // action t + 1 is taken in state t
   auto [mu, std] = ac_.actor->rawDist(torch::cat({feat, goal.detach()}, -1));
   return -learn::ActorImpl::logProb(torch::tanh(mu), std, action).mean();
 }

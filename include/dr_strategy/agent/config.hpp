@@ -90,7 +90,8 @@ struct AchieverConfig {
   /// Weight of hindsight behaviour cloning on real replay (0: off, the paper). The actor also
   /// maximises the likelihood of the replay's action taken in state t with, as its goal, the
   /// state k steps later in the same sequence (k uniform in 1..goal_offset): what the recorded
-  /// actions did reach, learned without imagination.
+  /// actions did reach, learned without imagination. Only where the action changes (a decision;
+  /// a held action would be cloned from the state's memory of its last action).
   double replay_bc = 0;
   learn::OptimConfig td_opt{3e-4, 1e-5, 100, 1e-6};
 };
