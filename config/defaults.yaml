@@ -72,6 +72,7 @@ agent:
     reward: temporal_distance    # or cosine (LEXA's alternative) or deter (-L2 to the goal's deter)
     td_replay: false             # also fit the temporal distance on real replay pairs
     condition: embed             # or deter: the goal input of the achiever (replay / G-landmark deter)
+    goal_embed: encoder          # or predicted: a goal's embedding as the embedding head predicts it
     value_grad: true             # false: the achiever learns through its rewards only
     reinforce: 0.0               # share of REINFORCE in its actor gradient (0: dynamics, the paper)
     replay_bc: 0.0               # weight of hindsight behaviour cloning on real replay (0: the paper)

@@ -43,7 +43,7 @@ std::map<std::string, double> Achiever::learn(const ImagineBatch& b, learn::Worl
     gidx = sel.div(T, "floor") * T + (sel.remainder(T) + cfg_.goal_offset).remainder(T);
   else
     gidx = learn::randomIndex(B * T, n, device_);
-  auto goals = b.embed.reshape({-1, E}).index_select(0, gidx);
+  auto goals = goalEmbeddings(b, model, gidx);
   auto goal_deter = b.flat.deter.index_select(0, gidx);  // [n, D]
   auto cond = deterGoals() ? goal_deter : goals;          // the actor's and critic's goal input
   // Pure REINFORCE needs no gradient through the imagination.
@@ -84,12 +84,20 @@ std::map<std::string, double> Achiever::learn(const ImagineBatch& b, learn::Worl
     auto later = pred.slice(0, 1, H + 1), goal = goals.unsqueeze(0).expand({H, n, E});
     reward = td_reward ? -td_->forward(later, goal)
                        : F::cosine_similarity(later, goal, F::CosineSimilarityFuncOptions().dim(-1));
+    if (td_reward) {
+      // Is the reward able to tell? The predicted distance from each start to its own encoder
+      // embedding (0 steps) and to its goal (goal_offset steps, for focused goals), in horizons.
+      torch::NoGradGuard ng;
+      auto own = goalEmbeddings(b, model, sel);
+      m["achiever/td_own"] = td_->forward(pred[0], own).mean().item<double>();
+      m["achiever/td_goal"] = td_->forward(pred[0], goals).mean().item<double>();
+    }
   }
   auto input = torch::cat({traj.feat, cond.unsqueeze(0).expand({H + 1, n, cond.size(1)})}, -1);
   no_grad.reset();
   torch::Tensor bc;
   if (cfg_.replay_bc > 0) {
-    bc = replayCloningLoss(b);
+    bc = replayCloningLoss(b, model);
     m["achiever/bc_nll"] = bc.item<double>();
     bc = cfg_.replay_bc * bc;
   }
@@ -99,7 +107,13 @@ std::map<std::string, double> Achiever::learn(const ImagineBatch& b, learn::Worl
   return m;
 }
 
-torch::Tensor Achiever::replayCloningLoss(const ImagineBatch& b) {
+torch::Tensor Achiever::goalEmbeddings(const ImagineBatch& b, learn::WorldModelImpl& model, const torch::Tensor& idx) {
+  if (!predictedGoals()) return b.embed.reshape({b.B * b.T, -1}).index_select(0, idx);
+  torch::NoGradGuard ng;
+  return model.embed_head->forward(b.rssm.feat(select(b.flat, idx)));
+}
+
+torch::Tensor Achiever::replayCloningLoss(const ImagineBatch& b, learn::WorldModelImpl& model) {
   const std::int64_t B = b.B, T = b.T, K = cfg_.goal_offset;
   // Every state t of the batch with a later one in its sequence; the goal k steps later.
   auto rows = torch::arange(B * T, torch::TensorOptions().dtype(torch::kLong).device(device_))
@@ -116,8 +130,7 @@ torch::Tensor Achiever::replayCloningLoss(const ImagineBatch& b) {
                .floor().to(torch::kLong).clamp_max(room - 1) + 1;
   auto goal_rows = rows + k;
   auto feat = b.rssm.feat(select(b.flat, rows)).detach();
-  auto goal = deterGoals() ? b.flat.deter.index_select(0, goal_rows)
-                           : b.embed.reshape({B * T, -1}).index_select(0, goal_rows);
+  auto goal = deterGoals() ? b.flat.deter.index_select(0, goal_rows) : goalEmbeddings(b, model, goal_rows);
   auto action = actions.index_select(0, rows + 1);  // action t + 1 is taken in state t
   auto [mu, std] = ac_.actor->rawDist(torch::cat({feat, goal.detach()}, -1));
   return -learn::ActorImpl::logProb(torch::tanh(mu), std, action).mean();

@@ -357,6 +357,8 @@ struct Agent::Impl {
       auto first = torch::full({1}, k == 0 ? 1.0f : 0.0f, torch::TensorOptions().device(device));
       s = rssm().obsStep(s, zero, goal_embed, first, false).post;
     }
+    // achiever.goal_embed: predicted: the goal as the embedding head sees its posterior state.
+    if (achiever->predictedGoals()) goal_embed = wm->model()->embed_head->forward(rssm().feat(s));
     goal_cond = achiever->deterGoals() ? s.deter : goal_embed;
     strategy.beginGoal(static_cast<int>(landmarks->assign(s.deter).item<int64_t>()), achiever_only);
   }

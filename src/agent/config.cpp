@@ -106,7 +106,7 @@ AgentConfig parseAgent(const YamlField& f) {
   if (f.has("achiever")) {
     YamlField g = f["achiever"];
     g.onlyKeys({"goal_offset", "focused", "td_layers", "td_units", "positives", "negatives", "reward",
-                "td_replay", "condition", "value_grad", "reinforce", "replay_bc", "td_opt"});
+                "td_replay", "condition", "goal_embed", "value_grad", "reinforce", "replay_bc", "td_opt"});
     readPos(g, "goal_offset", c.achiever.goal_offset);
     read(g, "focused", c.achiever.focused);
     readPos(g, "td_layers", c.achiever.td_layers);
@@ -123,6 +123,9 @@ AgentConfig parseAgent(const YamlField& f) {
     readNum(g, "replay_bc", c.achiever.replay_bc, 0, 1e6);
     if (c.achiever.condition != "embed" && c.achiever.condition != "deter")
       g["condition"].fail("expected embed or deter");
+    read(g, "goal_embed", c.achiever.goal_embed);
+    if (c.achiever.goal_embed != "encoder" && c.achiever.goal_embed != "predicted")
+      g["goal_embed"].fail("expected encoder or predicted");
     readOpt(g, "td_opt", c.achiever.td_opt);
   }
   if (f.has("strategy")) {
@@ -235,6 +238,7 @@ YAML::Node toYaml(const AgentConfig& c) {
   ach["reward"] = c.achiever.reward;
   ach["td_replay"] = c.achiever.td_replay;
   ach["condition"] = c.achiever.condition;
+  ach["goal_embed"] = c.achiever.goal_embed;
   ach["value_grad"] = c.achiever.value_grad;
   ach["reinforce"] = c.achiever.reinforce;
   ach["replay_bc"] = c.achiever.replay_bc;

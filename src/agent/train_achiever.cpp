@@ -153,7 +153,7 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
     j["within"] = r.withinShares();
     j["mean_closest"] = r.meanClosest();
     for (const char* k : {"achiever/return", "achiever/progress", "achiever/replay_progress", "achiever/bc_nll",
-                          "temporal_distance/loss"})
+                          "achiever/td_own", "achiever/td_goal", "temporal_distance/loss"})
       if (last.count(k) && std::isfinite(last[k])) j[k] = last[k];
     log << j.dump() << "\n";
     log.flush();
@@ -186,6 +186,7 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
       << " replay progress " << fmt(last.count("achiever/replay_progress") ? last["achiever/replay_progress"] : NAN)
       << " td " << fmt(last["temporal_distance/loss"]);
     if (last.count("achiever/bc_nll")) x << " bc nll " << fmt(last["achiever/bc_nll"]);
+    if (last.count("achiever/td_own")) x << " td own/goal " << fmt(last["achiever/td_own"]) << "/" << fmt(last["achiever/td_goal"]);
     progress.update(static_cast<std::uint64_t>(agent.updates() - start_updates), x.str());
     if (agent.updates() % o.eval_every == 0 && agent.updates() < o.updates) {
       evaluateNow(false);

@@ -79,7 +79,8 @@ TEST(Agent, AchieverRewardOptionsGiveFiniteUpdates) {
   const std::vector<std::vector<std::string>> variants = {{"agent.achiever.reward=cosine"},
                                                           {"agent.achiever.reward=deter"},
                                                           {"agent.achiever.reinforce=0.5"},
-                                                          {"agent.achiever.reinforce=1", "agent.achiever.reward=deter"}};
+                                                          {"agent.achiever.reinforce=1", "agent.achiever.reward=deter"},
+                                                          {"agent.achiever.goal_embed=predicted"}};
   for (const auto& v : variants) {
     auto [run, cfg] = tiny(v);
     const std::string r = v.back();
@@ -87,9 +88,11 @@ TEST(Agent, AchieverRewardOptionsGiveFiniteUpdates) {
     Metrics m = agent.update(replay);
     for (const char* k : {"achiever/actor_loss", "achiever/reward", "achiever/progress", "temporal_distance/loss"})
       EXPECT_TRUE(std::isfinite(m[k])) << r << " " << k;
+    if (m.count("achiever/td_own")) EXPECT_TRUE(std::isfinite(m["achiever/td_own"] + m["achiever/td_goal"])) << r;
   }
   EXPECT_THROW(tiny({"agent.achiever.reward=distance"}), ConfigError);
   EXPECT_THROW(tiny({"agent.achiever.reinforce=2"}), ConfigError);
+  EXPECT_THROW(tiny({"agent.achiever.goal_embed=decoder"}), ConfigError);
 }
 
 TEST(Agent, SameSeedSameUpdatesAndActions) {

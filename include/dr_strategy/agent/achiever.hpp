@@ -27,6 +27,9 @@ class Achiever {
   Achiever(const AgentConfig& cfg, learn::ActorCriticSpec spec, learn::TemporalDistance td, torch::Device device);
   /// True if the goal input is the goal's deter (achiever.condition: deter), else its embedding.
   bool deterGoals() const { return cfg_.condition == "deter"; }
+  /// True if a goal's embedding is the embedding head's prediction from its posterior state
+  /// (achiever.goal_embed: predicted), else the encoder's embedding of its image.
+  bool predictedGoals() const { return cfg_.goal_embed == "predicted"; }
   /// One actor-critic update from `b`'s starts; `model` gives the embedding head. Draws from a
   /// generator seeded with `seed`. Keeps the imagined embeddings for learnTemporalDistance().
   /// Metrics "achiever/...".
@@ -50,7 +53,9 @@ class Achiever {
  private:
   /// Hindsight behaviour cloning (achiever.replay_bc): minus the mean log-likelihood of the
   /// replay's actions towards the states they reached 1..goal_offset steps later.
-  torch::Tensor replayCloningLoss(const ImagineBatch& b);
+  torch::Tensor replayCloningLoss(const ImagineBatch& b, learn::WorldModelImpl& model);
+  /// The goal embeddings [k, E] of the batch's flattened states `idx` (achiever.goal_embed).
+  torch::Tensor goalEmbeddings(const ImagineBatch& b, learn::WorldModelImpl& model, const torch::Tensor& idx);
 
   AchieverConfig cfg_;
   torch::Device device_;

@@ -82,6 +82,11 @@ struct AchieverConfig {
   /// "deter" (the goal's deter: in training its replay posterior, at test time the G-landmark
   /// deter that picks the goal's landmark).
   std::string condition = "embed";
+  /// A goal's embedding, in the reward and as the actor's input: "encoder" (the paper: the
+  /// encoder's embedding of its image) or "predicted" (the embedding head's prediction from its
+  /// posterior state: the kind of vector the temporal distance is trained on, imagined states'
+  /// embedding-head predictions).
+  std::string goal_embed = "encoder";
   /// false: the achiever alone learns through its rewards only (actor_critic.value_grad for all).
   bool value_grad = true;
   /// Share of REINFORCE in the achiever's actor gradient (learn::ActorCriticSpec::reinforce):
