@@ -20,7 +20,7 @@ world_model:
 
 replay:
   capacity: 1000000
-  chunk: 1000
+  chunk: 1000          # steps per replay chunk file (RUN/replay/), for drs train, train-wm and the trainer node
 
 train_wm:
   log_every: 10
@@ -91,5 +91,4 @@ agent:
     checkpoint_every: 25000
     checkpoint_seconds: 60     # also every minute of wall time: a kill -9 loses about a minute at most
     eval_trials: 0             # 0: the world's (3; kitchen 10)
-    replay_chunk: 1000
     fidelity_every: 25000     # frames between imagination-fidelity measurements (0: none)

@@ -52,5 +52,4 @@ agent:
     seed_frames: 200
     checkpoint_every: 1000
     eval_trials: 1
-    replay_chunk: 500
     fidelity_every: 0  # frames between imagination-fidelity measurements (0: none)

@@ -406,6 +406,7 @@ struct Agent::Impl {
     learn::CheckpointReader r(path);
     if (r.text("format") != kFormat) throw DataError(path + ": not a dr_strategy agent checkpoint");
     YamlField stored = YamlField::parse(r.text("config"), path + " (stored config)");
+    learn::moveRenamedFields(stored.node(), path + " (stored config)", nullptr);  // older checkpoints
     auto diff = learn::architectureDiff(learn::parseWorldModel(stored["world_model"]), run.world_model);
     auto adiff = agentArchitectureDiff(parseAgent(stored["agent"]), cfg);
     diff.insert(diff.end(), adiff.begin(), adiff.end());

@@ -140,14 +140,13 @@ AgentConfig parseAgent(const YamlField& f) {
   if (f.has("train")) {
     YamlField g = f["train"];
     g.onlyKeys({"seed_frames", "train_every", "eval_every", "checkpoint_every", "checkpoint_seconds", "eval_trials",
-                "replay_chunk", "fidelity_every"});
+                "fidelity_every"});  // replay_chunk is replay.chunk now (learn::moveRenamedFields)
     readNonNeg(g, "seed_frames", c.train.seed_frames);
     readPos(g, "train_every", c.train.train_every);
     readNonNeg(g, "eval_every", c.train.eval_every);
     readPos(g, "checkpoint_every", c.train.checkpoint_every);
     readNum(g, "checkpoint_seconds", c.train.checkpoint_seconds, 0, 1e9);
     readNonNeg(g, "eval_trials", c.train.eval_trials);
-    readPos(g, "replay_chunk", c.train.replay_chunk);
     readNonNeg(g, "fidelity_every", c.train.fidelity_every);
   }
   if (f.has("kind")) applyKind(c, f["kind"].as<std::string>());
@@ -256,7 +255,6 @@ YAML::Node toYaml(const AgentConfig& c) {
   tr["fidelity_every"] = c.train.fidelity_every;
   tr["checkpoint_seconds"] = c.train.checkpoint_seconds;
   tr["eval_trials"] = c.train.eval_trials;
-  tr["replay_chunk"] = c.train.replay_chunk;
   n["train"] = tr;
   return n;
 }

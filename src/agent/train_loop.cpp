@@ -92,7 +92,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   rc.capacity = run.replay.capacity;
   rc.image_size = run.world_model.image_size;
   rc.action_dim = env->actionDim();
-  rc.chunk = static_cast<std::uint64_t>(cfg.train.replay_chunk);
+  rc.chunk = run.replay.chunk;
   rc.state_dim = static_cast<int>(stateVector(env->state()).size());
   ReplayBuffer replay(rc);
   RunState identity;

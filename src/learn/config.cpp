@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
 #include <set>
 #include <sstream>
 
@@ -60,7 +61,58 @@ void fillMissing(YAML::Node node, const YAML::Node& defaults) {
   }
 }
 
+// Fields renamed since runs were first stored: {old path, new path}.
+struct Rename {
+  std::vector<std::string> from, to;
+};
+const std::vector<Rename>& renames() {
+  static const std::vector<Rename> r{{{"agent", "train", "replay_chunk"}, {"replay", "chunk"}}};
+  return r;
+}
+
+std::string dotted(const std::vector<std::string>& keys) {
+  std::string s;
+  for (const auto& k : keys) s += (s.empty() ? "" : ".") + k;
+  return s;
+}
+
+// The node at `keys` under `node`, or an undefined node (never inserts).
+YAML::Node find(const YAML::Node& node, const std::vector<std::string>& keys) {
+  YAML::Node n = node;
+  for (const auto& k : keys) {
+    const YAML::Node& at = n;  // const: looking does not insert
+    if (!at.IsMap() || !at[k].IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
+    n.reset(at[k]);
+  }
+  return n;
+}
+
 }  // namespace
+
+void moveRenamedFields(YAML::Node root, const std::string& where, std::ostream* log) {
+  if (!root.IsMap()) return;
+  for (const auto& r : renames()) {
+    const YAML::Node old_value = find(root, r.from);
+    if (!old_value.IsDefined()) continue;
+    const YAML::Node new_value = find(root, r.to);
+    if (new_value.IsDefined() && text(new_value) != text(old_value))
+      throw ConfigError(where, dotted(r.from) + " (" + text(old_value) + ") and " + dotted(r.to) + " (" +
+                                   text(new_value) + ") disagree; " + dotted(r.to) +
+                                   " is the one field now: delete " + dotted(r.from) +
+                                   " and keep the value the run should use in " + dotted(r.to));
+    if (log)
+      *log << "warning: " << where << ": " << dotted(r.from) << " is deprecated, read as " << dotted(r.to) << " ("
+           << text(old_value) << ")" << std::endl;
+    YAML::Node parent = root;
+    for (std::size_t i = 0; i + 1 < r.to.size(); ++i) {
+      if (!parent[r.to[i]].IsDefined()) parent[r.to[i]] = YAML::Node(YAML::NodeType::Map);
+      parent.reset(parent[r.to[i]]);
+    }
+    parent[r.to.back()] = YAML::Clone(old_value);
+    YAML::Node old_parent = find(root, std::vector<std::string>(r.from.begin(), r.from.end() - 1));
+    old_parent.remove(r.from.back());
+  }
+}
 
 int WorldModelConfig::encoderOutSide() const {
   int s = image_size;
@@ -254,11 +306,16 @@ RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::
     if (!root.IsMap()) file.fail("expected a map of fields (an empty preset is {})");
     fillMissing(root, YamlField::loadFile(base.string()).node());
   }
+  moveRenamedFields(root, path, &std::cerr);  // a run stored before a rename
   fillMissing(root, defaults);
   for (const auto& o : overrides) {
     auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0)
       throw ConfigError(path, "override '" + o + "' is not of the form a.b.c=value");
+    for (const auto& r : renames())
+      if (o.substr(0, eq) == dotted(r.from))
+        throw ConfigError(path, "override " + dotted(r.from) + " is now " + dotted(r.to) + " (--set " +
+                                    dotted(r.to) + "=" + o.substr(eq + 1) + ")");
     std::vector<std::string> keys;
     std::stringstream ss(o.substr(0, eq));
     for (std::string k; std::getline(ss, k, '.');) keys.push_back(k);

@@ -79,7 +79,7 @@ void TrainerNode::open(int action_dim, int state_dim, const std::string& world) 
   rc.capacity = run.replay.capacity;
   rc.image_size = run.world_model.image_size;
   rc.action_dim = run.world_model.action_dim;
-  rc.chunk = std::min<std::uint64_t>(rc.capacity, static_cast<std::uint64_t>(ac.train.replay_chunk));
+  rc.chunk = run.replay.chunk;
   // Ground truth (diagnostics only): as the run's replay chunks keep it, else as the messages do.
   int image_size = 0, chunk_action_dim = 0, chunk_state_dim = 0;
   rc.state_dim = resume && ReplayBuffer::probe(run_dir_->files().replayDir(), &image_size, &chunk_action_dim,

@@ -14,7 +14,7 @@ FRAMES=600     # target of the kill -9 sessions
 ENDLESS=1000000  # target of the SIGINT / SIGTERM sessions: they must still be running when signalled
 # The frame target is not part of a run's identity, so each session may set its own.
 cmd() { CMD=("$DRS" train --world four_rooms --preset tiny --frames "$1" --seed 1 --out "$RUN" --threads 1 --no-eval
-     --set agent.train.seed_frames=300 --set agent.train.checkpoint_every=$EVERY --set agent.train.replay_chunk=20); }
+     --set agent.train.seed_frames=300 --set agent.train.checkpoint_every=$EVERY --set replay.chunk=20); }
 cmd "$FRAMES"
 RANDOM=$$
 fail() { echo "FAIL: $*"; exit 1; }

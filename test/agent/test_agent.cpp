@@ -12,6 +12,7 @@
 
 #include "dr_strategy/agent/agent.hpp"
 #include "dr_strategy/agent/landmark_poses.hpp"
+#include "dr_strategy/agent/run_dir.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/learn/checkpoint.hpp"
 #include "dr_strategy/learn/wm_trainer.hpp"
@@ -391,6 +392,21 @@ TEST(Agent, RefusesTheTwoFrameEncoderWithTheReason) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("encoder.frames"), std::string::npos) << e.what();
   }
+}
+
+TEST(Agent, StoredConfigWithTheOldReplayChunkFieldLoadsWithItsValue) {
+  // A run directory's config.yaml from before replay.chunk was the one field.
+  YAML::Node doc = YAML::Clone(tiny().first.root);
+  doc["agent"]["train"]["replay_chunk"] = doc["replay"]["chunk"].as<int>();
+  const std::string path = ::testing::TempDir() + "/old_agent_config.yaml";
+  {
+    std::ofstream f(path);
+    f << YAML::Dump(doc);
+  }
+  auto [run, cfg] = storedConfigs(path, {"replay.chunk=30"});
+  EXPECT_EQ(run.replay.chunk, 30u);
+  EXPECT_EQ(storedConfigs(path).first.replay.chunk, tiny().first.replay.chunk);
+  EXPECT_FALSE(toYaml(cfg)["train"]["replay_chunk"].IsDefined());
 }
 
 TEST(LandmarkPoses, MeansSurviveASaveAndBadFilesAreRefused) {

@@ -108,6 +108,51 @@ TEST(Config, DefaultsFillFieldsAStoredConfigLacks) {
   EXPECT_THROW(loadRunConfig(path, {"world_model.embed_head.gard=true"}, defaults), ConfigError);
 }
 
+TEST(Config, OldReplayChunkFieldLoadsAsReplayChunk) {
+  // Runs stored before replay.chunk became the one field kept the agent's in agent.train.replay_chunk.
+  YAML::Node doc = YAML::Clone(loadRunConfig(test::presetPath("tiny")).root);
+  ASSERT_FALSE(doc["agent"]["train"]["replay_chunk"].IsDefined());
+  doc["agent"]["train"]["replay_chunk"] = 250;
+  doc["replay"].remove("chunk");
+  const std::string path = ::testing::TempDir() + "/old_replay_chunk.yaml";
+  auto write = [&] {
+    std::ofstream f(path);
+    f << YAML::Dump(doc);
+  };
+  write();
+  auto c = loadRunConfig(path);
+  EXPECT_EQ(c.replay.chunk, 250u);
+  EXPECT_FALSE(c.root["agent"]["train"]["replay_chunk"].IsDefined());  // saved configs use the new field
+  EXPECT_EQ(c.root["replay"]["chunk"].as<int>(), 250);
+  {
+    std::ofstream f(path);
+    f << dumpRunConfig(c);
+  }
+  EXPECT_EQ(loadRunConfig(path).replay.chunk, 250u);  // as a run saves it again
+  // Both fields, the same value (as the old presets had them): loads.
+  doc["replay"]["chunk"] = 250;
+  write();
+  EXPECT_EQ(loadRunConfig(path).replay.chunk, 250u);
+  // Both fields, two values: which one the run used is unknown, so it is refused naming both.
+  doc["replay"]["chunk"] = 500;
+  write();
+  try {
+    loadRunConfig(path);
+    ADD_FAILURE() << "disagreeing replay chunk fields were accepted";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("agent.train.replay_chunk (250)"), std::string::npos) << m;
+    EXPECT_NE(m.find("replay.chunk (500)"), std::string::npos) << m;
+  }
+  // The old name as an override says the new one.
+  try {
+    loadRunConfig(test::presetPath("tiny"), {"agent.train.replay_chunk=20"});
+    ADD_FAILURE() << "the old field was accepted as an override";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set replay.chunk=20"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Config, DecoderThatDoesNotFitTheImageIsRefused) {
   EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {"world_model.decoder.kernels=[5, 6]"}), ConfigError);
   EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {"world_model.decoder.kind=deconv"}), ConfigError);

@@ -110,7 +110,6 @@ struct TrainConfig {
   int checkpoint_every = 25000;   ///< frames between checkpoints
   double checkpoint_seconds = 60; ///< also checkpoint when this much wall time passed (0: off)
   int eval_trials = 0;            ///< trials per goal (0 = the world's)
-  int replay_chunk = 1000;        ///< steps per replay chunk file in the run directory
   /// Frames between world-model fidelity measurements into metrics.jsonl (0 = none): the newest
   /// replay steps imagined under their actions, poses read by a probe over the rest.
   int fidelity_every = 0;

@@ -2,6 +2,7 @@
 // Configuration of the learning code, read from the presets in config/ (paper, cpu, tiny).
 // Torch-free so that tools and nodes can read and print configs cheaply.
 #include <cstdint>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -159,6 +160,11 @@ std::string resolvePresetPath(const std::string& name_or_path);
 /// stored before a field existed can still override it (pass the values a missing field takes).
 RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::string>& overrides = {},
                         const YAML::Node& defaults = YAML::Node());
+/// Moves fields renamed since older runs were stored to their new place in `root` (a whole run
+/// config; today only agent.train.replay_chunk -> replay.chunk), one warning line per moved field
+/// on `log` (null: quiet). Throws ConfigError naming `where` if the old and the new field are both
+/// present and disagree. loadRunConfig applies it before defaults and overrides.
+void moveRenamedFields(YAML::Node root, const std::string& where, std::ostream* log);
 /// Parses the world_model section; unknown fields throw.
 WorldModelConfig parseWorldModel(const YamlField& node);
 /// The world_model section as YAML (every field, including action_dim).
