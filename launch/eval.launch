@@ -4,8 +4,8 @@
 <launch>
   <arg name="world" default="four_rooms"/>
   <arg name="run" doc="run directory with config.yaml and checkpoint.pt"/>
-  <arg name="preset" default="cpu" doc="only picks the camera size"/>
-  <arg name="image_size" default="$(eval {'tiny': 16, 'cpu': 32, 'paper': 64}.get(arg('preset'), 64))"/>
+  <arg name="preset" default="" doc="unused: the camera size is the run's (kept for older command lines)"/>
+  <arg name="image_size" default="0" doc="camera size (0: world_model.image_size of the config the run uses, from drs config): RUN/config.yaml's"/>
   <arg name="trials" default="0" doc="trials per goal (0: the world's)"/>
   <arg name="max_steps" default="0" doc="steps per trial (0: the world's limit)"/>
   <arg name="starts" default="world" doc="world: the world's start; near:R: R units from each goal, achiever only"/>

@@ -20,7 +20,7 @@
   <arg name="actor_threads" default="1" doc="each actor's torch threads"/>
   <arg name="checkpoint_every" default="200" doc="trainer updates between checkpoints (also every checkpoint_seconds)"/>
   <arg name="set" default="" doc="space-separated preset overrides a.b=value (trainer and actors)"/>
-  <arg name="image_size" default="$(eval {'tiny': 16, 'cpu': 32, 'paper': 64}.get(arg('preset'), 64))" doc="camera size = the preset's world_model.image_size"/>
+  <arg name="image_size" default="0" doc="camera size (0: world_model.image_size of the config the run uses, from drs config): each actor's, the stored one when resuming RUN/actorI, else the preset's"/>
 
   <node if="$(arg trainer)" pkg="dr_strategy" type="trainer" name="trainer" output="screen" required="true">
     <param name="live" value="true"/>

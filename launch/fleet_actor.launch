@@ -20,7 +20,9 @@
     <remap from="checkpoint" to="/checkpoint"/>
     <node pkg="dr_strategy" type="simulator" name="simulator" output="log">
       <param name="world" value="$(arg world)"/>
-      <param name="image_size" value="$(arg image_size)"/>
+      <param if="$(eval arg('image_size') != 0)" name="image_size" value="$(arg image_size)"/>
+      <param unless="$(eval arg('image_size') != 0)" name="image_size" type="int"
+             command="$(find dr_strategy)/drs config --run $(arg run)/actor$(arg index) --preset $(arg preset) --sets '$(arg set)' --get world_model.image_size"/>
       <param name="seed" value="$(eval arg('seed') + arg('index'))"/>
       <param name="publish_clock" value="false"/>
       <param name="odom_frame" value="actor$(arg index)/odom"/>

@@ -3,8 +3,8 @@
 <launch>
   <arg name="world" default="four_rooms"/>
   <arg name="run" doc="run directory with config.yaml and checkpoint.pt"/>
-  <arg name="preset" default="cpu" doc="only picks the camera size (the run's own config is used)"/>
-  <arg name="image_size" default="$(eval {'tiny': 16, 'cpu': 32, 'paper': 64}.get(arg('preset'), 64))"/>
+  <arg name="preset" default="" doc="unused: the camera size is the run's (kept for older command lines)"/>
+  <arg name="image_size" default="0" doc="camera size (0: world_model.image_size of the config the run uses, from drs config): RUN/config.yaml's"/>
   <arg name="threads" default="0"/>
   <arg name="max_steps" default="0" doc="default goal step limit (0: the world's)"/>
   <arg name="reach_distance" default="0.1" doc="'reached' below this predicted temporal distance"/>
@@ -14,7 +14,9 @@
 
   <node if="$(arg simulator)" pkg="dr_strategy" type="simulator" name="simulator" output="log" required="$(arg required)">
     <param name="world" value="$(arg world)"/>
-    <param name="image_size" value="$(arg image_size)"/>
+    <param if="$(eval arg('image_size') != 0)" name="image_size" value="$(arg image_size)"/>
+    <param unless="$(eval arg('image_size') != 0)" name="image_size" type="int"
+           command="$(find dr_strategy)/drs config --run $(arg run) --get world_model.image_size"/>
   </node>
   <node pkg="dr_strategy" type="dr_strategy" name="dr_strategy" output="screen" required="$(arg required)">
     <param name="mode" value="serve"/>

@@ -12,7 +12,7 @@
   <arg name="threads" default="0" doc="torch threads (0: the preset's)"/>
   <arg name="set" default="" doc="space-separated preset overrides a.b=value"/>
   <arg name="run" default="$(env HOME)/.ros/dr_strategy/runs/$(arg world)_$(arg agent)_$(arg preset)_s$(arg seed)" doc="run directory"/>
-  <arg name="image_size" default="$(eval {'tiny': 16, 'cpu': 32, 'paper': 64}.get(arg('preset'), 64))" doc="camera size = the preset's world_model.image_size"/>
+  <arg name="image_size" default="0" doc="camera size (0: world_model.image_size of the config the run uses, from drs config): the stored one when resuming RUN, else the preset's"/>
   <arg name="record" default="false" doc="rosbag record the experience topic to the bag arg"/>
   <arg name="bag" default="$(arg run)/experience.bag"/>
   <arg name="bag_dir" default="$(eval arg('bag').rsplit('/', 1)[0])"/>
@@ -22,7 +22,9 @@
   <!-- Not required: dr_strategy shuts the others down when it is done or fails. -->
   <node pkg="dr_strategy" type="simulator" name="simulator" output="log">
     <param name="world" value="$(arg world)"/>
-    <param name="image_size" value="$(arg image_size)"/>
+    <param if="$(eval arg('image_size') != 0)" name="image_size" value="$(arg image_size)"/>
+    <param unless="$(eval arg('image_size') != 0)" name="image_size" type="int"
+           command="$(find dr_strategy)/drs config --run $(arg run) --preset $(arg preset) --sets '$(arg set)' --get world_model.image_size"/>
     <param name="seed" value="$(arg seed)"/>
   </node>
   <node pkg="dr_strategy" type="dr_strategy" name="dr_strategy" output="screen">

@@ -1,9 +1,12 @@
-// drs train / eval / bench agent: the agent's training loop, evaluation and update benchmark.
+// drs train / eval / train-achiever / config / bench agent: the agent's training loop, evaluation, the
+// config a run uses and the update benchmark.
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <random>
+#include <sstream>
 
 #include "args.hpp"
 #include "commands_agent.hpp"
@@ -85,6 +88,48 @@ int cmdTrainAchiever(const std::vector<std::string>& argv) {
   o.threads = static_cast<int>(a.integer("threads", 0));
   o.overrides = a.list("set");
   return agent::trainAchiever(o, std::cout);
+}
+
+int cmdConfig(const std::vector<std::string>& argv) {
+  Args a(argv, {"run", "preset", "set", "sets", "get"});
+  if (!a.has("run") && !a.has("preset")) throw std::invalid_argument("give --run RUN, --preset P or both");
+  std::vector<std::string> overrides = a.list("set");
+  std::istringstream words(a.str("sets", ""));  // the launch files' `set`, as the nodes' ~set
+  for (std::string w; words >> w;) overrides.push_back(w);
+  std::pair<learn::RunConfig, agent::AgentConfig> c;
+  if (!a.has("preset")) {
+    const RunDirectory files(a.str("run"));
+    if (!std::filesystem::exists(files.configPath()))
+      throw DataError(a.str("run") + ": no config.yaml (not a run directory?)");
+    c = agent::storedConfigs(files.configPath(), overrides);
+  } else {
+    agent::RunSpec spec;
+    spec.preset = a.str("preset");
+    spec.overrides = overrides;
+    c = agent::runDirConfigs(a.str("run", ""), spec);
+  }
+  // The config as a run saves it (Agent's config.yaml): the merged document, sections parsed.
+  YAML::Node root = YAML::Clone(c.first.root);
+  root["seed"] = c.first.seed;
+  root["world_model"] = learn::toYaml(c.first.world_model);
+  root["agent"] = agent::toYaml(c.second);
+  YAML::Node n = root;
+  if (a.has("get")) {
+    std::stringstream path(a.str("get"));
+    for (std::string k; std::getline(path, k, '.');) {
+      const YAML::Node& at = n;
+      if (!at.IsMap() || !at[k].IsDefined()) throw std::invalid_argument("--get " + a.str("get") + ": no such field");
+      n.reset(at[k]);
+    }
+  }
+  if (n.IsScalar()) {
+    std::cout << n.as<std::string>() << "\n";
+  } else {
+    YAML::Emitter e;
+    e << n;
+    std::cout << e.c_str() << "\n";
+  }
+  return 0;
 }
 
 int cmdBenchAgent(const std::vector<std::string>& argv) {

@@ -11,6 +11,8 @@ int cmdTrain(const std::vector<std::string>& args);
 int cmdEval(const std::vector<std::string>& args);
 /// drs train-achiever --wm WM_RUN --out RUN [--data DIR] [--world W] [--updates N] [--eval-every N] ...
 int cmdTrainAchiever(const std::vector<std::string>& args);
+/// drs config [--run RUN] [--preset P] [--set a.b=v]... [--sets "a.b=v c.d=w"] [--get a.b.c]
+int cmdConfig(const std::vector<std::string>& args);
 /// drs bench agent [--preset P] [--updates N] [--warmup N] [--threads T] [--set a.b=v]...
 int cmdBenchAgent(const std::vector<std::string>& args);
 
@@ -24,6 +26,7 @@ inline bool dispatchAgent(const std::string& cmd, const std::vector<std::string>
   else if (cmd == "train-achiever") rc = cmdTrainAchiever(args);
   else if (cmd == "bench agent") rc = cmdBenchAgent(args);
   else if (cmd == "fidelity") rc = cmdFidelity(args);
+  else if (cmd == "config") rc = cmdConfig(args);
   else return false;
   return true;
 }
@@ -46,5 +49,9 @@ inline bool dispatchAgent(const std::string& cmd, const std::vector<std::string>
   "        the achiever alone on a frozen train-wm world model; near-start evaluations as it learns\n" \
   "  fidelity --run RUN [--data DIR] [--probe-data DIR] [--out DIR] [--context 5] [--sample]\n"   \
   "        imagination fidelity in world units (pose error, share of the true move, image MSE)\n" \
+  "  config [--run RUN] [--preset P] [--set a.b=v]... [--sets WORDS] [--get a.b.c]\n"           \
+  "        the config a run uses, as RUN/config.yaml holds it, or one field of it: RUN's stored\n"   \
+  "        config; with --preset, RUN's if it can be resumed, else the preset's (as drs train);\n"   \
+  "        --sets: space-separated overrides in one argument (the launch files' set)\n"            \
   "  bench agent [--preset cpu] [--updates 10] [--warmup 2] [--threads 2] [--set a.b=v]... [--trace F]\n" \
   "        seconds per full update (all modules) on synthetic data; last line s_per_update=<median>\n"
