@@ -92,22 +92,17 @@ set_target_properties(drs_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(drs_sim PUBLIC DRS_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
 
 # ---- learn + agent (libtorch); defined in their own file ----
-include(${PROJECT_SOURCE_DIR}/cmake/learn.cmake OPTIONAL)
+include(${PROJECT_SOURCE_DIR}/cmake/learn.cmake)
 include(${PROJECT_SOURCE_DIR}/cmake/agent.cmake)
 
-# ---- drs: the ROS-free command-line tool ----
-add_executable(drs src/tools/drs.cpp src/tools/cmd_render.cpp src/tools/cmd_bench_sim.cpp src/tools/cmd_replay.cpp src/tools/cmd_plot.cpp
-  ${DRS_TOOL_EXTRA_SOURCES})
+# ---- drs: the ROS-free command-line tool (src/tools/) ----
+# Commands of core + sim (commands.hpp), of learn (commands_learn.hpp: collect, train-wm, bench
+# wm; torch behind learn/wm_tools.hpp) and of the agent (commands_agent.hpp).
+add_executable(drs src/tools/drs.cpp src/tools/cmd_render.cpp src/tools/cmd_bench_sim.cpp src/tools/cmd_replay.cpp
+  src/tools/cmd_plot.cpp src/tools/cmd_collect.cpp src/tools/cmd_train_wm.cpp src/tools/cmd_bench_wm.cpp
+  src/tools/cmd_agent.cpp src/tools/cmd_fidelity.cpp)
 target_compile_options(drs PRIVATE ${DRS_WARN})
-target_link_libraries(drs PRIVATE drs_sim ${DRS_TOOL_EXTRA_LIBS})
-if(DRS_TOOL_EXTRA_SOURCES)
-  # cmake/learn.cmake adds commands declared in src/tools/commands_learn.hpp: it must define
-  # DRS_LEARN_USAGE (a string literal) and bool dispatchLearn(cmd, args, int& rc).
-  target_compile_definitions(drs PRIVATE DRS_WITH_LEARN)
-endif()
-if(DRS_WITH_AGENT)
-  target_compile_definitions(drs PRIVATE DRS_WITH_AGENT)
-endif()
+target_link_libraries(drs PRIVATE drs_sim drs_learn drs_train)
 
 # ---- node layer: ROS conversions and nodes ----
 # drs_node_common: message conversions (core only); drs_node_sim: the simulator node (sim, never
@@ -134,21 +129,19 @@ target_compile_options(eval_goals PRIVATE ${DRS_WARN})
 target_link_libraries(eval_goals PRIVATE drs_node_common drs_sim)
 list(APPEND DRS_NODE_TARGETS simulator save_goals eval_goals)
 
-if(TARGET drs_agent)
-  add_library(drs_node_agent src/node/agent_node.cpp src/node/agent_node_params.cpp src/node/agent_viz.cpp
-    src/node/trainer_node.cpp src/node/bag_reader.cpp)
-  target_compile_options(drs_node_agent PRIVATE ${DRS_WARN})
-  target_link_libraries(drs_node_agent PUBLIC drs_node_common drs_agent)
-  add_executable(dr_strategy_node src/node/agent_main.cpp)
-  set_target_properties(dr_strategy_node PROPERTIES OUTPUT_NAME dr_strategy)
-  target_link_libraries(dr_strategy_node PRIVATE drs_node_agent)
-  add_executable(trainer src/node/trainer_main.cpp)
-  target_link_libraries(trainer PRIVATE drs_node_agent)
-  add_executable(bench_reach bench/bench_reach.cpp)
-  target_compile_options(bench_reach PRIVATE ${DRS_WARN})
-  target_link_libraries(bench_reach PRIVATE drs_node_agent drs_sim)
-  list(APPEND DRS_NODE_TARGETS drs_node_agent dr_strategy_node trainer)
-endif()
+add_library(drs_node_agent src/node/agent_node.cpp src/node/agent_node_params.cpp src/node/agent_viz.cpp
+  src/node/trainer_node.cpp src/node/bag_reader.cpp)
+target_compile_options(drs_node_agent PRIVATE ${DRS_WARN})
+target_link_libraries(drs_node_agent PUBLIC drs_node_common drs_agent)
+add_executable(dr_strategy_node src/node/agent_main.cpp)
+set_target_properties(dr_strategy_node PROPERTIES OUTPUT_NAME dr_strategy)
+target_link_libraries(dr_strategy_node PRIVATE drs_node_agent)
+add_executable(trainer src/node/trainer_main.cpp)
+target_link_libraries(trainer PRIVATE drs_node_agent)
+add_executable(bench_reach bench/bench_reach.cpp)
+target_compile_options(bench_reach PRIVATE ${DRS_WARN})
+target_link_libraries(bench_reach PRIVATE drs_node_agent drs_sim)
+list(APPEND DRS_NODE_TARGETS drs_node_agent dr_strategy_node trainer)
 
 add_executable(bench_step_service bench/bench_step_service.cpp)
 target_link_libraries(bench_step_service PRIVATE ${catkin_LIBRARIES})
@@ -175,21 +168,16 @@ if(CATKIN_ENABLE_TESTING)
   drs_gtest(test_core test/core/test_image.cpp test/core/test_yaml_util.cpp test/core/test_progress.cpp
     test/core/test_eval_report.cpp test/core/test_process.cpp test/core/test_curves.cpp)
   target_link_libraries(test_core PRIVATE drs_core)
+  drs_gtest(test_replay test/core/test_replay.cpp test/core/test_run_dir.cpp)
+  target_link_libraries(test_replay PRIVATE drs_core)
   drs_gtest(test_sim test/sim/test_world_spec.cpp test/sim/test_rooms.cpp test/sim/test_maze.cpp
             test/sim/test_renderer.cpp test/sim/test_kitchen.cpp)
   target_link_libraries(test_sim PRIVATE drs_sim)
-  if(COMMAND drs_learn_tests)
-    drs_learn_tests()
-  endif()
-  if(COMMAND drs_agent_tests)
-    drs_agent_tests()
-  endif()
-
-  if(TARGET drs_train)
-    # kill -9, SIGINT and SIGTERM of drs train (tiny preset): the run directory stays consistent.
-    add_test(NAME fault_injection COMMAND ${PROJECT_SOURCE_DIR}/test/agent/fault_injection.sh $<TARGET_FILE:drs>)
-    set_tests_properties(fault_injection PROPERTIES TIMEOUT 240)
-  endif()
+  drs_learn_tests()
+  drs_agent_tests()
+  # kill -9, SIGINT and SIGTERM of drs train (tiny preset): the run directory stays consistent.
+  add_test(NAME fault_injection COMMAND ${PROJECT_SOURCE_DIR}/test/agent/fault_injection.sh $<TARGET_FILE:drs>)
+  set_tests_properties(fault_injection PROPERTIES TIMEOUT 240)
   # The message conversions, fuzzed (plain gtest: messages are structs, no roscore).
   drs_gtest(test_conversions test/node/test_conversions.cpp)
   target_link_libraries(test_conversions PRIVATE drs_node_common)
@@ -207,25 +195,23 @@ if(CATKIN_ENABLE_TESTING)
   add_test(NAME rostest_kitchen COMMAND rostest ${PROJECT_SOURCE_DIR}/test/node/kitchen.test)
   set_tests_properties(rostest_kitchen PROPERTIES TIMEOUT 120)
   # The dr_strategy node and the trainer (tiny preset, four_rooms at 16x16).
-  if(TARGET drs_node_agent)
-    add_executable(test_agent_node test/node/test_agent_node.cpp)
-    target_compile_options(test_agent_node PRIVATE ${DRS_WARN})
-    target_link_libraries(test_agent_node PRIVATE ${catkin_LIBRARIES} GTest::gtest)
-    target_include_directories(test_agent_node PRIVATE ${catkin_INCLUDE_DIRS})
-    add_dependencies(test_agent_node ${PROJECT_NAME}_generate_messages_cpp)
-    add_test(NAME rostest_agent COMMAND ${PROJECT_SOURCE_DIR}/test/node/agent_test.sh $<TARGET_FILE:bench_reach>)
-    set_tests_properties(rostest_agent PROPERTIES TIMEOUT 180)
-    add_test(NAME rostest_bag_pipeline COMMAND ${PROJECT_SOURCE_DIR}/test/node/bag_pipeline.sh $<TARGET_FILE:bench_reach>)
-    set_tests_properties(rostest_bag_pipeline PROPERTIES TIMEOUT 300)
-    add_test(NAME rostest_launch_end COMMAND ${PROJECT_SOURCE_DIR}/test/node/launch_end.sh)
-    set_tests_properties(rostest_launch_end PROPERTIES TIMEOUT 120)
-    # fleet.launch: 3 actors and one trainer; per-sender replay streams, reloads, diagnostics.
-    add_test(NAME rostest_fleet COMMAND ${PROJECT_SOURCE_DIR}/test/node/fleet.sh $<TARGET_FILE:drs>)
-    set_tests_properties(rostest_fleet PROPERTIES TIMEOUT 300)
-  endif()
+  add_executable(test_agent_node test/node/test_agent_node.cpp)
+  target_compile_options(test_agent_node PRIVATE ${DRS_WARN})
+  target_link_libraries(test_agent_node PRIVATE ${catkin_LIBRARIES} GTest::gtest)
+  target_include_directories(test_agent_node PRIVATE ${catkin_INCLUDE_DIRS})
+  add_dependencies(test_agent_node ${PROJECT_NAME}_generate_messages_cpp)
+  add_test(NAME rostest_agent COMMAND ${PROJECT_SOURCE_DIR}/test/node/agent_test.sh $<TARGET_FILE:bench_reach>)
+  set_tests_properties(rostest_agent PROPERTIES TIMEOUT 180)
+  add_test(NAME rostest_bag_pipeline COMMAND ${PROJECT_SOURCE_DIR}/test/node/bag_pipeline.sh $<TARGET_FILE:bench_reach>)
+  set_tests_properties(rostest_bag_pipeline PROPERTIES TIMEOUT 300)
+  add_test(NAME rostest_launch_end COMMAND ${PROJECT_SOURCE_DIR}/test/node/launch_end.sh)
+  set_tests_properties(rostest_launch_end PROPERTIES TIMEOUT 120)
+  # fleet.launch: 3 actors and one trainer; per-sender replay streams, reloads, diagnostics.
+  add_test(NAME rostest_fleet COMMAND ${PROJECT_SOURCE_DIR}/test/node/fleet.sh $<TARGET_FILE:drs>)
+  set_tests_properties(rostest_fleet PROPERTIES TIMEOUT 300)
 endif()
 
-install(TARGETS drs drs_core drs_sim ${DRS_NODE_TARGETS}
+install(TARGETS drs drs_core drs_sim drs_learn drs_agent drs_train ${DRS_NODE_TARGETS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -23,7 +23,7 @@
 #include "dr_strategy/ReachGoalImage.h"
 #include "dr_strategy/agent/agent.hpp"
 #include "dr_strategy/agent/episode_runner.hpp"
-#include "dr_strategy/agent/learner.hpp"
+#include "dr_strategy/agent/train_loop.hpp"
 #include "dr_strategy/core/atomic_file.hpp"
 #include "dr_strategy/core/process.hpp"
 #include "dr_strategy/node/ros_env.hpp"

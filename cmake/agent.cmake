@@ -1,9 +1,7 @@
-# agent layer (libtorch): the agent (drs_agent: learn + core, no sim, so the agent node never
-# links ODE or OSMesa) and the training loop and evaluation over simulated worlds (drs_train:
-# agent + sim, for the drs tool).
-if(NOT TARGET drs_learn)
-  return()
-endif()
+# agent layer (libtorch), src/agent/ only, as two libraries: the agent and its training loop over
+# any Env (drs_agent: learn + core, no sim, so the agent node never links ODE or OSMesa), and
+# training and evaluation over the simulated worlds (drs_train: agent + sim, for the drs tool;
+# agent/learner.hpp, agent/train_achiever.hpp).
 
 add_library(drs_agent
   ${PROJECT_SOURCE_DIR}/src/agent/config.cpp
@@ -30,11 +28,6 @@ add_library(drs_train ${PROJECT_SOURCE_DIR}/src/agent/learner.cpp ${PROJECT_SOUR
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/agent/train_achiever.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 target_compile_options(drs_train PRIVATE ${DRS_WARN})
 target_link_libraries(drs_train PUBLIC drs_agent drs_sim)
-
-list(APPEND DRS_TOOL_EXTRA_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/cmd_agent.cpp
-  ${PROJECT_SOURCE_DIR}/src/tools/cmd_fidelity.cpp)
-list(APPEND DRS_TOOL_EXTRA_LIBS drs_train)
-set(DRS_WITH_AGENT ON)
 
 function(drs_agent_tests)
   drs_gtest(test_agent

@@ -1,6 +1,5 @@
 # learn layer (libtorch): world model, layers, checkpoints; included by CMakeLists.txt after
-# drs_core and drs_sim exist. Defines drs_learn, DRS_TOOL_EXTRA_SOURCES / _LIBS for the drs tool
-# and drs_learn_tests() for the gtests.
+# drs_core exists. Defines drs_learn (src/learn/ only) and drs_learn_tests() for its gtests.
 
 # Debian's libtorch-dev installs TorchConfig.cmake; it appends flags we do not want globally.
 find_package(Torch REQUIRED)
@@ -34,17 +33,8 @@ target_compile_definitions(drs_learn PRIVATE DRS_CONFIG_DIR="${PROJECT_SOURCE_DI
 target_precompile_headers(drs_learn PRIVATE <torch/torch.h>)
 set_source_files_properties(${DRS_LEARN_SOURCES} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
-# drs tool commands: collect (core + sim), train-wm and bench wm (torch behind learn/wm_tools.hpp).
-set(DRS_TOOL_EXTRA_SOURCES
-  ${PROJECT_SOURCE_DIR}/src/tools/cmd_collect.cpp
-  ${PROJECT_SOURCE_DIR}/src/tools/cmd_train_wm.cpp
-  ${PROJECT_SOURCE_DIR}/src/tools/cmd_bench_wm.cpp)
-set(DRS_TOOL_EXTRA_LIBS drs_learn)
-
-# Tests: replay (core only) and the learn layer (one binary, sharing drs_learn's PCH flags).
+# Tests of the learn layer (one binary, sharing drs_learn's PCH flags).
 function(drs_learn_tests)
-  drs_gtest(test_replay ${PROJECT_SOURCE_DIR}/test/core/test_replay.cpp ${PROJECT_SOURCE_DIR}/test/core/test_run_dir.cpp)
-  target_link_libraries(test_replay PRIVATE drs_core)
   drs_gtest(test_learn
     ${PROJECT_SOURCE_DIR}/test/learn/test_config.cpp
     ${PROJECT_SOURCE_DIR}/test/learn/test_rssm.cpp

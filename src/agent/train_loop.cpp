@@ -1,3 +1,5 @@
+#include "dr_strategy/agent/train_loop.hpp"
+
 // The environment-agnostic training loop (drs_agent: no sim), shared by `drs train` (over an
 // in-process world) and the dr_strategy node's train mode (over the ROS simulator).
 #include <chrono>
@@ -11,7 +13,6 @@
 
 #include "dr_strategy/agent/episode_runner.hpp"
 #include "dr_strategy/agent/landmark_poses.hpp"
-#include "dr_strategy/agent/learner.hpp"
 #include "dr_strategy/agent/run_dir.hpp"
 #include "dr_strategy/core/curves.hpp"
 #include "dr_strategy/core/error.hpp"

@@ -7,7 +7,7 @@
 
 #include "dr_strategy/Experience.h"
 #include "dr_strategy/agent/landmark_poses.hpp"
-#include "dr_strategy/agent/learner.hpp"
+#include "dr_strategy/agent/train_loop.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/image.hpp"
 #include "dr_strategy/core/stop_signals.hpp"

@@ -10,7 +10,7 @@
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <std_msgs/String.h>
 
-#include "dr_strategy/agent/learner.hpp"
+#include "dr_strategy/agent/run_dir.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/progress.hpp"
 #include "dr_strategy/core/stop_signals.hpp"

@@ -6,7 +6,7 @@
 
 #include "cmd_args.hpp"
 #include "commands_agent.hpp"
-#include "dr_strategy/agent/learner.hpp"
+#include "dr_strategy/agent/run_dir.hpp"
 #include "dr_strategy/core/atomic_file.hpp"
 #include "dr_strategy/core/image.hpp"
 #include "dr_strategy/core/replay.hpp"

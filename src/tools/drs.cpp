@@ -6,13 +6,9 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "dr_strategy/core/process.hpp"
-#ifdef DRS_WITH_LEARN
-#include "commands_learn.hpp"
-#endif
-#ifdef DRS_WITH_AGENT
 #include "commands_agent.hpp"
-#endif
+#include "commands_learn.hpp"
+#include "dr_strategy/core/process.hpp"
 
 namespace {
 
@@ -30,12 +26,8 @@ const char* kUsage = R"(usage: drs COMMAND [options]
         highway arrival, imagined pose error) against frames and wall minutes; default
         RUN/curves.png (drs train keeps it up to date as it goes)
 )"
-#ifdef DRS_WITH_LEARN
                      DRS_LEARN_USAGE
-#endif
-#ifdef DRS_WITH_AGENT
                      DRS_AGENT_USAGE
-#endif
     R"(
 Worlds are names of files in worlds/ (four_rooms, nine_rooms, spiral_nine_rooms,
 twenty_five_rooms, maze_7x7, maze_15x15) or paths to world files.
@@ -62,12 +54,8 @@ int main(int argc, char** argv) {
     if (cmd == "bench sim") return drs::cmdBenchSim(rest);
     if (cmd == "replay") return drs::cmdReplay(rest);
     if (cmd == "plot") return drs::cmdPlot(rest);
-#ifdef DRS_WITH_LEARN
     if (int rc = -1; drs::dispatchLearn(cmd, rest, rc)) return rc;
-#endif
-#ifdef DRS_WITH_AGENT
     if (int rc = -1; drs::dispatchAgent(cmd, rest, rc)) return rc;
-#endif
     std::cerr << "drs: unknown command '" << cmd << "'\n\n" << kUsage;
     return 2;
   } catch (const std::invalid_argument& e) {

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "dr_strategy/agent/learner.hpp"
+#include "dr_strategy/agent/train_loop.hpp"
 #include "fake_env.hpp"
 
 using namespace drs;

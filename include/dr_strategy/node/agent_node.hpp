@@ -17,7 +17,7 @@
 #include "dr_strategy/ReachGoalImageAction.h"
 #include "dr_strategy/agent/agent.hpp"
 #include "dr_strategy/agent/goal_server.hpp"
-#include "dr_strategy/agent/learner.hpp"
+#include "dr_strategy/agent/train_loop.hpp"
 #include "dr_strategy/node/agent_viz.hpp"
 #include "dr_strategy/node/ros_env.hpp"
 
