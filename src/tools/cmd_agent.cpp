@@ -21,7 +21,7 @@
 namespace drs {
 
 int cmdTrain(const std::vector<std::string>& argv) {
-  Args a(argv, {"world", "preset", "agent", "frames", "seed", "out", "threads", "set"}, {"no-eval"});
+  const tool::Args a(argv, {"world", "preset", "agent", "frames", "seed", "out", "threads", "set"}, {"no-eval"});
   agent::TrainOptions o;
   o.world = a.str("world", o.world);
   o.preset = a.str("preset", o.preset);
@@ -46,13 +46,13 @@ int cmdTrain(const std::vector<std::string>& argv) {
 }
 
 int cmdEval(const std::vector<std::string>& argv) {
-  Args a(argv, {"run", "world", "trials", "out", "threads", "seed", "starts", "steps"});
+  const tool::Args a(argv, {"run", "world", "trials", "out", "threads", "seed", "starts", "steps"});
   agent::EvalOptions eval;
   eval.trials = static_cast<int>(a.integer("trials", 0));
   eval.seed = static_cast<std::uint64_t>(a.integer("seed", 0));
   eval.near_radius = parseStarts(a.str("starts", "world"));
   eval.max_steps = static_cast<int>(a.integer("steps", 0));
-  if (eval.max_steps < 0) throw InvalidInput("--steps must be >= 0 (0: the world's limit)");
+  if (eval.max_steps < 0) a.fail("--steps must be >= 0 (0: the world's limit)");
   const std::string run = a.str("run");
   auto ag = agent::loadRun(run, static_cast<int>(a.integer("threads", 0)));
   std::string world = a.str("world", "");
@@ -72,7 +72,7 @@ int cmdEval(const std::vector<std::string>& argv) {
 }
 
 int cmdTrainAchiever(const std::vector<std::string>& argv) {
-  Args a(argv, {"wm", "out", "data", "world", "updates", "eval-every", "starts", "steps", "trials", "seed", "threads", "set"});
+  const tool::Args a(argv, {"wm", "out", "data", "world", "updates", "eval-every", "starts", "steps", "trials", "seed", "threads", "set"});
   agent::AchieverRunOptions o;
   o.wm_run = a.str("wm");
   o.out = a.str("out");
@@ -81,7 +81,7 @@ int cmdTrainAchiever(const std::vector<std::string>& argv) {
   o.updates = static_cast<int>(a.integer("updates", o.updates));
   o.eval_every = static_cast<int>(a.integer("eval-every", o.eval_every));
   o.near_radius = parseStarts(a.str("starts", "near:3"));
-  if (o.near_radius <= 0) throw InvalidInput("train-achiever evaluates from near starts: --starts near:R");
+  if (o.near_radius <= 0) a.fail("train-achiever evaluates from near starts: --starts near:R");
   o.steps = static_cast<int>(a.integer("steps", o.steps));
   o.trials = static_cast<int>(a.integer("trials", o.trials));
   o.seed = static_cast<std::uint64_t>(a.integer("seed", 0));
@@ -91,8 +91,8 @@ int cmdTrainAchiever(const std::vector<std::string>& argv) {
 }
 
 int cmdConfig(const std::vector<std::string>& argv) {
-  Args a(argv, {"run", "preset", "set", "sets", "get"});
-  if (!a.has("run") && !a.has("preset")) throw std::invalid_argument("give --run RUN, --preset P or both");
+  const tool::Args a(argv, {"run", "preset", "set", "sets", "get"});
+  if (!a.has("run") && !a.has("preset")) a.fail("give --run RUN, --preset P or both");
   std::vector<std::string> overrides = a.list("set");
   std::istringstream words(a.str("sets", ""));  // the launch files' `set`, as the nodes' ~set
   for (std::string w; words >> w;) overrides.push_back(w);
@@ -118,7 +118,7 @@ int cmdConfig(const std::vector<std::string>& argv) {
     std::stringstream path(a.str("get"));
     for (std::string k; std::getline(path, k, '.');) {
       const YAML::Node& at = n;
-      if (!at.IsMap() || !at[k].IsDefined()) throw std::invalid_argument("--get " + a.str("get") + ": no such field");
+      if (!at.IsMap() || !at[k].IsDefined()) a.fail("--get " + a.str("get") + ": no such field");
       n.reset(at[k]);
     }
   }
@@ -133,7 +133,7 @@ int cmdConfig(const std::vector<std::string>& argv) {
 }
 
 int cmdBenchAgent(const std::vector<std::string>& argv) {
-  Args a(argv, {"preset", "updates", "warmup", "threads", "set", "action-dim", "trace"});
+  const tool::Args a(argv, {"preset", "updates", "warmup", "threads", "set", "action-dim", "trace"});
   learn::RunConfig run = learn::loadRunConfig(a.str("preset", "cpu"), a.list("set"));
   run.threads = static_cast<int>(a.integer("threads", 2));
   run.world_model.action_dim = static_cast<int>(a.integer("action-dim", 2));

@@ -10,7 +10,7 @@
 namespace drs {
 
 int cmdBenchSim(const std::vector<std::string>& argv) {
-  Args args(argv, {"world", "steps", "size", "seed"});
+  const tool::Args args(argv, {"world", "steps", "size", "seed"});
   EnvOptions opt;
   opt.image_size = static_cast<int>(args.integer("size", 64));
   const long long steps = args.integer("steps", 20000);

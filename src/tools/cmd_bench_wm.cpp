@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "commands_learn.hpp"
-#include "cmd_args.hpp"
+#include "args.hpp"
 #include "dr_strategy/learn/wm_tools.hpp"
 
 namespace drs {
@@ -12,19 +12,19 @@ int cmdBenchWm(const std::vector<std::string>& args) {
       "usage: drs bench wm [--preset cpu|paper|tiny|FILE] [--updates N] [--warmup N] [--threads K]\n"
       "                    [--action-dim A] [--profile] [--trace FILE.json] [--set a.b=v]...\n"
       "Prints one line per timed update and ends with s_per_update=<median>.";
-  auto a = tool::Args::parse(args, {"preset", "updates", "warmup", "threads", "action-dim", "trace"},
-                             {"profile"}, usage);
+  const tool::Args a(args, {"preset", "updates", "warmup", "threads", "action-dim", "trace", "set"}, {"profile"},
+                     usage);
   learn::BenchWmOptions o;
-  o.preset = a.has("preset") ? a.str("preset", usage) : "cpu";
+  o.preset = a.str("preset", "cpu");
   o.updates = static_cast<int>(a.integer("updates", 10));
   o.warmup = static_cast<int>(a.integer("warmup", 2));
   o.threads = static_cast<int>(a.integer("threads", 2));
   o.action_dim = static_cast<int>(a.integer("action-dim", 2));
   o.profile = a.flag("profile");
-  if (a.has("trace")) o.trace = a.str("trace", usage);
-  o.overrides = a.sets;
+  if (a.has("trace")) o.trace = a.str("trace");
+  o.overrides = a.list("set");
   if (o.updates < 1 || o.threads < 1 || o.action_dim < 1)
-    throw InvalidInput("--updates, --threads and --action-dim must be >= 1");
+    a.fail("--updates, --threads and --action-dim must be >= 1");
   return learn::benchWorldModel(o, std::cout);
 }
 

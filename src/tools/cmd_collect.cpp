@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "commands_learn.hpp"
-#include "cmd_args.hpp"
+#include "args.hpp"
 #include "dr_strategy/core/atomic_file.hpp"
 #include "dr_strategy/core/image.hpp"
 #include "dr_strategy/core/progress.hpp"
@@ -55,16 +55,16 @@ int cmdCollect(const std::vector<std::string>& args) {
       "appends to existing chunks. Default image size 64 (use 32 for the cpu preset). Each\n"
       "step's ground-truth pose is kept beside it (diagnostics only). Rooms and mazes: writes\n"
       "DIR/visited.png, the map with every visited position, and prints the rooms reached.";
-  auto a = tool::Args::parse(args, {"world", "steps", "out", "image-size", "seed", "repeat", "chunk"}, {}, usage);
-  const std::string world = a.str("world", usage);
+  const tool::Args a(args, {"world", "steps", "out", "image-size", "seed", "repeat", "chunk"}, {}, usage);
+  const std::string world = a.str("world");
   const long long steps = a.integer("steps", -1);
-  if (steps < 1) throw InvalidInput("--steps: expected a positive integer\n" + usage);
-  const std::string out_dir = a.str("out", usage);
+  if (steps < 1) a.fail("--steps: expected a positive integer");
+  const std::string out_dir = a.str("out");
   EnvOptions eo;
   eo.image_size = static_cast<int>(a.integer("image-size", 64));
   const auto seed = static_cast<std::uint64_t>(a.integer("seed", 0));
   const int repeat = static_cast<int>(a.integer("repeat", 1));
-  if (repeat < 1) throw InvalidInput("--repeat: expected >= 1");
+  if (repeat < 1) a.fail("--repeat: expected >= 1");
   auto env = makeEnv(world, eo);
 
   ReplayConfig rc;

@@ -4,7 +4,7 @@
 #include <map>
 #include <memory>
 
-#include "cmd_args.hpp"
+#include "args.hpp"
 #include "commands_agent.hpp"
 #include "dr_strategy/agent/run_dir.hpp"
 #include "dr_strategy/core/atomic_file.hpp"
@@ -48,11 +48,11 @@ int cmdFidelity(const std::vector<std::string>& args) {
       "run the newest 10% of its replay (trained on: say --data for a fair measure). Probe data:\n"
       "--probe-data DIR; default the run's training data (train-wm) or the rest of its replay.\n"
       "Writes OUT (default RUN/fidelity)/fidelity.json and fidelity.png.";
-  auto a = tool::Args::parse(args,
-                             {"run", "data", "probe-data", "out", "context", "sequences", "probe-states",
-                              "probe-k", "probe-input", "probe", "probe-steps", "threads"},
-                             {"sample"}, usage);
-  const std::string run = a.str("run", usage);
+  const tool::Args a(args,
+                     {"run", "data", "probe-data", "out", "context", "sequences", "probe-states", "probe-k",
+                      "probe-input", "probe", "probe-steps", "threads"},
+                     {"sample"}, usage);
+  const std::string run = a.str("run");
   if (!fs::is_directory(run)) throw InvalidInput("--run: no such directory: " + run);
   learn::FidelitySpec spec;
   spec.context = static_cast<int>(a.integer("context", spec.context));
@@ -60,13 +60,13 @@ int cmdFidelity(const std::vector<std::string>& args) {
   spec.probe_states = static_cast<int>(a.integer("probe-states", spec.probe_states));
   spec.probe_k = static_cast<int>(a.integer("probe-k", spec.probe_k));
   spec.probe_steps = static_cast<int>(a.integer("probe-steps", spec.probe_steps));
-  if (a.has("probe-input")) spec.probe_input = a.str("probe-input", usage);
-  if (a.has("probe")) spec.probe = a.str("probe", usage);
+  if (a.has("probe-input")) spec.probe_input = a.str("probe-input");
+  if (a.has("probe")) spec.probe = a.str("probe");
   spec.sample = a.flag("sample");
   if (spec.context < 1 || spec.sequences < 1 || spec.probe_states < 1 || spec.probe_k < 1 || spec.probe_steps < 1)
-    throw InvalidInput("--context, --sequences, --probe-states, --probe-k and --probe-steps must be >= 1\n" + usage);
+    a.fail("--context, --sequences, --probe-states, --probe-k and --probe-steps must be >= 1");
   const int threads = static_cast<int>(a.integer("threads", 0));
-  const std::string out = a.has("out") ? a.str("out", usage) : (fs::path(run) / "fidelity").string();
+  const std::string out = a.str("out", (fs::path(run) / "fidelity").string());
 
   const bool agent_run = fs::exists(fs::path(run) / "state.yaml");
   learn::TrainWmData wm_data;
@@ -84,9 +84,9 @@ int cmdFidelity(const std::vector<std::string>& args) {
     return *own;
   };
   if (a.has("data")) {
-    held_buf = loadReplay(a.str("data", usage));
+    held_buf = loadReplay(a.str("data"));
     held = {held_buf.get(), held_buf->begin(), held_buf->end()};
-    held_what = a.str("data", usage) + " (all of it)";
+    held_what = a.str("data") + " (all of it)";
   } else {
     ReplayBuffer& o = ownBuffer();
     const std::uint64_t cut = agent_run ? o.end() - o.size() / 10 : std::max(o.begin(), wm_data.holdout_begin);
@@ -94,9 +94,9 @@ int cmdFidelity(const std::vector<std::string>& args) {
     held_what = own_dir + (agent_run ? " (newest 10%, trained on)" : " (train-wm's held-out tail)");
   }
   if (a.has("probe-data")) {
-    probe_buf = loadReplay(a.str("probe-data", usage));
+    probe_buf = loadReplay(a.str("probe-data"));
     probe = {probe_buf.get(), probe_buf->begin(), probe_buf->end()};
-    probe_what = a.str("probe-data", usage);
+    probe_what = a.str("probe-data");
   } else {
     ReplayBuffer& o = ownBuffer();
     const std::uint64_t cut = agent_run ? o.end() - o.size() / 10 : std::max(o.begin(), wm_data.holdout_begin);

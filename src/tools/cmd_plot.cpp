@@ -9,9 +9,9 @@
 namespace drs {
 
 int cmdPlot(const std::vector<std::string>& argv) {
-  Args args(argv, {"run", "out"});
+  const tool::Args args(argv, {"run", "out"});
   const std::vector<std::string> dirs = args.list("run");
-  if (dirs.empty()) throw std::invalid_argument("missing required option --run");
+  if (dirs.empty()) args.fail("missing required option --run");
   std::vector<RunCurves> runs;
   for (const std::string& d : dirs) {
     runs.push_back(loadCurves(d));

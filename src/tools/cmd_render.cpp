@@ -15,7 +15,7 @@ namespace drs {
 
 
 int cmdRender(const std::vector<std::string>& argv) {
-  Args args(argv, {"world", "out", "size", "map-size"});
+  const tool::Args args(argv, {"world", "out", "size", "map-size"});
   const std::string out = args.str("out");
   EnvOptions opt;
   opt.image_size = static_cast<int>(args.integer("size", 64));

@@ -12,11 +12,11 @@
 namespace drs {
 
 int cmdReplay(const std::vector<std::string>& argv) {
-  Args args(argv, {"data", "length", "samples", "seed"});
+  const tool::Args args(argv, {"data", "length", "samples", "seed"});
   const std::string dir = args.str("data");
   const long long length = args.integer("length", 16), samples = args.integer("samples", 1000);
-  if (length < 1) throw std::invalid_argument("option --length expects >= 1, got " + std::to_string(length));
-  if (samples < 1) throw std::invalid_argument("option --samples expects >= 1, got " + std::to_string(samples));
+  if (length < 1) args.fail("option --length expects >= 1, got " + std::to_string(length));
+  if (samples < 1) args.fail("option --samples expects >= 1, got " + std::to_string(samples));
   ReplayConfig rc;
   if (!ReplayBuffer::probe(dir, &rc.image_size, &rc.action_dim, &rc.state_dim))
     throw DataError(dir + ": no replay chunks");

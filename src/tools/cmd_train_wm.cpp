@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "commands_learn.hpp"
-#include "cmd_args.hpp"
+#include "args.hpp"
 #include "dr_strategy/core/stop_signals.hpp"
 #include "dr_strategy/learn/wm_tools.hpp"
 
@@ -15,15 +15,15 @@ int cmdTrainWm(const std::vector<std::string>& args) {
       "Trains the world model on DIR (from drs collect); resumes if RUN/checkpoint.pt exists\n"
       "(with its config.yaml). SIGINT / SIGTERM save a checkpoint before exiting.\n"
       "Writes RUN/config.yaml, RUN/checkpoint.pt, RUN/eval.yaml and RUN/openloop.png.";
-  auto a = tool::Args::parse(args, {"data", "out", "preset", "updates", "threads"}, {}, usage);
+  const tool::Args a(args, {"data", "out", "preset", "updates", "threads", "set"}, {}, usage);
   learn::TrainWmOptions o;
-  o.data_dir = a.str("data", usage);
-  o.out_dir = a.str("out", usage);
-  o.preset = a.has("preset") ? a.str("preset", usage) : "cpu";
+  o.data_dir = a.str("data");
+  o.out_dir = a.str("out");
+  o.preset = a.str("preset", "cpu");
   o.updates = static_cast<int>(a.integer("updates", 1000));
   o.threads = static_cast<int>(a.integer("threads", 0));
-  o.overrides = a.sets;
-  if (o.updates < 1) throw InvalidInput("--updates: expected >= 1");
+  o.overrides = a.list("set");
+  if (o.updates < 1) a.fail("--updates: expected >= 1");
   // SIGINT / SIGTERM: checkpoint after the current update, then exit 128 + signal.
   StopSignals signals;
   o.stop = [] { return StopSignals::requested(); };

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
 #include "commands.hpp"
 #include "commands_agent.hpp"
 #include "commands_learn.hpp"
@@ -57,6 +58,12 @@ int main(int argc, char** argv) {
     if (int rc = -1; drs::dispatchLearn(cmd, rest, rc)) return rc;
     if (int rc = -1; drs::dispatchAgent(cmd, rest, rc)) return rc;
     std::cerr << "drs: unknown command '" << cmd << "'\n\n" << kUsage;
+    return 2;
+  } catch (const drs::tool::HelpRequested& h) {
+    std::cout << (h.usage.empty() ? kUsage : h.usage + "\n");
+    return 0;
+  } catch (const drs::tool::UsageError& e) {
+    std::cerr << "drs " << cmd << ": " << e.what() << "\n\n" << (e.usage().empty() ? kUsage : e.usage() + "\n");
     return 2;
   } catch (const std::invalid_argument& e) {
     std::cerr << "drs " << cmd << ": " << e.what() << "\n\n" << kUsage;
