@@ -96,8 +96,8 @@ include(${PROJECT_SOURCE_DIR}/cmake/learn.cmake)
 include(${PROJECT_SOURCE_DIR}/cmake/agent.cmake)
 
 # ---- drs: the ROS-free command-line tool (src/tools/) ----
-# Commands of core + sim (commands.hpp), of learn (commands_learn.hpp: collect, train-wm, bench
-# wm; torch behind learn/wm_tools.hpp) and of the agent (commands_agent.hpp).
+# Commands of core + sim, of learn (collect, train-wm, bench wm; torch behind learn/wm_tools.hpp)
+# and of the agent, declared in commands.hpp and listed with their usage in drs.cpp.
 add_executable(drs src/tools/drs.cpp src/tools/cmd_render.cpp src/tools/cmd_bench_sim.cpp src/tools/cmd_replay.cpp
   src/tools/cmd_plot.cpp src/tools/cmd_collect.cpp src/tools/cmd_train_wm.cpp src/tools/cmd_bench_wm.cpp
   src/tools/cmd_agent.cpp src/tools/cmd_fidelity.cpp)

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "args.hpp"
-#include "commands_agent.hpp"
+#include "commands.hpp"
 #include "dr_strategy/agent/agent.hpp"
 #include "dr_strategy/agent/learner.hpp"
 #include "dr_strategy/agent/run_dir.hpp"

@@ -1,7 +1,7 @@
 // drs bench wm: seconds per world-model update on synthetic data.
 #include <iostream>
 
-#include "commands_learn.hpp"
+#include "commands.hpp"
 #include "args.hpp"
 #include "dr_strategy/learn/wm_tools.hpp"
 

@@ -4,7 +4,7 @@
 #include <random>
 #include <sstream>
 
-#include "commands_learn.hpp"
+#include "commands.hpp"
 #include "args.hpp"
 #include "dr_strategy/core/atomic_file.hpp"
 #include "dr_strategy/core/image.hpp"

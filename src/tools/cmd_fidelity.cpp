@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "args.hpp"
-#include "commands_agent.hpp"
+#include "commands.hpp"
 #include "dr_strategy/agent/run_dir.hpp"
 #include "dr_strategy/core/atomic_file.hpp"
 #include "dr_strategy/core/image.hpp"

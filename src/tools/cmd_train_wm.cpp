@@ -1,7 +1,7 @@
 // drs train-wm: world-model training from a replay directory.
 #include <iostream>
 
-#include "commands_learn.hpp"
+#include "commands.hpp"
 #include "args.hpp"
 #include "dr_strategy/core/stop_signals.hpp"
 #include "dr_strategy/learn/wm_tools.hpp"

@@ -7,8 +7,6 @@
 
 #include "args.hpp"
 #include "commands.hpp"
-#include "commands_agent.hpp"
-#include "commands_learn.hpp"
 #include "dr_strategy/core/process.hpp"
 
 namespace {
@@ -26,13 +24,57 @@ const char* kUsage = R"(usage: drs COMMAND [options]
         learning curves of training runs (success at 0.1 / 0.5 / 1.0, closest approach,
         highway arrival, imagined pose error) against frames and wall minutes; default
         RUN/curves.png (drs train keeps it up to date as it goes)
-)"
-                     DRS_LEARN_USAGE
-                     DRS_AGENT_USAGE
-    R"(
+  collect --world W --steps N --out DIR [--image-size 64] [--seed 0] [--repeat 1]
+        random-action experience into replay chunks (appends to DIR)
+  train-wm --data DIR --out RUN [--preset cpu] [--updates 1000] [--set a.b=v]...
+        train (or resume) a world model; open-loop eval and PNG strip at the end
+  bench wm [--preset cpu] [--updates 10] [--threads 2] [--profile]
+        seconds per world-model update on synthetic data; last line s_per_update=<median>
+  train --world W --out RUN [--preset cpu] [--agent drstrategy] [--frames 100000] [--seed 0]
+        [--threads T] [--set a.b=v]... [--no-eval]
+        the paper's training loop (resumes RUN if it holds a checkpoint); evaluates at the end
+        agents: drstrategy lexa lexa_explore no_strategic_explore no_strategic_achieve no_focused
+  eval --run RUN [--world W] [--trials N] [--starts world|near:R] [--steps N] [--out DIR]
+        [--threads T] [--seed S]
+        every goal of the world, trials each; per-goal table, eval.json, map.png, landmarks.png;
+        near:R starts every trial R units from its goal, achiever only (RUN/eval_near_R)
+  train-achiever --wm WM_RUN --out RUN [--data DIR] [--world four_rooms] [--updates 2000]
+        [--eval-every 500] [--starts near:3] [--steps 200] [--trials 1] [--seed 0] [--threads T]
+        [--set agent.a.b=v]...
+        the achiever alone on a frozen train-wm world model; near-start evaluations as it learns
+  fidelity --run RUN [--data DIR] [--probe-data DIR] [--out DIR] [--context 5] [--sample]
+        imagination fidelity in world units (pose error, share of the true move, image MSE)
+  config [--run RUN] [--preset P] [--set a.b=v]... [--sets WORDS] [--get a.b.c]
+        the config a run uses, as RUN/config.yaml holds it, or one field of it: RUN's stored
+        config; with --preset, RUN's if it can be resumed, else the preset's (as drs train);
+        --sets: space-separated overrides in one argument (the launch files' set)
+  bench agent [--preset cpu] [--updates 10] [--warmup 2] [--threads 2] [--set a.b=v]... [--trace F]
+        seconds per full update (all modules) on synthetic data; last line s_per_update=<median>
+
 Worlds are names of files in worlds/ (four_rooms, nine_rooms, spiral_nine_rooms,
 twenty_five_rooms, maze_7x7, maze_15x15) or paths to world files.
 )";
+
+// Every subcommand ("bench X" is one name), in the order of the usage text.
+struct Command {
+  const char* name;
+  int (*run)(const std::vector<std::string>&);
+};
+const Command kCommands[] = {
+    {"render", drs::cmdRender},
+    {"bench sim", drs::cmdBenchSim},
+    {"replay", drs::cmdReplay},
+    {"plot", drs::cmdPlot},
+    {"collect", drs::cmdCollect},
+    {"train-wm", drs::cmdTrainWm},
+    {"bench wm", drs::cmdBenchWm},
+    {"train", drs::cmdTrain},
+    {"eval", drs::cmdEval},
+    {"train-achiever", drs::cmdTrainAchiever},
+    {"fidelity", drs::cmdFidelity},
+    {"config", drs::cmdConfig},
+    {"bench agent", drs::cmdBenchAgent},
+};
 
 }  // namespace
 
@@ -51,12 +93,8 @@ int main(int argc, char** argv) {
     rest.erase(rest.begin());
   }
   try {
-    if (cmd == "render") return drs::cmdRender(rest);
-    if (cmd == "bench sim") return drs::cmdBenchSim(rest);
-    if (cmd == "replay") return drs::cmdReplay(rest);
-    if (cmd == "plot") return drs::cmdPlot(rest);
-    if (int rc = -1; drs::dispatchLearn(cmd, rest, rc)) return rc;
-    if (int rc = -1; drs::dispatchAgent(cmd, rest, rc)) return rc;
+    for (const auto& c : kCommands)
+      if (cmd == c.name) return c.run(rest);
     std::cerr << "drs: unknown command '" << cmd << "'\n\n" << kUsage;
     return 2;
   } catch (const drs::tool::HelpRequested& h) {
