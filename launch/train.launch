@@ -22,6 +22,8 @@
   <!-- Not required: dr_strategy shuts the others down when it is done or fails. -->
   <node pkg="dr_strategy" type="simulator" name="simulator" output="log">
     <param name="world" value="$(arg world)"/>
+    <!-- The camera size is the model's: world_model.image_size of the config the run uses, printed
+         by the built drs tool ($(find dr_strategy)/drs resolves to it), unless image_size:=N. -->
     <param if="$(eval arg('image_size') != 0)" name="image_size" value="$(arg image_size)"/>
     <param unless="$(eval arg('image_size') != 0)" name="image_size" type="int"
            command="$(find dr_strategy)/drs config --run $(arg run) --preset $(arg preset) --sets '$(arg set)' --get world_model.image_size"/>

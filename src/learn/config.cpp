@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <set>
 #include <sstream>
 
@@ -100,7 +101,10 @@ void moveRenamedFields(YAML::Node root, const std::string& where, std::ostream* 
                                    text(new_value) + ") disagree; " + dotted(r.to) +
                                    " is the one field now: delete " + dotted(r.from) +
                                    " and keep the value the run should use in " + dotted(r.to));
-    if (log)
+    static std::mutex told_mutex;
+    static std::set<std::string> told;  // once per file and field in a process (configs load more than once)
+    std::lock_guard<std::mutex> lock(told_mutex);
+    if (log && told.insert(where + " " + dotted(r.from)).second)
       *log << "warning: " << where << ": " << dotted(r.from) << " is deprecated, read as " << dotted(r.to) << " ("
            << text(old_value) << ")" << std::endl;
     YAML::Node parent = root;

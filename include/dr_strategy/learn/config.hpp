@@ -162,7 +162,7 @@ RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::
                         const YAML::Node& defaults = YAML::Node());
 /// Moves fields renamed since older runs were stored to their new place in `root` (a whole run
 /// config; today only agent.train.replay_chunk -> replay.chunk), one warning line per moved field
-/// on `log` (null: quiet). Throws ConfigError naming `where` if the old and the new field are both
+/// and file on `log` (null: quiet), once per process. Throws ConfigError naming `where` if the old and the new field are both
 /// present and disagree. loadRunConfig applies it before defaults and overrides.
 void moveRenamedFields(YAML::Node root, const std::string& where, std::ostream* log);
 /// Parses the world_model section; unknown fields throw.
