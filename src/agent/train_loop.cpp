@@ -1,3 +1,5 @@
+#include "dr_strategy/agent/train_loop.hpp"
+
 // The environment-agnostic training loop (drs_agent: no sim), shared by `drs train` (over an
 // in-process world) and the dr_strategy node's train mode (over the ROS simulator).
 #include <chrono>
@@ -11,7 +13,6 @@
 
 #include "dr_strategy/agent/episode_runner.hpp"
 #include "dr_strategy/agent/landmark_poses.hpp"
-#include "dr_strategy/agent/learner.hpp"
 #include "dr_strategy/agent/run_dir.hpp"
 #include "dr_strategy/core/curves.hpp"
 #include "dr_strategy/core/error.hpp"
@@ -92,7 +93,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   rc.capacity = run.replay.capacity;
   rc.image_size = run.world_model.image_size;
   rc.action_dim = env->actionDim();
-  rc.chunk = static_cast<std::uint64_t>(cfg.train.replay_chunk);
+  rc.chunk = run.replay.chunk;
   rc.state_dim = static_cast<int>(stateVector(env->state()).size());
   ReplayBuffer replay(rc);
   RunState identity;
