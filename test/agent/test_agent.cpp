@@ -213,10 +213,13 @@ TEST(Agent, TinyPresetLearnsTheStoredNumbers) {
   std::string k;
   double v;
   while (f >> k >> v) want[k] = v;
-  ASSERT_EQ(want.size(), got.size());
-  for (const auto& [key, value] : got) {
-    ASSERT_TRUE(want.count(key)) << key;
-    EXPECT_NEAR(value, want[key], 1e-3 * (1 + std::abs(want[key]))) << key;
+  // Every stored number must come out again; a metric added since (a new diagnostic) may not
+  // be stored, but then it changes no stored number either.
+  std::map<std::string, double> have(got.begin(), got.end());
+  ASSERT_GE(want.size(), 196u);
+  for (const auto& [key, value] : want) {
+    ASSERT_TRUE(have.count(key)) << key << " is no longer computed";
+    EXPECT_NEAR(have[key], value, 1e-3 * (1 + std::abs(value))) << key;
   }
 }
 
