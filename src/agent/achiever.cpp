@@ -85,8 +85,8 @@ std::map<std::string, double> Achiever::learn(const ImagineBatch& b, learn::Worl
     reward = td_reward ? -td_->forward(later, goal)
                        : F::cosine_similarity(later, goal, F::CosineSimilarityFuncOptions().dim(-1));
     if (td_reward) {
-      // Is the reward able to tell? The predicted distance from each start to its own encoder
-      // embedding (0 steps) and to its goal (goal_offset steps, for focused goals), in horizons.
+      // Is the reward able to tell? The predicted distance from each start to its own embedding
+      // (as goals are given: 0 steps) and to its goal (goal_offset steps when focused), in horizons.
       torch::NoGradGuard ng;
       auto own = goalEmbeddings(b, model, sel);
       m["achiever/td_own"] = td_->forward(pred[0], own).mean().item<double>();
