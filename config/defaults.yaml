@@ -71,6 +71,7 @@ agent:
     negatives: 25
     reward: temporal_distance    # or cosine (LEXA's alternative) or deter (-L2 to the goal's deter)
     td_replay: false             # also fit the temporal distance on real replay pairs
+    td_imagined: true            # false (needs td_replay): fit it on the replay pairs only
     condition: embed             # or deter: the goal input of the achiever (replay / G-landmark deter)
     goal_embed: encoder          # or predicted: a goal's embedding as the embedding head predicts it
     value_grad: true             # false: the achiever learns through its rewards only

@@ -137,8 +137,11 @@ torch::Tensor Achiever::replayCloningLoss(const ImagineBatch& b, learn::WorldMod
 }
 
 double Achiever::learnTemporalDistance(const torch::Tensor& embed, std::mt19937_64& rng) {
-  learn::TdPairs p = learn::temporalDistancePairs(imagined_, cfg_.positives, cfg_.negatives, rng);
-  auto loss = (td_->forward(p.a, p.b) - p.label).pow(2).mean();
+  torch::Tensor loss = torch::zeros({}, embed.options());
+  if (cfg_.td_imagined) {
+    learn::TdPairs p = learn::temporalDistancePairs(imagined_, cfg_.positives, cfg_.negatives, rng);
+    loss = loss + (td_->forward(p.a, p.b) - p.label).pow(2).mean();
+  }
   if (cfg_.td_replay) {
     learn::TdPairs q = learn::sequenceTdPairs(embed, cfg_.goal_offset, cfg_.positives, cfg_.negatives, rng);
     loss = loss + (td_->forward(q.a, q.b) - q.label).pow(2).mean();

@@ -106,7 +106,7 @@ AgentConfig parseAgent(const YamlField& f) {
   if (f.has("achiever")) {
     YamlField g = f["achiever"];
     g.onlyKeys({"goal_offset", "focused", "td_layers", "td_units", "positives", "negatives", "reward",
-                "td_replay", "condition", "goal_embed", "value_grad", "reinforce", "replay_bc", "td_opt"});
+                "td_replay", "td_imagined", "condition", "goal_embed", "value_grad", "reinforce", "replay_bc", "td_opt"});
     readPos(g, "goal_offset", c.achiever.goal_offset);
     read(g, "focused", c.achiever.focused);
     readPos(g, "td_layers", c.achiever.td_layers);
@@ -117,6 +117,9 @@ AgentConfig parseAgent(const YamlField& f) {
     if (c.achiever.reward != "temporal_distance" && c.achiever.reward != "cosine" && c.achiever.reward != "deter")
       g["reward"].fail("expected temporal_distance, cosine or deter");
     read(g, "td_replay", c.achiever.td_replay);
+    read(g, "td_imagined", c.achiever.td_imagined);
+    if (!c.achiever.td_imagined && !c.achiever.td_replay)
+      g["td_imagined"].fail("false needs td_replay: true (the temporal distance would learn from nothing)");
     read(g, "condition", c.achiever.condition);
     read(g, "value_grad", c.achiever.value_grad);
     readNum(g, "reinforce", c.achiever.reinforce, 0, 1);
@@ -236,6 +239,7 @@ YAML::Node toYaml(const AgentConfig& c) {
   ach["negatives"] = c.achiever.negatives;
   ach["reward"] = c.achiever.reward;
   ach["td_replay"] = c.achiever.td_replay;
+  ach["td_imagined"] = c.achiever.td_imagined;
   ach["condition"] = c.achiever.condition;
   ach["goal_embed"] = c.achiever.goal_embed;
   ach["value_grad"] = c.achiever.value_grad;

@@ -81,7 +81,8 @@ TEST(Agent, AchieverRewardOptionsGiveFiniteUpdates) {
                                                           {"agent.achiever.reward=deter"},
                                                           {"agent.achiever.reinforce=0.5"},
                                                           {"agent.achiever.reinforce=1", "agent.achiever.reward=deter"},
-                                                          {"agent.achiever.goal_embed=predicted"}};
+                                                          {"agent.achiever.goal_embed=predicted"},
+                                                          {"agent.achiever.td_replay=true", "agent.achiever.td_imagined=false"}};
   for (const auto& v : variants) {
     auto [run, cfg] = tiny(v);
     const std::string r = v.back();
@@ -89,11 +90,14 @@ TEST(Agent, AchieverRewardOptionsGiveFiniteUpdates) {
     Metrics m = agent.update(replay);
     for (const char* k : {"achiever/actor_loss", "achiever/reward", "achiever/progress", "temporal_distance/loss"})
       EXPECT_TRUE(std::isfinite(m[k])) << r << " " << k;
-    if (m.count("achiever/td_own")) EXPECT_TRUE(std::isfinite(m["achiever/td_own"] + m["achiever/td_goal"])) << r;
+    if (m.count("achiever/td_own")) {
+      EXPECT_TRUE(std::isfinite(m["achiever/td_own"] + m["achiever/td_goal"])) << r;
+    }
   }
   EXPECT_THROW(tiny({"agent.achiever.reward=distance"}), ConfigError);
   EXPECT_THROW(tiny({"agent.achiever.reinforce=2"}), ConfigError);
   EXPECT_THROW(tiny({"agent.achiever.goal_embed=decoder"}), ConfigError);
+  EXPECT_THROW(tiny({"agent.achiever.td_imagined=false"}), ConfigError);  // no pairs left to learn from
 }
 
 TEST(Agent, SameSeedSameUpdatesAndActions) {

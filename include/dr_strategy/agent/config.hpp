@@ -78,6 +78,10 @@ struct AchieverConfig {
   /// Also train the temporal-distance model on replay pairs (real embeddings up to goal_offset
   /// steps apart, labelled by their offset), not only on the achiever's imagined rollouts.
   bool td_replay = false;
+  /// false: fit the temporal distance on those replay pairs only, not on the achiever's imagined
+  /// rollouts (needs td_replay): a reward whose scale is that of the recorded motion and does not
+  /// drift with the achiever's own trajectories. true: the paper.
+  bool td_imagined = true;
   /// The achiever's goal input: "embed" (the paper: the goal image's encoder embedding) or
   /// "deter" (the goal's deter: in training its replay posterior, at test time the G-landmark
   /// deter that picks the goal's landmark).
