@@ -11,9 +11,6 @@ using learn::RssmState;
 namespace F = torch::nn::functional;
 
 namespace {
-RssmState select(const RssmState& s, const torch::Tensor& idx) {
-  return {s.logits.index_select(0, idx), s.stoch.index_select(0, idx), s.deter.index_select(0, idx)};
-}
 
 // The shared actor-critic spec with the achiever's own options.
 learn::ActorCriticSpec achieverSpec(learn::ActorCriticSpec s, const AchieverConfig& c) {
@@ -70,7 +67,7 @@ std::map<std::string, double> Achiever::learn(const ImagineBatch& b, learn::Worl
       auto steps = torch::arange(1, H + 1, rows.options());
       auto aidx = (rows.unsqueeze(1) + steps.unsqueeze(0)).reshape({-1});  // [k H]
       auto acts = b.action.reshape({B * T, -1}).index_select(0, aidx).view({rows.size(0), H, -1});
-      auto end = b.rssm.imagineActions(select(b.start, keep), acts, true).deter.select(1, H - 1);
+      auto end = b.rssm.imagineActions(selectRows(b.start, keep), acts, true).deter.select(1, H - 1);
       auto g = goal_deter.index_select(0, keep);
       m["achiever/replay_progress"] = (to_goal[0].index_select(0, keep) - (end - g).norm(2, -1)).mean().item<double>();
     }
@@ -110,7 +107,7 @@ std::map<std::string, double> Achiever::learn(const ImagineBatch& b, learn::Worl
 torch::Tensor Achiever::goalEmbeddings(const ImagineBatch& b, learn::WorldModelImpl& model, const torch::Tensor& idx) {
   if (!predictedGoals()) return b.embed.reshape({b.B * b.T, -1}).index_select(0, idx);
   torch::NoGradGuard ng;
-  return model.embed_head->forward(b.rssm.feat(select(b.flat, idx)));
+  return model.embed_head->forward(b.rssm.feat(selectRows(b.flat, idx)));
 }
 
 torch::Tensor Achiever::replayCloningLoss(const ImagineBatch& b, learn::WorldModelImpl& model) {
@@ -129,7 +126,7 @@ torch::Tensor Achiever::replayCloningLoss(const ImagineBatch& b, learn::WorldMod
   auto k = (torch::rand({rows.size(0)}, torch::TensorOptions().device(device_)) * room.to(torch::kFloat))
                .floor().to(torch::kLong).clamp_max(room - 1) + 1;
   auto goal_rows = rows + k;
-  auto feat = b.rssm.feat(select(b.flat, rows)).detach();
+  auto feat = b.rssm.feat(selectRows(b.flat, rows)).detach();
   auto goal = deterGoals() ? b.flat.deter.index_select(0, goal_rows) : goalEmbeddings(b, model, goal_rows);
   auto action = actions.index_select(0, rows + 1);  // action t + 1 is taken in state t
   auto [mu, std] = ac_.actor->rawDist(torch::cat({feat, goal.detach()}, -1));

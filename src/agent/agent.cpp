@@ -168,9 +168,6 @@ struct Agent::Impl {
     return torch::tensor(all, torch::kInt64).to(device);
   }
 
-  static RssmState select(const RssmState& s, const torch::Tensor& idx) {
-    return {s.logits.index_select(0, idx), s.stoch.index_select(0, idx), s.deter.index_select(0, idx)};
-  }
 
   Metrics update(const ReplayBuffer& replay, UpdateScope scope) {
     Metrics m;
@@ -205,7 +202,7 @@ struct Agent::Impl {
       {
         learn::FreezeGuard freeze({wm->model().get(), achiever->temporalDistance()});
         auto sel = subsetIndex(B * T, cfg.imagine.starts);
-        RssmState start = select(flat, sel);
+        RssmState start = selectRows(flat, sel);
         const ImagineBatch batch{rssm(), flat, embed, in.action, start, sel, B, T, cfg.imagine.horizon};
         Metrics m_ach = achiever->learn(batch, *wm->model(), rng());
         m.insert(m_ach.begin(), m_ach.end());
@@ -246,7 +243,7 @@ struct Agent::Impl {
       // result whether they run one after the other or side by side.
       learn::FreezeGuard freeze({wm->model().get(), landmarks.get(), explorer->ensemble(), achiever->temporalDistance()});
       auto sel = subsetIndex(B * T, cfg.imagine.starts);
-      RssmState start = select(flat, sel);
+      RssmState start = selectRows(flat, sel);
       const ImagineBatch batch{rssm(), flat, embed, in.action, start, sel, B, T, cfg.imagine.horizon};
       auto lm_all = landmarks->landmarkDeters();  // [N, D]
       auto lm_starts = subsetIndex(N, cfg.explorer.landmark_starts);
@@ -364,11 +361,8 @@ struct Agent::Impl {
   }
 
   std::string configText() const {
-    YAML::Node root = YAML::Clone(run.root);
-    root["world_model"] = learn::toYaml(run.world_model);
-    root["agent"] = toYaml(cfg);
     YAML::Emitter e;
-    e << root;
+    e << savedConfig(run, cfg);
     return e.c_str();
   }
 

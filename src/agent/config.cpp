@@ -186,6 +186,14 @@ void applyKind(AgentConfig& c, const std::string& kind) {
   }
 }
 
+YAML::Node savedConfig(const learn::RunConfig& run, const AgentConfig& c) {
+  YAML::Node root = YAML::Clone(run.root);
+  root["seed"] = run.seed;  // the run's own (train-achiever's --seed), not the one its root was loaded with
+  root["world_model"] = learn::toYaml(run.world_model);
+  root["agent"] = toYaml(c);
+  return root;
+}
+
 YAML::Node toYaml(const AgentConfig& c) {
   YAML::Node n;
   n["kind"] = c.kind;

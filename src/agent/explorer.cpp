@@ -10,12 +10,6 @@ namespace drs::agent {
 
 using learn::RssmState;
 
-namespace {
-RssmState select(const RssmState& s, const torch::Tensor& idx) {
-  return {s.logits.index_select(0, idx), s.stoch.index_select(0, idx), s.deter.index_select(0, idx)};
-}
-}  // namespace
-
 Explorer::Explorer(const AgentConfig& cfg, const learn::ActorCriticSpec& spec, learn::Ensemble ensemble, int feat_dim,
                    int action_dim, torch::Device device)
     : Fd_(feat_dim),
@@ -36,7 +30,7 @@ std::map<std::string, double> Explorer::learn(const ImagineBatch& b, const torch
   learn::GeneratorScope gen(seed);
   const int H = b.horizon;
   // Landmark states: decoded deter plus a prior sample of the stochastic part.
-  RssmState lstart = select(b.rssm.priorFromDeter(landmark_deters, true), landmark_starts);
+  RssmState lstart = selectRows(b.rssm.priorFromDeter(landmark_deters, true), landmark_starts);
   RssmState both{torch::cat({lstart.logits, b.start.logits}), torch::cat({lstart.stoch, b.start.stoch}),
                  torch::cat({lstart.deter, b.start.deter})};
   learn::ActorRecord actor;  // the actor's distribution along the rollout, for the actor loss

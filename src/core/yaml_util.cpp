@@ -1,5 +1,6 @@
 #include "dr_strategy/core/yaml_util.hpp"
 #include "dr_strategy/core/yaml_checks.hpp"
+#include "dr_strategy/core/yaml_path.hpp"
 
 #include <cmath>
 
@@ -134,6 +135,29 @@ double positiveNumber(const YamlField& f) {
   const double v = f.as<double>();
   if (!(v > 0) || !std::isfinite(v)) f.fail("expected a positive number");
   return v;
+}
+
+std::vector<std::string> splitDotted(const std::string& dotted) {
+  std::vector<std::string> keys;
+  std::stringstream ss(dotted);
+  for (std::string k; std::getline(ss, k, '.');) keys.push_back(k);
+  return keys;
+}
+
+std::string joinDotted(const std::vector<std::string>& keys) {
+  std::string s;
+  for (const auto& k : keys) s += (s.empty() ? "" : ".") + k;
+  return s;
+}
+
+YAML::Node findPath(const YAML::Node& node, const std::vector<std::string>& keys) {
+  YAML::Node n = node;
+  for (const auto& k : keys) {
+    const YAML::Node& at = n;  // const: looking does not insert
+    if (!at.IsMap() || !at[k].IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
+    n.reset(at[k]);
+  }
+  return n;
 }
 
 }  // namespace drs

@@ -9,6 +9,7 @@
 
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/yaml_checks.hpp"
+#include "dr_strategy/core/yaml_path.hpp"
 
 #ifndef DRS_CONFIG_DIR
 #define DRS_CONFIG_DIR "config"
@@ -71,41 +72,24 @@ const std::vector<Rename>& renames() {
   return r;
 }
 
-std::string dotted(const std::vector<std::string>& keys) {
-  std::string s;
-  for (const auto& k : keys) s += (s.empty() ? "" : ".") + k;
-  return s;
-}
-
-// The node at `keys` under `node`, or an undefined node (never inserts).
-YAML::Node find(const YAML::Node& node, const std::vector<std::string>& keys) {
-  YAML::Node n = node;
-  for (const auto& k : keys) {
-    const YAML::Node& at = n;  // const: looking does not insert
-    if (!at.IsMap() || !at[k].IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
-    n.reset(at[k]);
-  }
-  return n;
-}
-
 }  // namespace
 
 void moveRenamedFields(YAML::Node root, const std::string& where, std::ostream* log) {
   if (!root.IsMap()) return;
   for (const auto& r : renames()) {
-    const YAML::Node old_value = find(root, r.from);
+    const YAML::Node old_value = findPath(root, r.from);
     if (!old_value.IsDefined()) continue;
-    const YAML::Node new_value = find(root, r.to);
+    const YAML::Node new_value = findPath(root, r.to);
     if (new_value.IsDefined() && text(new_value) != text(old_value))
-      throw ConfigError(where, dotted(r.from) + " (" + text(old_value) + ") and " + dotted(r.to) + " (" +
-                                   text(new_value) + ") disagree; " + dotted(r.to) +
-                                   " is the one field now: delete " + dotted(r.from) +
-                                   " and keep the value the run should use in " + dotted(r.to));
+      throw ConfigError(where, joinDotted(r.from) + " (" + text(old_value) + ") and " + joinDotted(r.to) + " (" +
+                                   text(new_value) + ") disagree; " + joinDotted(r.to) +
+                                   " is the one field now: delete " + joinDotted(r.from) +
+                                   " and keep the value the run should use in " + joinDotted(r.to));
     static std::mutex told_mutex;
     static std::set<std::string> told;  // once per file and field in a process (configs load more than once)
     std::lock_guard<std::mutex> lock(told_mutex);
-    if (log && told.insert(where + " " + dotted(r.from)).second)
-      *log << "warning: " << where << ": " << dotted(r.from) << " is deprecated, read as " << dotted(r.to) << " ("
+    if (log && told.insert(where + " " + joinDotted(r.from)).second)
+      *log << "warning: " << where << ": " << joinDotted(r.from) << " is deprecated, read as " << joinDotted(r.to) << " ("
            << text(old_value) << ")" << std::endl;
     YAML::Node parent = root;
     for (std::size_t i = 0; i + 1 < r.to.size(); ++i) {
@@ -113,7 +97,7 @@ void moveRenamedFields(YAML::Node root, const std::string& where, std::ostream* 
       parent.reset(parent[r.to[i]]);
     }
     parent[r.to.back()] = YAML::Clone(old_value);
-    YAML::Node old_parent = find(root, std::vector<std::string>(r.from.begin(), r.from.end() - 1));
+    YAML::Node old_parent = findPath(root, std::vector<std::string>(r.from.begin(), r.from.end() - 1));
     old_parent.remove(r.from.back());
   }
 }
@@ -317,12 +301,10 @@ RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::
     if (eq == std::string::npos || eq == 0)
       throw ConfigError(path, "override '" + o + "' is not of the form a.b.c=value");
     for (const auto& r : renames())
-      if (o.substr(0, eq) == dotted(r.from))
-        throw ConfigError(path, "override " + dotted(r.from) + " is now " + dotted(r.to) + " (--set " +
-                                    dotted(r.to) + "=" + o.substr(eq + 1) + ")");
-    std::vector<std::string> keys;
-    std::stringstream ss(o.substr(0, eq));
-    for (std::string k; std::getline(ss, k, '.');) keys.push_back(k);
+      if (o.substr(0, eq) == joinDotted(r.from))
+        throw ConfigError(path, "override " + joinDotted(r.from) + " is now " + joinDotted(r.to) + " (--set " +
+                                    joinDotted(r.to) + "=" + o.substr(eq + 1) + ")");
+    const std::vector<std::string> keys = splitDotted(o.substr(0, eq));
     YAML::Node value;
     try {
       value = YAML::Load(o.substr(eq + 1));

@@ -16,6 +16,7 @@
 #include "dr_strategy/agent/train_achiever.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/stop_signals.hpp"
+#include "dr_strategy/core/yaml_path.hpp"
 #include "dr_strategy/sim/make_env.hpp"
 
 namespace drs {
@@ -108,19 +109,11 @@ int cmdConfig(const std::vector<std::string>& argv) {
     spec.overrides = overrides;
     c = agent::runDirConfigs(a.str("run", ""), spec);
   }
-  // The config as a run saves it (Agent's config.yaml): the merged document, sections parsed.
-  YAML::Node root = YAML::Clone(c.first.root);
-  root["seed"] = c.first.seed;
-  root["world_model"] = learn::toYaml(c.first.world_model);
-  root["agent"] = agent::toYaml(c.second);
-  YAML::Node n = root;
+  // The config as the run saves it (its config.yaml).
+  YAML::Node n = agent::savedConfig(c.first, c.second);
   if (a.has("get")) {
-    std::stringstream path(a.str("get"));
-    for (std::string k; std::getline(path, k, '.');) {
-      const YAML::Node& at = n;
-      if (!at.IsMap() || !at[k].IsDefined()) a.fail("--get " + a.str("get") + ": no such field");
-      n.reset(at[k]);
-    }
+    n = findPath(n, splitDotted(a.str("get")));
+    if (!n.IsDefined()) a.fail("--get " + a.str("get") + ": no such field");
   }
   if (n.IsScalar()) {
     std::cout << n.as<std::string>() << "\n";

@@ -459,6 +459,20 @@ TEST(Agent, StoredConfigWithTheOldReplayChunkFieldLoadsWithItsValue) {
   EXPECT_FALSE(toYaml(cfg)["train"]["replay_chunk"].IsDefined());
 }
 
+TEST(Agent, SavedConfigHoldsTheRunsOwnSeed) {
+  // train-achiever on a world model trained with seed 1 runs with its own --seed (0 here): the
+  // saved config must say 0, not the seed its document was loaded with.
+  auto [run, cfg] = tiny({"seed=1"});
+  run.seed = 0;
+  const YAML::Node saved = savedConfig(run, cfg);
+  EXPECT_EQ(saved["seed"].as<int>(), 0);
+  EXPECT_EQ(saved["agent"]["achiever"]["reward"].as<std::string>(), cfg.achiever.reward);
+  EXPECT_EQ(saved["world_model"]["image_size"].as<int>(), run.world_model.image_size);
+  // What the agent writes to config.yaml is this document.
+  Agent agent(run, cfg);
+  EXPECT_EQ(YAML::Load(agent.configText())["seed"].as<int>(), 0);
+}
+
 TEST(LandmarkPoses, MeansSurviveASaveAndBadFilesAreRefused) {
   LandmarkPoses p(3);
   p.add(0, {1.0, 2.0, 0.5});

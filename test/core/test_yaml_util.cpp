@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "dr_strategy/core/yaml_path.hpp"
 #include "dr_strategy/core/yaml_util.hpp"
 
 using namespace drs;
@@ -42,4 +43,16 @@ TEST(YamlField, ValuesAndFallbacks) {
   EXPECT_THROW(root.get<int>("x", 7), ConfigError);  // present but not an int
   EXPECT_THROW(YamlField::parse("a: [1, 2", "bad.yaml"), ConfigError);
   EXPECT_THROW(YamlField::loadFile("/nonexistent.yaml"), ConfigError);
+}
+
+TEST(YamlPath, FindsDottedFieldsWithoutInsertingThem) {
+  EXPECT_EQ(splitDotted("agent.achiever.reward"), (std::vector<std::string>{"agent", "achiever", "reward"}));
+  EXPECT_EQ(joinDotted({"a", "b"}), "a.b");
+  YAML::Node doc = YAML::Load("a: {b: {c: 3}, s: [1]}");
+  const std::string before = YAML::Dump(doc);
+  EXPECT_EQ(findPath(doc, splitDotted("a.b.c")).as<int>(), 3);
+  EXPECT_FALSE(findPath(doc, splitDotted("a.b.x")).IsDefined());
+  EXPECT_FALSE(findPath(doc, splitDotted("a.s.x")).IsDefined());  // a sequence has no keys
+  EXPECT_FALSE(findPath(doc, splitDotted("a.b.c.d")).IsDefined());
+  EXPECT_EQ(YAML::Dump(doc), before);  // looking inserted nothing
 }

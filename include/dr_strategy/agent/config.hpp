@@ -150,5 +150,8 @@ AgentConfig parseAgent(const YamlField& node);
 void applyKind(AgentConfig& c, const std::string& kind);
 /// The section as YAML, for the saved run config.
 YAML::Node toYaml(const AgentConfig& c);
+/// The document a run saves as its config.yaml: the merged run config with its seed and the
+/// world-model and agent sections as parsed (every field, defaults filled in).
+YAML::Node savedConfig(const learn::RunConfig& run, const AgentConfig& c);
 
 }  // namespace drs::agent

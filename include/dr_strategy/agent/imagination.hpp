@@ -20,4 +20,9 @@ struct ImagineBatch {
   int horizon;                   ///< imagination steps H
 };
 
+/// Rows `idx` [n] of a flattened [N, ...] state: [n, ...].
+inline learn::RssmState selectRows(const learn::RssmState& s, const torch::Tensor& idx) {
+  return {s.logits.index_select(0, idx), s.stoch.index_select(0, idx), s.deter.index_select(0, idx)};
+}
+
 }  // namespace drs::agent
