@@ -10,7 +10,7 @@ rooms:
   cell: 15.0                  # grid pitch
   room_size: 14.25            # interior; 0.75 of wall between rooms
   door_width: 5.0             # centred on the shared wall
-  box_size: 1.2               # 9 visual boxes per room on a 3x3 grid, no collision
+  box_size: 2.0               # 9 visual boxes per room on a 3x3 grid (the official 2 units), no collision
   agent_radius: 0.25
   view_size: 5.0              # top-down window around the agent, world-aligned
   turn_deg: 15.0              # turn per step at |a[1]| = 1, then move a[0] forward

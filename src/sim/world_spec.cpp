@@ -471,8 +471,9 @@ std::vector<SceneBox> sceneBoxes(const WorldSpec& w) {
       out.push_back(box(o.first, o.second, -0.02, o.first + r.room_size, o.second + r.room_size, 0,
                         r.floor_colors[k], BoxKind::Floor));
       for (int q = 0; q < 9; ++q) {
-        double cx = o.first + r.room_size * ((q % 3) + 0.5) / 3.0;
-        double cy = o.second + r.room_size * ((q / 3) + 0.5) / 3.0;
+        // The official layout: centres 0.16 of a cell in from the room's corner, a third of a cell apart.
+        double cx = o.first + r.cell * (0.16 + (q % 3) / 3.0);
+        double cy = o.second + r.cell * (0.16 + (q / 3) / 3.0);
         double hb = r.box_size / 2;
         out.push_back(box(cx - hb, cy - hb, 0, cx + hb, cy + hb, 0.5, r.box_colors[k][q],
                           BoxKind::Decoration));

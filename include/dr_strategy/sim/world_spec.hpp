@@ -38,7 +38,9 @@ struct RoomsSpec {
   std::vector<std::pair<int, int>> connections;  ///< pairs of adjacent rooms joined by a door
   std::vector<Color> floor_colors;               ///< one per room
   std::vector<std::array<Color, 9>> box_colors;  ///< 9 visual boxes per room on a 3x3 grid
-  double box_size = 1.2;         ///< side of the visual boxes (no collision)
+  /// Side of the visual boxes (no collision). The official rooms' boxes are 2 units (2/15 of the
+  /// 15-unit cell), centred at (0.16 + i/3) x cell along each axis, i = 0, 1, 2.
+  double box_size = 2.0;
   Color wall_color{0.15f, 0.15f, 0.15f};
   Color door_color{0.55f, 0.55f, 0.55f};  ///< floor of the door openings
   double floor_tile = 1.0;       ///< checker tile size on the floors (0 = plain)
