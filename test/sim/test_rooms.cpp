@@ -180,10 +180,11 @@ TEST(RoomsEnv, SuccessRuleIsL1Distance) {
 TEST(RoomsEnv, ViewIsAWorldAlignedFiveUnitWindowAroundTheAgent) {
   auto env = rooms("four_rooms", 64);
   const WorldSpec& w = env->spec();
-  // Room 0's centre box (index 4) sits at (7.125, 7.125), side 1.2: seen from its centre it fills
-  // the middle; 1.2 / 5 * 64 = 15.4 pixels wide.
+  // Room 0's centre box (index 4) sits at (7.4, 7.4), side 2, as in the official rooms: seen
+  // from its centre it fills the middle, 2 / 5 * 64 = 25.6 pixels wide.
+  ASSERT_DOUBLE_EQ(w.rooms.box_size, 2.0);
   WorldState s;
-  s.pose = Pose2{7.125, 7.125, 0.0};
+  s.pose = Pose2{7.4, 7.4, 0.0};
   Image img = env->renderState(s);
   const Color c = w.rooms.box_colors[0][4];
   auto near = [](std::uint8_t v, float f) { return std::abs(v - f * 255.0f) <= 2.0f; };
@@ -194,7 +195,7 @@ TEST(RoomsEnv, ViewIsAWorldAlignedFiveUnitWindowAroundTheAgent) {
     const std::uint8_t* p = img.at(x, 32);
     box_px += near(p[0], c.r) && near(p[1], c.g) && near(p[2], c.b);
   }
-  EXPECT_NEAR(box_px, 1.2 / 5.0 * 64, 1.5);
+  EXPECT_NEAR(box_px, 2.0 / 5.0 * 64, 1.5);
   // Heading does not rotate the view.
   s.pose.yaw = 1.0;
   EXPECT_EQ(env->renderState(s).data, img.data);
