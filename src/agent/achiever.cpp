@@ -11,7 +11,6 @@ using learn::RssmState;
 namespace F = torch::nn::functional;
 
 namespace {
-
 // The shared actor-critic spec with the achiever's own options.
 learn::ActorCriticSpec achieverSpec(learn::ActorCriticSpec s, const AchieverConfig& c) {
   s.value_grad = s.value_grad && c.value_grad;

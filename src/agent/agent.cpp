@@ -168,7 +168,6 @@ struct Agent::Impl {
     return torch::tensor(all, torch::kInt64).to(device);
   }
 
-
   Metrics update(const ReplayBuffer& replay, UpdateScope scope) {
     Metrics m;
     auto clock = std::chrono::steady_clock::now();
