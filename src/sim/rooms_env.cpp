@@ -27,14 +27,14 @@ void RoomsEnv::placeAt(const Pose2& pose) {
 void RoomsEnv::advance(const std::vector<float>& a) {
   const RoomsSpec& r = spec_.rooms;
   Pose2& p = state_.pose;
-  p.yaw = wrapAngle(p.yaw + a[1] * r.turn_deg * M_PI / 180.0);
+  const double yaw = wrapAngle(p.yaw + a[1] * r.turn_deg * M_PI / 180.0);
   const double d = a[0] * r.move;
-  const double nx = p.x + d * std::cos(p.yaw), ny = p.y + d * std::sin(p.yaw);
-  // Probe the end point and the midpoint at wall mid-height; reject the move on any contact.
+  const double nx = p.x + d * std::cos(yaw), ny = p.y + d * std::sin(yaw);
+  // Probe the end point and the midpoint at wall mid-height. On any contact the whole action is
+  // rejected, the turn too, as the official turn_and_move_agent does.
   const double z = 0.5;
   if (walls_->overlaps(nx, ny, z) || walls_->overlaps((p.x + nx) / 2, (p.y + ny) / 2, z)) return;
-  p.x = nx;
-  p.y = ny;
+  p = Pose2{nx, ny, yaw};
 }
 
 Image RoomsEnv::renderState(const WorldState& s) {

@@ -70,6 +70,13 @@ TEST(RoomsEnv, WallsStopTheAgentAndTheMoveIsRejected) {
   // The rejected move leaves the pose exactly where it was.
   env->step({1.0f, 0.0f});
   EXPECT_DOUBLE_EQ(env->state().pose.x, p.x);
+  // A turn that comes with a rejected move is rejected too (the official turn_and_move_agent).
+  env->step({1.0f, 0.5f});
+  EXPECT_DOUBLE_EQ(env->state().pose.x, p.x);
+  EXPECT_DOUBLE_EQ(env->state().pose.yaw, p.yaw);
+  // Turning in place still works against the wall.
+  env->step({0.0f, 1.0f});
+  EXPECT_NEAR(env->state().pose.yaw, wrapAngle(p.yaw + M_PI / 12), 1e-9);
   // Walk south into the outer wall.
   face(*env, -M_PI / 2);
   for (int i = 0; i < 10; ++i) env->step({1.0f, 0.0f});
