@@ -10,11 +10,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Loads the run config from a preset or a stored config with overrides. `defaults` fills fields
-// a stored config lacks (see learn::loadRunConfig).
+// The run config of a preset or a stored config with overrides. `defaults` fills fields a stored
+// config lacks (see learn::loadRunConfig).
 std::pair<learn::RunConfig, AgentConfig> loadConfigs(const std::string& preset,
                                                      const std::vector<std::string>& overrides,
-                                                     const YAML::Node& defaults = YAML::Node()) {
+                                                     const YAML::Node& defaults) {
   learn::RunConfig run = learn::loadRunConfig(preset, overrides, defaults);
   AgentConfig cfg;
   if (run.root["agent"]) cfg = parseAgent(YamlField(run.root["agent"], run.name, "agent"));
@@ -22,6 +22,11 @@ std::pair<learn::RunConfig, AgentConfig> loadConfigs(const std::string& preset,
 }
 
 }  // namespace
+
+std::pair<learn::RunConfig, AgentConfig> presetConfigs(const std::string& preset,
+                                                       const std::vector<std::string>& overrides) {
+  return loadConfigs(preset, overrides, YAML::Node());
+}
 
 std::pair<learn::RunConfig, AgentConfig> storedConfigs(const std::string& config_path,
                                                        const std::vector<std::string>& overrides) {
@@ -35,7 +40,7 @@ std::pair<learn::RunConfig, AgentConfig> storedConfigs(const std::string& config
 std::pair<learn::RunConfig, AgentConfig> runDirConfigs(const std::string& dir, const RunSpec& spec) {
   RunDirectory files(dir);
   if (!dir.empty() && files.resumable()) return storedConfigs(files.configPath(), spec.overrides);
-  auto rc = loadConfigs(spec.preset, spec.overrides);
+  auto rc = presetConfigs(spec.preset, spec.overrides);
   applyKind(rc.second, spec.kind);
   rc.first.seed = spec.seed;
   return rc;

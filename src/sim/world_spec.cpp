@@ -72,6 +72,9 @@ void parseRooms(const YamlField& root, WorldSpec& w) {
   r.door_width = positive(f, "door_width", r.door_width);
   if (r.door_width >= r.room_size) f["door_width"].fail("door_width must be smaller than room_size");
   r.box_size = positive(f, "box_size", r.box_size);
+  // The boxes sit at the official centres, 0.16, 0.49 and 0.83 of a cell from the room's corner.
+  if (r.cell * 0.16 - r.box_size / 2 < 0 || r.cell * (0.16 + 2.0 / 3.0) + r.box_size / 2 > r.room_size)
+    f["box_size"].fail("boxes of this size at 0.16, 0.49 and 0.83 of the cell would reach past the room's walls");
   r.agent_radius = positive(f, "agent_radius", r.agent_radius);
   if (2 * r.agent_radius >= r.door_width) f["agent_radius"].fail("the agent must fit through a door");
   r.view_size = positive(f, "view_size", r.view_size);

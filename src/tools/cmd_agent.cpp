@@ -127,11 +127,9 @@ int cmdConfig(const std::vector<std::string>& argv) {
 
 int cmdBenchAgent(const std::vector<std::string>& argv) {
   const tool::Args a(argv, {"preset", "updates", "warmup", "threads", "set", "action-dim", "trace"});
-  learn::RunConfig run = learn::loadRunConfig(a.str("preset", "cpu"), a.list("set"));
+  auto [run, cfg] = agent::presetConfigs(a.str("preset", "cpu"), a.list("set"));
   run.threads = static_cast<int>(a.integer("threads", 2));
   run.world_model.action_dim = static_cast<int>(a.integer("action-dim", 2));
-  agent::AgentConfig cfg;
-  if (run.root["agent"]) cfg = agent::parseAgent(YamlField(run.root["agent"], run.name, "agent"));
   agent::Agent ag(run, cfg);
   // Synthetic replay: smooth random frames so the model sees structure, random actions.
   ReplayConfig rc;

@@ -115,6 +115,10 @@ TEST(WorldSpec, BadConnectionsAndLayoutsAreRefused) {
   EXPECT_NE(parseError(text).find("maze.layout"), std::string::npos) << parseError(text);
   text = std::regex_replace(readWorld("four_rooms"), std::regex("type: rooms"), "type: ocean");
   EXPECT_NE(parseError(text).find("type"), std::string::npos);
+  // 5-unit boxes centred 2.4 units from a wall would reach into it.
+  text = std::regex_replace(readWorld("four_rooms"), std::regex("box_size: 2.0 "), "box_size: 5.0 ");
+  EXPECT_NE(parseError(text).find("rooms.box_size"), std::string::npos) << parseError(text);
+  EXPECT_NE(parseError(text).find("past the room's walls"), std::string::npos) << parseError(text);
   EXPECT_NE(parseError("name: x\n").find("missing"), std::string::npos);
   EXPECT_NE(parseError("{{{").find("not valid YAML"), std::string::npos);
 }

@@ -66,6 +66,9 @@ class RunDir {
 
 /// The config of a run directory `dir` (RunDir::configs) without opening it for training.
 std::pair<learn::RunConfig, AgentConfig> runDirConfigs(const std::string& dir, const RunSpec& spec);
+/// A preset's config (a name in config/ or a YAML path) with overrides on top.
+std::pair<learn::RunConfig, AgentConfig> presetConfigs(const std::string& preset,
+                                                       const std::vector<std::string>& overrides = {});
 /// A run's stored config.yaml with overrides on top. Agent fields the file predates take their
 /// defaults (what they parse to when missing), so that they can be overridden too.
 std::pair<learn::RunConfig, AgentConfig> storedConfigs(const std::string& config_path,
