@@ -1,6 +1,9 @@
 #include "dr_strategy/agent/config.hpp"
 
+#include <initializer_list>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "dr_strategy/core/yaml_checks.hpp"
 
@@ -8,155 +11,213 @@ namespace drs::agent {
 
 namespace {
 
-template <typename T>
-void read(const YamlField& f, const char* key, T& v) {
-  if (f.has(key)) v = f[key].as<T>();
-}
-void readPos(const YamlField& f, const char* key, int& v) {
-  if (!f.has(key)) return;
-  v = positiveInt(f[key]);
-}
-void readNonNeg(const YamlField& f, const char* key, int& v) {
-  if (!f.has(key)) return;
-  v = f[key].as<int>();
-  if (v < 0) f[key].fail("expected an integer >= 0");
-}
-void readNum(const YamlField& f, const char* key, double& v, double lo, double hi) {
-  if (!f.has(key)) return;
-  v = f[key].as<double>();
-  if (!(v >= lo && v <= hi)) f[key].fail("expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-}
-void readOpt(const YamlField& f, const char* key, learn::OptimConfig& o) {
-  if (!f.has(key)) return;
-  YamlField g = f[key];
-  g.onlyKeys({"lr", "eps", "clip", "wd"});
-  readNum(g, "lr", o.lr, 0, 1);
-  readNum(g, "eps", o.eps, 0, 1);
-  readNum(g, "clip", o.clip, 0, 1e9);
-  readNum(g, "wd", o.wd, 0, 1);
-}
-YAML::Node opt(const learn::OptimConfig& o) {
+// Every field of the agent section is named once, in the `fields` overloads below. Three
+// visitors walk them: Reader parses and checks a YAML section, Writer emits one, and Keys lists
+// the names a section may hold (for YamlField::onlyKeys).
+
+struct Keys {
+  std::set<std::string> names;
+  template <typename T>
+  void any(const char* k, T&) { names.insert(k); }
+  void pos(const char* k, int&) { names.insert(k); }
+  void nonNeg(const char* k, int&) { names.insert(k); }
+  void num(const char* k, double&, double, double) { names.insert(k); }
+  void choice(const char* k, std::string&, std::initializer_list<const char*>) { names.insert(k); }
+  template <typename S>
+  void section(const char* k, S&) { names.insert(k); }
+};
+
+struct Reader {
+  const YamlField& f;
+  template <typename T>
+  void any(const char* k, T& v) {
+    if (f.has(k)) v = f[k].as<T>();
+  }
+  void pos(const char* k, int& v) {
+    if (f.has(k)) v = positiveInt(f[k]);
+  }
+  void nonNeg(const char* k, int& v) {
+    if (!f.has(k)) return;
+    v = f[k].as<int>();
+    if (v < 0) f[k].fail("expected an integer >= 0");
+  }
+  void num(const char* k, double& v, double lo, double hi) {
+    if (!f.has(k)) return;
+    v = f[k].as<double>();
+    if (!(v >= lo && v <= hi)) f[k].fail("expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  void choice(const char* k, std::string& v, std::initializer_list<const char*> allowed) {
+    if (!f.has(k)) return;
+    v = f[k].as<std::string>();
+    const std::vector<std::string> names(allowed.begin(), allowed.end());
+    for (const auto& a : names)
+      if (v == a) return;
+    std::string list = names[0];
+    for (size_t i = 1; i < names.size(); ++i) list += (i + 1 == names.size() ? " or " : ", ") + names[i];
+    f[k].fail("expected " + list);
+  }
+  template <typename S>
+  void section(const char* k, S& s);
+};
+
+struct Writer {
   YAML::Node n;
-  n["lr"] = o.lr;
-  n["eps"] = o.eps;
-  n["clip"] = o.clip;
-  n["wd"] = o.wd;
-  return n;
+  template <typename T>
+  void any(const char* k, T& v) { n[k] = v; }
+  void pos(const char* k, int& v) { n[k] = v; }
+  void nonNeg(const char* k, int& v) { n[k] = v; }
+  void num(const char* k, double& v, double, double) { n[k] = v; }
+  void choice(const char* k, std::string& v, std::initializer_list<const char*>) { n[k] = v; }
+  template <typename S>
+  void section(const char* k, S& s);
+};
+
+template <typename V>
+void fields(V& v, learn::OptimConfig& o) {
+  v.num("lr", o.lr, 0, 1);
+  v.num("eps", o.eps, 0, 1);
+  v.num("clip", o.clip, 0, 1e9);
+  v.num("wd", o.wd, 0, 1);
+}
+
+template <typename V>
+void fields(V& v, ActorCriticConfig& c) {
+  v.pos("layers", c.layers);
+  v.pos("units", c.units);
+  v.num("min_std", c.min_std, 1e-4, 1);
+  v.num("entropy", c.entropy, 0, 10);
+  v.num("mean_bound", c.mean_bound, 0, 100);
+  v.any("value_grad", c.value_grad);
+  v.pos("slow_every", c.slow_every);
+  v.any("side_by_side", c.side_by_side);
+  v.section("actor_opt", c.actor_opt);
+  v.section("critic_opt", c.critic_opt);
+}
+
+template <typename V>
+void fields(V& v, ImagineConfig& c) {
+  v.pos("horizon", c.horizon);
+  v.num("discount", c.discount, 0, 1);
+  v.num("lambda", c.lambda, 0, 1);
+  v.nonNeg("starts", c.starts);
+}
+
+template <typename V>
+void fields(V& v, LandmarkConfig& c) {
+  v.pos("codes", c.codes);
+  v.pos("code_dim", c.code_dim);
+  v.pos("layers", c.layers);
+  v.pos("units", c.units);
+  v.num("decay", c.decay, 0, 1);
+  v.num("eps", c.eps, 0, 1);
+  v.num("commit", c.commit, 0, 100);
+  v.pos("resample_every", c.resample_every);
+  v.section("opt", c.opt);
+}
+
+template <typename V>
+void fields(V& v, HighwayConfig& c) {
+  v.pos("target_offset", c.target_offset);
+  v.pos("knn", c.knn);
+  v.num("knn_scale", c.knn_scale, 0, 1e3);
+  v.nonNeg("knn_block", c.knn_block);
+}
+
+template <typename V>
+void fields(V& v, ExplorerConfig& c) {
+  v.pos("members", c.members);
+  v.nonNeg("hidden", c.hidden);
+  v.nonNeg("landmark_starts", c.landmark_starts);
+  v.section("opt", c.opt);
+}
+
+template <typename V>
+void fields(V& v, AchieverConfig& c) {
+  v.pos("goal_offset", c.goal_offset);
+  v.any("focused", c.focused);
+  v.pos("td_layers", c.td_layers);
+  v.pos("td_units", c.td_units);
+  v.pos("positives", c.positives);
+  v.nonNeg("negatives", c.negatives);
+  v.choice("reward", c.reward, {"temporal_distance", "cosine", "deter"});
+  v.any("td_replay", c.td_replay);
+  v.any("td_imagined", c.td_imagined);
+  v.choice("condition", c.condition, {"embed", "deter"});
+  v.choice("goal_embed", c.goal_embed, {"encoder", "predicted"});
+  v.any("value_grad", c.value_grad);
+  v.num("reinforce", c.reinforce, 0, 1);
+  v.num("replay_bc", c.replay_bc, 0, 1e6);
+  v.section("td_opt", c.td_opt);
+}
+
+template <typename V>
+void fields(V& v, StrategyConfig& c) {
+  v.any("strategic_explore", c.strategic_explore);
+  v.any("strategic_achieve", c.strategic_achieve);
+  v.pos("curious_every", c.curious_every);
+  v.pos("highway_steps_train", c.highway_steps_train);
+  v.pos("highway_steps_eval", c.highway_steps_eval);
+  v.num("arrive_mse", c.arrive_mse, 0, 1e6);
+  v.nonNeg("goal_warmup", c.goal_warmup);
+  v.num("explore_noise", c.explore_noise, 0, 2);
+}
+
+template <typename V>
+void fields(V& v, TrainConfig& c) {  // replay_chunk is replay.chunk now (learn::moveRenamedFields)
+  v.nonNeg("seed_frames", c.seed_frames);
+  v.pos("train_every", c.train_every);
+  v.nonNeg("eval_every", c.eval_every);
+  v.pos("checkpoint_every", c.checkpoint_every);
+  v.num("checkpoint_seconds", c.checkpoint_seconds, 0, 1e9);
+  v.nonNeg("eval_trials", c.eval_trials);
+  v.nonNeg("fidelity_every", c.fidelity_every);
+}
+
+template <typename V>
+void fields(V& v, AgentConfig& c) {
+  v.any("kind", c.kind);  // parseAgent applies it last (applyKind)
+  v.section("actor_critic", c.ac);
+  v.section("imagine", c.imagine);
+  v.section("landmarks", c.landmarks);
+  v.section("highway", c.highway);
+  v.section("explorer", c.explorer);
+  v.section("achiever", c.achiever);
+  v.section("strategy", c.strategy);
+  v.section("train", c.train);
+}
+
+template <typename S>
+void Reader::section(const char* k, S& s) {
+  if (!f.has(k)) return;
+  YamlField g = f[k];
+  Keys keys;
+  fields(keys, s);
+  g.onlyKeys(keys.names);
+  Reader r{g};
+  fields(r, s);
+}
+
+template <typename S>
+void Writer::section(const char* k, S& s) {
+  Writer w;
+  fields(w, s);
+  n[k] = w.n;
 }
 
 }  // namespace
 
 AgentConfig parseAgent(const YamlField& f) {
   AgentConfig c;
-  f.onlyKeys({"kind", "actor_critic", "imagine", "landmarks", "highway", "explorer", "achiever",
-               "strategy", "train"});
-  if (f.has("actor_critic")) {
-    YamlField g = f["actor_critic"];
-    g.onlyKeys({"layers", "units", "min_std", "entropy", "mean_bound", "value_grad", "slow_every", "side_by_side",
-                "actor_opt", "critic_opt"});
-    readPos(g, "layers", c.ac.layers);
-    readPos(g, "units", c.ac.units);
-    readNum(g, "min_std", c.ac.min_std, 1e-4, 1);
-    readNum(g, "entropy", c.ac.entropy, 0, 10);
-    readNum(g, "mean_bound", c.ac.mean_bound, 0, 100);
-    read(g, "value_grad", c.ac.value_grad);
-    readPos(g, "slow_every", c.ac.slow_every);
-    read(g, "side_by_side", c.ac.side_by_side);
-    readOpt(g, "actor_opt", c.ac.actor_opt);
-    readOpt(g, "critic_opt", c.ac.critic_opt);
-  }
-  if (f.has("imagine")) {
-    YamlField g = f["imagine"];
-    g.onlyKeys({"horizon", "discount", "lambda", "starts"});
-    readPos(g, "horizon", c.imagine.horizon);
-    readNum(g, "discount", c.imagine.discount, 0, 1);
-    readNum(g, "lambda", c.imagine.lambda, 0, 1);
-    readNonNeg(g, "starts", c.imagine.starts);
-  }
-  if (f.has("landmarks")) {
-    YamlField g = f["landmarks"];
-    g.onlyKeys({"codes", "code_dim", "layers", "units", "decay", "eps", "commit", "resample_every", "opt"});
-    readPos(g, "codes", c.landmarks.codes);
-    readPos(g, "code_dim", c.landmarks.code_dim);
-    readPos(g, "layers", c.landmarks.layers);
-    readPos(g, "units", c.landmarks.units);
-    readNum(g, "decay", c.landmarks.decay, 0, 1);
-    readNum(g, "eps", c.landmarks.eps, 0, 1);
-    readNum(g, "commit", c.landmarks.commit, 0, 100);
-    readPos(g, "resample_every", c.landmarks.resample_every);
-    readOpt(g, "opt", c.landmarks.opt);
-  }
-  if (f.has("highway")) {
-    YamlField g = f["highway"];
-    g.onlyKeys({"target_offset", "knn", "knn_scale", "knn_block"});
-    readPos(g, "target_offset", c.highway.target_offset);
-    readPos(g, "knn", c.highway.knn);
-    readNum(g, "knn_scale", c.highway.knn_scale, 0, 1e3);
-    readNonNeg(g, "knn_block", c.highway.knn_block);
-  }
-  if (f.has("explorer")) {
-    YamlField g = f["explorer"];
-    g.onlyKeys({"members", "hidden", "landmark_starts", "opt"});
-    readPos(g, "members", c.explorer.members);
-    if (c.explorer.members < 2) g["members"].fail("disagreement needs at least 2 members");
-    readNonNeg(g, "hidden", c.explorer.hidden);
-    readNonNeg(g, "landmark_starts", c.explorer.landmark_starts);
-    readOpt(g, "opt", c.explorer.opt);
-  }
-  if (f.has("achiever")) {
-    YamlField g = f["achiever"];
-    g.onlyKeys({"goal_offset", "focused", "td_layers", "td_units", "positives", "negatives", "reward",
-                "td_replay", "td_imagined", "condition", "goal_embed", "value_grad", "reinforce", "replay_bc", "td_opt"});
-    readPos(g, "goal_offset", c.achiever.goal_offset);
-    read(g, "focused", c.achiever.focused);
-    readPos(g, "td_layers", c.achiever.td_layers);
-    readPos(g, "td_units", c.achiever.td_units);
-    readPos(g, "positives", c.achiever.positives);
-    readNonNeg(g, "negatives", c.achiever.negatives);
-    read(g, "reward", c.achiever.reward);
-    if (c.achiever.reward != "temporal_distance" && c.achiever.reward != "cosine" && c.achiever.reward != "deter")
-      g["reward"].fail("expected temporal_distance, cosine or deter");
-    read(g, "td_replay", c.achiever.td_replay);
-    read(g, "td_imagined", c.achiever.td_imagined);
-    if (!c.achiever.td_imagined && !c.achiever.td_replay)
-      g["td_imagined"].fail("false needs td_replay: true (the temporal distance would learn from nothing)");
-    read(g, "condition", c.achiever.condition);
-    read(g, "value_grad", c.achiever.value_grad);
-    readNum(g, "reinforce", c.achiever.reinforce, 0, 1);
-    readNum(g, "replay_bc", c.achiever.replay_bc, 0, 1e6);
-    if (c.achiever.condition != "embed" && c.achiever.condition != "deter")
-      g["condition"].fail("expected embed or deter");
-    read(g, "goal_embed", c.achiever.goal_embed);
-    if (c.achiever.goal_embed != "encoder" && c.achiever.goal_embed != "predicted")
-      g["goal_embed"].fail("expected encoder or predicted");
-    readOpt(g, "td_opt", c.achiever.td_opt);
-  }
-  if (f.has("strategy")) {
-    YamlField g = f["strategy"];
-    g.onlyKeys({"strategic_explore", "strategic_achieve", "curious_every", "highway_steps_train",
-                 "highway_steps_eval", "arrive_mse", "goal_warmup", "explore_noise"});
-    read(g, "strategic_explore", c.strategy.strategic_explore);
-    read(g, "strategic_achieve", c.strategy.strategic_achieve);
-    readPos(g, "curious_every", c.strategy.curious_every);
-    readPos(g, "highway_steps_train", c.strategy.highway_steps_train);
-    readPos(g, "highway_steps_eval", c.strategy.highway_steps_eval);
-    readNum(g, "arrive_mse", c.strategy.arrive_mse, 0, 1e6);
-    readNonNeg(g, "goal_warmup", c.strategy.goal_warmup);
-    readNum(g, "explore_noise", c.strategy.explore_noise, 0, 2);
-  }
-  if (f.has("train")) {
-    YamlField g = f["train"];
-    g.onlyKeys({"seed_frames", "train_every", "eval_every", "checkpoint_every", "checkpoint_seconds", "eval_trials",
-                "fidelity_every"});  // replay_chunk is replay.chunk now (learn::moveRenamedFields)
-    readNonNeg(g, "seed_frames", c.train.seed_frames);
-    readPos(g, "train_every", c.train.train_every);
-    readNonNeg(g, "eval_every", c.train.eval_every);
-    readPos(g, "checkpoint_every", c.train.checkpoint_every);
-    readNum(g, "checkpoint_seconds", c.train.checkpoint_seconds, 0, 1e9);
-    readNonNeg(g, "eval_trials", c.train.eval_trials);
-    readNonNeg(g, "fidelity_every", c.train.fidelity_every);
-  }
-  if (f.has("kind")) applyKind(c, f["kind"].as<std::string>());
+  Keys keys;
+  fields(keys, c);
+  f.onlyKeys(keys.names);
+  Reader r{f};
+  fields(r, c);
+  // Checks across fields; each fails only on a value the file set (the defaults pass).
+  if (c.explorer.members < 2) f["explorer"]["members"].fail("disagreement needs at least 2 members");
+  if (!c.achiever.td_imagined && !c.achiever.td_replay)
+    f["achiever"]["td_imagined"].fail("false needs td_replay: true (the temporal distance would learn from nothing)");
+  if (f.has("kind")) applyKind(c, c.kind);
   return c;
 }
 
@@ -195,86 +256,10 @@ YAML::Node savedConfig(const learn::RunConfig& run, const AgentConfig& c) {
 }
 
 YAML::Node toYaml(const AgentConfig& c) {
-  YAML::Node n;
-  n["kind"] = c.kind;
-  YAML::Node ac;
-  ac["layers"] = c.ac.layers;
-  ac["units"] = c.ac.units;
-  ac["min_std"] = c.ac.min_std;
-  ac["entropy"] = c.ac.entropy;
-  ac["mean_bound"] = c.ac.mean_bound;
-  ac["value_grad"] = c.ac.value_grad;
-  ac["side_by_side"] = c.ac.side_by_side;
-  ac["slow_every"] = c.ac.slow_every;
-  ac["actor_opt"] = opt(c.ac.actor_opt);
-  ac["critic_opt"] = opt(c.ac.critic_opt);
-  n["actor_critic"] = ac;
-  YAML::Node im;
-  im["horizon"] = c.imagine.horizon;
-  im["discount"] = c.imagine.discount;
-  im["lambda"] = c.imagine.lambda;
-  im["starts"] = c.imagine.starts;
-  n["imagine"] = im;
-  YAML::Node lm;
-  lm["codes"] = c.landmarks.codes;
-  lm["code_dim"] = c.landmarks.code_dim;
-  lm["layers"] = c.landmarks.layers;
-  lm["units"] = c.landmarks.units;
-  lm["decay"] = c.landmarks.decay;
-  lm["eps"] = c.landmarks.eps;
-  lm["commit"] = c.landmarks.commit;
-  lm["resample_every"] = c.landmarks.resample_every;
-  lm["opt"] = opt(c.landmarks.opt);
-  n["landmarks"] = lm;
-  YAML::Node hw;
-  hw["target_offset"] = c.highway.target_offset;
-  hw["knn"] = c.highway.knn;
-  hw["knn_scale"] = c.highway.knn_scale;
-  hw["knn_block"] = c.highway.knn_block;
-  n["highway"] = hw;
-  YAML::Node ex;
-  ex["members"] = c.explorer.members;
-  ex["hidden"] = c.explorer.hidden;
-  ex["landmark_starts"] = c.explorer.landmark_starts;
-  ex["opt"] = opt(c.explorer.opt);
-  n["explorer"] = ex;
-  YAML::Node ach;
-  ach["goal_offset"] = c.achiever.goal_offset;
-  ach["focused"] = c.achiever.focused;
-  ach["td_layers"] = c.achiever.td_layers;
-  ach["td_units"] = c.achiever.td_units;
-  ach["positives"] = c.achiever.positives;
-  ach["negatives"] = c.achiever.negatives;
-  ach["reward"] = c.achiever.reward;
-  ach["td_replay"] = c.achiever.td_replay;
-  ach["td_imagined"] = c.achiever.td_imagined;
-  ach["condition"] = c.achiever.condition;
-  ach["goal_embed"] = c.achiever.goal_embed;
-  ach["value_grad"] = c.achiever.value_grad;
-  ach["reinforce"] = c.achiever.reinforce;
-  ach["replay_bc"] = c.achiever.replay_bc;
-  ach["td_opt"] = opt(c.achiever.td_opt);
-  n["achiever"] = ach;
-  YAML::Node st;
-  st["strategic_explore"] = c.strategy.strategic_explore;
-  st["strategic_achieve"] = c.strategy.strategic_achieve;
-  st["curious_every"] = c.strategy.curious_every;
-  st["highway_steps_train"] = c.strategy.highway_steps_train;
-  st["highway_steps_eval"] = c.strategy.highway_steps_eval;
-  st["arrive_mse"] = c.strategy.arrive_mse;
-  st["goal_warmup"] = c.strategy.goal_warmup;
-  st["explore_noise"] = c.strategy.explore_noise;
-  n["strategy"] = st;
-  YAML::Node tr;
-  tr["seed_frames"] = c.train.seed_frames;
-  tr["train_every"] = c.train.train_every;
-  tr["eval_every"] = c.train.eval_every;
-  tr["checkpoint_every"] = c.train.checkpoint_every;
-  tr["fidelity_every"] = c.train.fidelity_every;
-  tr["checkpoint_seconds"] = c.train.checkpoint_seconds;
-  tr["eval_trials"] = c.train.eval_trials;
-  n["train"] = tr;
-  return n;
+  AgentConfig copy = c;  // the visitors take fields by reference
+  Writer w;
+  fields(w, copy);
+  return w.n;
 }
 
 }  // namespace drs::agent

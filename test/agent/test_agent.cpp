@@ -459,6 +459,36 @@ TEST(Agent, StoredConfigWithTheOldReplayChunkFieldLoadsWithItsValue) {
   EXPECT_FALSE(toYaml(cfg)["train"]["replay_chunk"].IsDefined());
 }
 
+TEST(AgentConfig, EveryFieldRoundTripsAndUnknownOrBadFieldsAreNamed) {
+  // The section written out parses back to the same section, every field included.
+  AgentConfig c = tiny().second;
+  c.achiever.reward = "cosine";
+  c.achiever.td_opt.lr = 1.25e-3;
+  c.highway.knn_block = 17;
+  c.train.fidelity_every = 123;
+  const YAML::Node n = toYaml(c);
+  EXPECT_EQ(YAML::Dump(toYaml(parseAgent(YamlField(n, "t", "agent")))), YAML::Dump(n));
+  EXPECT_EQ(n["achiever"]["td_opt"]["lr"].as<double>(), 1.25e-3);
+  const auto error = [](const std::string& text) -> std::string {
+    try {
+      parseAgent(YamlField(YAML::Load(text), "t", "agent"));
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(error("{achiever: {bogus: 1}}").find("bogus"), std::string::npos) << error("{achiever: {bogus: 1}}");
+  EXPECT_NE(error("{bogus: {}}").find("bogus"), std::string::npos);
+  EXPECT_NE(error("{imagine: {starts: -1}}").find("agent.imagine.starts"), std::string::npos);
+  EXPECT_NE(error("{achiever: {reward: foo}}").find("expected temporal_distance, cosine or deter"), std::string::npos);
+  EXPECT_NE(error("{achiever: {td_opt: {lr: 2}}}").find("agent.achiever.td_opt.lr"), std::string::npos)
+      << error("{achiever: {td_opt: {lr: 2}}}");
+  EXPECT_NE(error("{explorer: {members: 1}}").find("2 members"), std::string::npos);
+  EXPECT_NE(error("{achiever: {td_imagined: false}}").find("td_replay"), std::string::npos);
+  EXPECT_EQ(error("{achiever: {td_imagined: false, td_replay: true}}"), "");
+  EXPECT_NE(error("{kind: nope}").find("unknown agent"), std::string::npos);
+}
+
 TEST(Agent, SavedConfigHoldsTheRunsOwnSeed) {
   // train-achiever on a world model trained with seed 1 runs with its own --seed (0 here): the
   // saved config must say 0, not the seed its document was loaded with.
