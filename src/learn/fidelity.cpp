@@ -44,9 +44,12 @@ std::string fidelityTable(const FidelityResult& r) {
   std::ostringstream o;
   o << std::fixed;
   o << "   k | image MSE model | copy-last | pose error | heading err | true move | share\n";
+  o << "   0 | " << std::setw(15) << std::setprecision(5) << r.recon_mse << " |         - | ";
   if (r.has_pose)
-    o << "   0 |               - |         - | " << std::setw(10) << std::setprecision(3) << r.floor_pos << " | "
-      << std::setw(7) << std::setprecision(1) << r.floor_yaw_deg << " deg |         - |     - (probe floor)\n";
+    o << std::setw(10) << std::setprecision(3) << r.floor_pos << " | " << std::setw(7) << std::setprecision(1)
+      << r.floor_yaw_deg << " deg |         - |     - (reconstruction; probe floor)\n";
+  else
+    o << "         - |           - |         - |     - (reconstruction)\n";
   for (const auto& x : r.rows) {
     o << std::setw(4) << x.k << " | " << std::setw(15) << std::setprecision(5) << x.mse_model << " | " << std::setw(9)
       << x.mse_copy << " | ";
@@ -66,7 +69,7 @@ std::string fidelityJson(const FidelityResult& r, const std::map<std::string, st
   for (const auto& [k, v] : info) o << "\"" << k << "\": \"" << v << "\", ";
   o << "\"sequences\": " << r.sequences << ", \"probe_states\": " << r.probe_states
     << ", \"has_pose\": " << (r.has_pose ? "true" : "false") << ", \"floor_pos\": " << num(r.floor_pos)
-    << ", \"floor_yaw_deg\": " << num(r.floor_yaw_deg) << ", \"rows\": [";
+    << ", \"floor_yaw_deg\": " << num(r.floor_yaw_deg) << ", \"recon_mse\": " << num(r.recon_mse) << ", \"rows\": [";
   for (std::size_t i = 0; i < r.rows.size(); ++i) {
     const auto& x = r.rows[i];
     o << (i ? ", " : "") << "{\"k\": " << x.k << ", \"mse_model\": " << num(x.mse_model) << ", \"mse_copy\": "
@@ -152,6 +155,7 @@ void addFidelityMetrics(const FidelityResult& r, const std::vector<int>& ks, std
       m["fidelity/share_k" + k] = x.share;
     }
   }
+  m["fidelity/recon"] = r.recon_mse;
   if (r.has_pose) m["fidelity/floor"] = r.floor_pos;
 }
 

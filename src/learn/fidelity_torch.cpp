@@ -165,6 +165,7 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
   }
   {
     auto recon = (model.decode(rssm.feat(obs.post)) + 0.5).clamp(0, 1);  // [B, C, 3, S, S]
+    r.recon_mse = (recon.select(1, C - 1) - last).square().mean().item<double>();
     for (int b = 0; b < std::min<int64_t>(spec.strip_sequences, B); ++b) {
       for (int t = 0; t < L; ++t) r.strip.push_back(toImage(truth[b][t]));
       for (int t = 0; t < L; ++t) r.strip.push_back(toImage(t < C ? recon[b][t] : pred[b][t - C]));

@@ -175,8 +175,10 @@ TEST(Fidelity, MeasuresATinyModelWithAndWithoutPoses) {
     EXPECT_TRUE(std::isfinite(row.mse_model) && std::isfinite(row.pos_error) && std::isfinite(row.share));
     EXPECT_GT(row.mse_copy, 0.0);
   }
+  EXPECT_TRUE(r.recon_mse > 0 && r.recon_mse < 1) << r.recon_mse;
   EXPECT_NE(fidelityTable(r).find("probe floor"), std::string::npos);
   EXPECT_NE(fidelityJson(r).find("\"pos_error\""), std::string::npos);
+  EXPECT_NE(fidelityJson(r).find("\"recon_mse\""), std::string::npos);
   EXPECT_GT(fidelityPlot(r, "t").width, 0);
 
   ReplayConfig rc = spriteConfig(10000);
@@ -239,4 +241,6 @@ TEST(Fidelity, TrainingMakesImaginedPositionsBeatCopyingTheLastOne) {
   EXPECT_LT(after.floor_pos, 2.0) << "the probe reads the sprite's position to within two pixels";
   EXPECT_LT(after.rows[0].pos_error, 0.85 * after.rows[0].true_move);
   EXPECT_GT(after.rows[0].share, before.rows[0].share + 0.5);
+  // And it draws what it has just seen: the reconstruction of the last observed frame.
+  EXPECT_LT(after.recon_mse, 0.5 * before.recon_mse);
 }

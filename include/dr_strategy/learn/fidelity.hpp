@@ -64,6 +64,9 @@ struct FidelityResult {
   bool has_pose = false;      ///< the data kept ground-truth poses
   double floor_pos = 0;       ///< k = 0: the probe's error on the posterior latents (its floor)
   double floor_yaw_deg = 0;   ///< same for the heading
+  /// k = 0 for the frames: image MSE of the posterior's reconstruction of the last context frame
+  /// (how sharply the model draws what it has just seen; the imagined rows cannot beat it)
+  double recon_mse = 0;
   std::vector<FidelityRow> rows;
   std::vector<Image> strip;   ///< per strip sequence two rows (true, model) of strip_cols frames
   int strip_cols = 0;         ///< C + max k
