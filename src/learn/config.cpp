@@ -208,10 +208,11 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
   }
   {
     auto s = f["loss_scales"];
-    s.onlyKeys({"image", "embed", "prior_image", "inverse"});
+    s.onlyKeys({"image", "embed", "prior_image", "prior_embed", "inverse"});
     c.image_scale = nonNegative(s["image"]);
     c.embed_scale = nonNegative(s["embed"]);
     if (s.has("prior_image")) c.prior_image_scale = nonNegative(s["prior_image"]);
+    if (s.has("prior_embed")) c.prior_embed_scale = nonNegative(s["prior_embed"]);
     if (s.has("inverse")) c.inverse_scale = nonNegative(s["inverse"]);
   }
   {
@@ -259,6 +260,7 @@ YAML::Node toYaml(const WorldModelConfig& c) {
   n["loss_scales"]["image"] = c.image_scale;
   n["loss_scales"]["embed"] = c.embed_scale;
   n["loss_scales"]["prior_image"] = c.prior_image_scale;
+  n["loss_scales"]["prior_embed"] = c.prior_embed_scale;
   n["loss_scales"]["inverse"] = c.inverse_scale;
   n["opt"]["lr"] = c.opt.lr;
   n["opt"]["eps"] = c.opt.eps;

@@ -30,6 +30,7 @@ WmUpdate WorldModelTrainer::update(const WmInputs& in) {
   u.metrics["image"] = u.out.image_loss.item<double>();
   u.metrics["embed"] = u.out.embed_loss.item<double>();
   if (u.out.prior_image_loss.defined()) u.metrics["prior_image"] = u.out.prior_image_loss.item<double>();
+  if (u.out.prior_embed_loss.defined()) u.metrics["prior_embed"] = u.out.prior_embed_loss.item<double>();
   if (u.out.inverse_loss.defined()) u.metrics["inverse"] = u.out.inverse_loss.item<double>();
   for (const auto& [k, v] : u.metrics)
     if (!std::isfinite(v) && u.applied) {

@@ -94,11 +94,16 @@ WmLoss WorldModelImpl::loss(const WmInputs& in, const RssmState* start) {
   auto pred = embed_head->forward(c_.embed_head_grad ? flat : flat.detach());
   out.embed_loss = 0.5 * (pred - out.embed.flatten(0, 1).detach()).square().sum(-1).mean();
   out.total = c_.kl.scale * out.kl_loss + c_.image_scale * out.image_loss + c_.embed_scale * out.embed_loss;
+  // The state as the prior predicts it: the deterministic state with the prior's class
+  // probabilities in place of a sample, so that a loss on it reaches the dynamics directly.
+  torch::Tensor prior_feat;
+  if (c_.prior_image_scale > 0 || c_.prior_embed_scale > 0)
+    prior_feat = torch::cat({rssm->expected(out.obs.prior.logits).flatten(-2), out.obs.prior.deter}, -1).flatten(0, 1);
+  if (c_.prior_embed_scale > 0) {
+    out.prior_embed_loss = 0.5 * (embed_head->forward(prior_feat) - out.embed.flatten(0, 1).detach()).square().sum(-1).mean();
+    out.total = out.total + c_.prior_embed_scale * out.prior_embed_loss;
+  }
   if (c_.prior_image_scale > 0) {
-    // The frame as the prior predicts it: the deterministic state with the prior's class
-    // probabilities in place of a sample, so that the loss reaches the dynamics directly.
-    auto probs = rssm->expected(out.obs.prior.logits);
-    auto prior_feat = torch::cat({probs.flatten(-2), out.obs.prior.deter}, -1).flatten(0, 1);
     out.prior_image_loss = torch::mse_loss(decoder->forward(prior_feat),
                                            target.contiguous(torch::MemoryFormat::ChannelsLast),
                                            at::Reduction::Sum) * (0.5 / static_cast<double>(B * T));

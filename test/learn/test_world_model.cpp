@@ -183,10 +183,10 @@ TEST(WorldModel, EveryParameterGetsAGradient) {
 }
 
 TEST(WorldModel, GaussianLatentsGiveEveryParameterAGradient) {
-  // rssm.discrete false: the same model over Gaussian latents, with the prior-decoded image loss
-  // (which reads the prior's expected latent) on, so every path is exercised.
+  // rssm.discrete false: the same model over Gaussian latents, with the prior's image and embedding
+  // losses (which read the prior's expected latent) on, so every path is exercised.
   auto cfg = test::tinyConfig({"world_model.rssm.discrete=false", "world_model.kl.free=0.0",
-                               "world_model.loss_scales.prior_image=1.0"});
+                               "world_model.loss_scales.prior_image=1.0", "world_model.loss_scales.prior_embed=1.0"});
   cfg.world_model.action_dim = 2;
   torch::manual_seed(0);
   WorldModel wm(cfg.world_model);
@@ -213,6 +213,40 @@ TEST(WorldModel, EmbedHeadDoesNotShapeTheStateByDefault) {
   l.embed_loss.backward();
   EXPECT_GT(wm->embed_head->parameters()[0].grad().abs().sum().item<double>(), 0.0);
   for (const auto& p : wm->encoder->parameters()) EXPECT_FALSE(p.grad().defined() && p.grad().abs().sum().item<double>() > 0);
+}
+
+TEST(WorldModel, PriorEmbedLossTrainsTheDynamicsToPredictTheNextEmbedding) {
+  auto rb = spriteReplay(300, 2);
+  std::mt19937_64 rng(0);
+  auto in = toInputs(rb.sample(4, 8, rng), torch::kCPU);
+  auto plain = test::tinyConfig();
+  plain.world_model.action_dim = 2;
+  torch::manual_seed(0);
+  WorldModel off(plain.world_model);
+  EXPECT_FALSE(off->loss(in).prior_embed_loss.defined());  // the paper's loss: off by default
+
+  auto cfg = test::tinyConfig({"world_model.loss_scales.prior_embed=0.5"});
+  cfg.world_model.action_dim = 2;
+  torch::manual_seed(0);
+  WorldModel wm(cfg.world_model);
+  torch::manual_seed(1);
+  auto l = wm->loss(in);
+  ASSERT_TRUE(l.prior_embed_loss.defined());
+  EXPECT_GT(l.prior_embed_loss.item<double>(), 0.0);
+  torch::manual_seed(1);
+  auto base = off->loss(in);  // same weights (same seed), same samples
+  EXPECT_NEAR(l.total.item<double>(), base.total.item<double>() + 0.5 * l.prior_embed_loss.item<double>(), 1e-3);
+  // Its gradient reaches the recurrent dynamics and the embedding head, never the decoder.
+  l.prior_embed_loss.backward();
+  double gru = 0, head = 0, dec = 0;
+  for (const auto& p : wm->rssm->named_parameters())
+    if (p.key().find("cell") != std::string::npos && p.value().grad().defined()) gru += p.value().grad().abs().sum().item<double>();
+  for (const auto& p : wm->embed_head->parameters()) head += p.grad().abs().sum().item<double>();
+  for (const auto& p : wm->decoder->parameters())
+    if (p.grad().defined()) dec += p.grad().abs().sum().item<double>();
+  EXPECT_GT(gru, 0.0);
+  EXPECT_GT(head, 0.0);
+  EXPECT_EQ(dec, 0.0);
 }
 
 TEST(WorldModel, PriorImageLossTrainsTheDynamicsToPredictTheNextFrame) {

@@ -100,6 +100,10 @@ struct WorldModelConfig {
   /// Scale of a second image loss decoded from the one-step prior (0: none, as the paper): the
   /// state before frame t must then predict frame t, not only carry what the frame shows.
   double prior_image_scale = 0.0;
+  /// Scale of the embedding head's loss on the one-step prior (0: none, as the paper): the state
+  /// before frame t, through the dynamics alone, must predict the encoder's embedding of frame t,
+  /// which places the agent far more precisely than the drawn frames (docs/experiments.md).
+  double prior_embed_scale = 0.0;
   /// Scale of an inverse-dynamics loss (0: none, as the paper): a head reads the action between
   /// two successive posterior states (all of state t-1, the stochastic part of state t), which
   /// asks the state for the heading (a move's sign shows only against it) and for what the

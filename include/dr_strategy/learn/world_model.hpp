@@ -25,12 +25,14 @@ WmInputs toInputs(const ReplayBatch& b, const torch::Device& device);
 /// Everything loss() computed; tensors keep their graph unless detached by the caller.
 struct WmLoss {
   torch::Tensor total;       ///< scalar: kl.scale * kl + image_scale * image + embed_scale * embed
-                             ///< (+ prior_image_scale * prior_image)
+                             ///< (+ prior_image_scale * prior_image + prior_embed_scale * prior_embed
+                             ///< + inverse_scale * inverse)
   torch::Tensor kl_loss;     ///< scalar, balanced with free nats (before kl.scale)
   torch::Tensor kl_value;    ///< scalar: mean KL(post || prior)
   torch::Tensor image_loss;  ///< scalar: per-frame Gaussian NLL, 0.5 * sum of squared errors
   torch::Tensor embed_loss;  ///< scalar: per-step 0.5 * squared error of the embedding head
   torch::Tensor prior_image_loss;  ///< scalar like image_loss, decoded from the prior (if scaled)
+  torch::Tensor prior_embed_loss;  ///< scalar like embed_loss, predicted from the prior (if scaled)
   torch::Tensor inverse_loss;      ///< scalar: squared error of the inverse-dynamics head (if scaled)
   RssmObservation obs;       ///< posterior and prior, [B, T, ...]
   torch::Tensor embed;       ///< [B, T, E] encoder output
