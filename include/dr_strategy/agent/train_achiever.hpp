@@ -22,7 +22,7 @@ struct AchieverRunOptions {
   int eval_every = 500;                ///< updates between evaluations (and one before the first)
   double near_radius = 3.0;            ///< the evaluation's starts (EvalOptions::near_radius)
   int steps = 200;                     ///< steps per evaluation trial
-  int trials = 1;                      ///< trials per goal per evaluation
+  int trials = 10;                     ///< trials per goal per evaluation (8 goals: 80, about 45 s)
   int threads = 0;                     ///< torch threads (0: the config's)
   std::uint64_t seed = 0;              ///< the agent's seed (torch, sampling)
 };
