@@ -215,67 +215,68 @@ TEST(WorldModel, EmbedHeadDoesNotShapeTheStateByDefault) {
   for (const auto& p : wm->encoder->parameters()) EXPECT_FALSE(p.grad().defined() && p.grad().abs().sum().item<double>() > 0);
 }
 
-TEST(WorldModel, PriorEmbedLossTrainsTheDynamicsToPredictTheNextEmbedding) {
+namespace {
+
+// The tiny model with one loss switch set (`on`) beside the same weights without it (`off`), and
+// their losses on one batch with the same samples (same seeds).
+struct SwitchedLoss {
+  WorldModel off{nullptr}, on{nullptr};
+  WmLoss base, l;
+};
+SwitchedLoss switchedLoss(const std::string& setting) {
   auto rb = spriteReplay(300, 2);
   std::mt19937_64 rng(0);
   auto in = toInputs(rb.sample(4, 8, rng), torch::kCPU);
-  auto plain = test::tinyConfig();
-  plain.world_model.action_dim = 2;
+  auto plain = test::tinyConfig(), cfg = test::tinyConfig({setting});
+  plain.world_model.action_dim = cfg.world_model.action_dim = 2;
+  SwitchedLoss s;
   torch::manual_seed(0);
-  WorldModel off(plain.world_model);
-  EXPECT_FALSE(off->loss(in).prior_embed_loss.defined());  // the paper's loss: off by default
+  s.off = WorldModel(plain.world_model);
+  torch::manual_seed(0);
+  s.on = WorldModel(cfg.world_model);
+  torch::manual_seed(1);
+  s.l = s.on->loss(in);
+  torch::manual_seed(1);
+  s.base = s.off->loss(in);
+  return s;
+}
 
-  auto cfg = test::tinyConfig({"world_model.loss_scales.prior_embed=0.5"});
-  cfg.world_model.action_dim = 2;
-  torch::manual_seed(0);
-  WorldModel wm(cfg.world_model);
-  torch::manual_seed(1);
-  auto l = wm->loss(in);
-  ASSERT_TRUE(l.prior_embed_loss.defined());
-  EXPECT_GT(l.prior_embed_loss.item<double>(), 0.0);
-  torch::manual_seed(1);
-  auto base = off->loss(in);  // same weights (same seed), same samples
-  EXPECT_NEAR(l.total.item<double>(), base.total.item<double>() + 0.5 * l.prior_embed_loss.item<double>(), 1e-3);
-  // Its gradient reaches the recurrent dynamics and the embedding head, never the decoder.
-  l.prior_embed_loss.backward();
-  double gru = 0, head = 0, dec = 0;
+// Sum of |gradient| over the recurrent cell's parameters.
+double cellGrad(WorldModel& wm) {
+  double g = 0;
   for (const auto& p : wm->rssm->named_parameters())
-    if (p.key().find("cell") != std::string::npos && p.value().grad().defined()) gru += p.value().grad().abs().sum().item<double>();
-  for (const auto& p : wm->embed_head->parameters()) head += p.grad().abs().sum().item<double>();
-  for (const auto& p : wm->decoder->parameters())
+    if (p.key().find("cell") != std::string::npos && p.value().grad().defined()) g += p.value().grad().abs().sum().item<double>();
+  return g;
+}
+
+}  // namespace
+
+TEST(WorldModel, PriorEmbedLossTrainsTheDynamicsToPredictTheNextEmbedding) {
+  auto s = switchedLoss("world_model.loss_scales.prior_embed=0.5");
+  EXPECT_FALSE(s.base.prior_embed_loss.defined());  // the paper's loss: off by default
+  ASSERT_TRUE(s.l.prior_embed_loss.defined());
+  EXPECT_GT(s.l.prior_embed_loss.item<double>(), 0.0);
+  EXPECT_NEAR(s.l.total.item<double>(), s.base.total.item<double>() + 0.5 * s.l.prior_embed_loss.item<double>(), 1e-3);
+  // Its gradient reaches the recurrent dynamics and the embedding head, never the decoder.
+  s.l.prior_embed_loss.backward();
+  double head = 0, dec = 0;
+  for (const auto& p : s.on->embed_head->parameters()) head += p.grad().abs().sum().item<double>();
+  for (const auto& p : s.on->decoder->parameters())
     if (p.grad().defined()) dec += p.grad().abs().sum().item<double>();
-  EXPECT_GT(gru, 0.0);
+  EXPECT_GT(cellGrad(s.on), 0.0);
   EXPECT_GT(head, 0.0);
   EXPECT_EQ(dec, 0.0);
 }
 
 TEST(WorldModel, PriorImageLossTrainsTheDynamicsToPredictTheNextFrame) {
-  auto rb = spriteReplay(300, 2);
-  std::mt19937_64 rng(0);
-  auto in = toInputs(rb.sample(4, 8, rng), torch::kCPU);
-  auto plain = test::tinyConfig();
-  plain.world_model.action_dim = 2;
-  torch::manual_seed(0);
-  WorldModel off(plain.world_model);
-  EXPECT_FALSE(off->loss(in).prior_image_loss.defined());  // the paper's loss: off by default
-
-  auto cfg = test::tinyConfig({"world_model.loss_scales.prior_image=0.5"});
-  cfg.world_model.action_dim = 2;
-  torch::manual_seed(0);
-  WorldModel wm(cfg.world_model);
-  torch::manual_seed(1);
-  auto l = wm->loss(in);
-  ASSERT_TRUE(l.prior_image_loss.defined());
-  EXPECT_GT(l.prior_image_loss.item<double>(), 0.0);
-  torch::manual_seed(1);
-  auto base = off->loss(in);  // same weights (same seed), same samples
-  EXPECT_NEAR(l.total.item<double>(), base.total.item<double>() + 0.5 * l.prior_image_loss.item<double>(), 1e-3);
+  auto s = switchedLoss("world_model.loss_scales.prior_image=0.5");
+  EXPECT_FALSE(s.base.prior_image_loss.defined());  // the paper's loss: off by default
+  ASSERT_TRUE(s.l.prior_image_loss.defined());
+  EXPECT_GT(s.l.prior_image_loss.item<double>(), 0.0);
+  EXPECT_NEAR(s.l.total.item<double>(), s.base.total.item<double>() + 0.5 * s.l.prior_image_loss.item<double>(), 1e-3);
   // Its gradient reaches the recurrent dynamics (the state before the frame), not only the decoder.
-  l.prior_image_loss.backward();
-  double gru = 0;
-  for (const auto& p : wm->rssm->named_parameters())
-    if (p.key().find("cell") != std::string::npos && p.value().grad().defined()) gru += p.value().grad().abs().sum().item<double>();
-  EXPECT_GT(gru, 0.0);
+  s.l.prior_image_loss.backward();
+  EXPECT_GT(cellGrad(s.on), 0.0);
 }
 
 TEST(WorldModel, InverseDynamicsLossReadsTheActionBetweenTwoStatesAndShapesThem) {
