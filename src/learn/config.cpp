@@ -199,12 +199,14 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
   }
   {
     auto k = f["kl"];
-    k.onlyKeys({"free", "balance", "scale", "free_avg"});
+    k.onlyKeys({"free", "balance", "scale", "free_avg", "overshoot", "overshoot_scale"});
     c.kl.free = nonNegative(k["free"]);
     c.kl.balance = k["balance"].as<double>();
     if (c.kl.balance < 0 || c.kl.balance > 1) k["balance"].fail("expected a number in [0, 1]");
     c.kl.scale = nonNegative(k["scale"]);
     c.kl.free_avg = k["free_avg"].as<bool>();
+    if (k.has("overshoot")) c.kl.overshoot = positiveInt(k["overshoot"]);
+    if (k.has("overshoot_scale")) c.kl.overshoot_scale = nonNegative(k["overshoot_scale"]);
   }
   {
     auto s = f["loss_scales"];
@@ -228,6 +230,8 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
   c.batch = positiveInt(f["batch"]);
   c.length = positiveInt(f["length"]);
   if (c.length < 2) f["length"].fail("expected at least 2 steps");
+  if (c.kl.overshoot >= c.length)
+    f["kl"]["overshoot"].fail("expected fewer steps than a sequence's length (" + std::to_string(c.length) + ")");
   c.validate(f.file());
   return c;
 }
@@ -257,6 +261,8 @@ YAML::Node toYaml(const WorldModelConfig& c) {
   n["kl"]["balance"] = c.kl.balance;
   n["kl"]["scale"] = c.kl.scale;
   n["kl"]["free_avg"] = c.kl.free_avg;
+  n["kl"]["overshoot"] = c.kl.overshoot;
+  n["kl"]["overshoot_scale"] = c.kl.overshoot_scale;
   n["loss_scales"]["image"] = c.image_scale;
   n["loss_scales"]["embed"] = c.embed_scale;
   n["loss_scales"]["prior_image"] = c.prior_image_scale;

@@ -184,8 +184,10 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
     if (n % tw.log_every == 0 || n == o.updates) {
       std::ostringstream extra;
       extra << "update " << n << " loss " << fmt(m.at("loss")) << " image " << fmt(m.at("image")) << " kl " << fmt(m.at("kl"))
-            << " embed " << fmt(m.at("embed")) << " gnorm " << fmt(m.at("grad_norm"), 3) << " skipped "
-            << trainer.skipped();
+            << " embed " << fmt(m.at("embed"));
+      for (const char* k : {"prior_image", "prior_embed", "inverse", "overshoot"})  // the switched-on losses
+        if (m.count(k)) extra << " " << k << " " << fmt(m.at(k));
+      extra << " gnorm " << fmt(m.at("grad_norm"), 3) << " skipped " << trainer.skipped();
       progress.update(static_cast<std::uint64_t>(n - start_updates), extra.str(), n == o.updates);
     }
     if (n % tw.checkpoint_every == 0) trainer.save(ckpt);

@@ -1,5 +1,6 @@
 #include "dr_strategy/learn/world_model.hpp"
 
+#include <algorithm>
 #include "dr_strategy/core/error.hpp"
 
 namespace drs::learn {
@@ -120,7 +121,45 @@ WmLoss WorldModelImpl::loss(const WmInputs& in, const RssmState* start) {
     out.inverse_loss = (err * keep).sum() / keep.sum().clamp_min(1.0);
     out.total = out.total + c_.inverse_scale * out.inverse_loss;
   }
+  if (c_.kl.overshoot > 1 && T > 2) {
+    out.overshoot_loss = overshootLoss(in, out.obs);
+    out.total = out.total + c_.kl.overshoot_scale * out.overshoot_loss;
+  }
   return out;
+}
+
+torch::Tensor WorldModelImpl::overshootLoss(const WmInputs& in, const RssmObservation& obs) {
+  // Every posterior state t starts a prior rollout under actions t+1, t+2, ...; after d steps it
+  // is compared with the posterior at t+d (stopped: only the dynamics and the start state learn).
+  // Rollouts that would cross an is_first are masked. Step 1 is the paper's KL term already.
+  const int64_t B = in.image.size(0), T = in.image.size(1);
+  const int64_t D = std::min<int64_t>(c_.kl.overshoot, T - 1);
+  const bool discrete = rssm->config().discrete;
+  auto window = [&](const torch::Tensor& x, int64_t from, int64_t n) { return x.narrow(1, from, n).flatten(0, 1); };
+  RssmState cur = obs.post;  // [B, n, ...]: the states d - 1 steps into each rollout
+  auto valid = torch::ones({B, T}, in.is_first.options());
+  torch::Tensor sum = torch::zeros({}, in.is_first.options()), count = torch::zeros({}, in.is_first.options());
+  for (int64_t d = 1; d <= D; ++d) {
+    const int64_t n = T - d;
+    RssmState prev{window(cur.logits, 0, n), window(cur.stoch, 0, n), window(cur.deter, 0, n)};
+    auto next = rssm->imgStep(prev, window(in.action, d, n));
+    valid = valid.narrow(1, 0, n) * (1 - in.is_first.narrow(1, d, n));
+    if (d >= 2) {
+      auto target = window(obs.post.logits, d, n).detach();
+      auto kl = discrete ? RssmImpl::kl(target, next.logits) : RssmImpl::klGaussian(target, next.logits);
+      auto v = valid.flatten();
+      sum = sum + (kl * v).sum();
+      count = count + v.sum();
+    }
+    auto unflat = [&](const torch::Tensor& x) {
+      auto shape = x.sizes().vec();
+      shape[0] = n;
+      shape.insert(shape.begin(), B);
+      return x.reshape(shape);
+    };
+    cur = {unflat(next.logits), unflat(next.stoch), unflat(next.deter)};
+  }
+  return sum / count.clamp_min(1.0);
 }
 
 OpenLoop WorldModelImpl::openLoop(const WmInputs& in, int context, int horizon) {

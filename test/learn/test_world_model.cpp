@@ -279,6 +279,41 @@ TEST(WorldModel, PriorImageLossTrainsTheDynamicsToPredictTheNextFrame) {
   EXPECT_GT(cellGrad(s.on), 0.0);
 }
 
+TEST(WorldModel, OvershootingTrainsTheMultiStepPriorAndMasksRolloutsAcrossEpisodes) {
+  auto s = switchedLoss("world_model.kl.overshoot=4");
+  EXPECT_FALSE(s.base.overshoot_loss.defined());  // the paper's loss: off by default
+  ASSERT_TRUE(s.l.overshoot_loss.defined());
+  EXPECT_GT(s.l.overshoot_loss.item<double>(), 0.0);
+  EXPECT_NEAR(s.l.total.item<double>(), s.base.total.item<double>() + s.l.overshoot_loss.item<double>(), 1e-3);
+  // Its gradient reaches the dynamics and the encoder (through the start state), never the decoder.
+  s.l.overshoot_loss.backward();
+  EXPECT_GT(cellGrad(s.on), 0.0);
+  double enc = 0, dec = 0;
+  for (const auto& p : s.on->encoder->parameters())
+    if (p.grad().defined()) enc += p.grad().abs().sum().item<double>();
+  for (const auto& p : s.on->decoder->parameters())
+    if (p.grad().defined()) dec += p.grad().abs().sum().item<double>();
+  EXPECT_GT(enc, 0.0);
+  EXPECT_EQ(dec, 0.0);
+
+  // A rollout never crosses an is_first: with an episode start every other step no two-step
+  // rollout is left, and the loss is zero; with one every third step only d = 2 remains.
+  auto rb = spriteReplay(300, 2);
+  std::mt19937_64 rng(0);
+  auto in = toInputs(rb.sample(4, 8, rng), torch::kCPU);
+  torch::NoGradGuard ng;
+  auto every = [&](int k) {
+    WmInputs x = in;
+    x.is_first = torch::zeros_like(in.is_first);
+    for (int64_t t = 0; t < x.is_first.size(1); t += k) x.is_first.select(1, t).fill_(1.0);
+    return s.on->overshootLoss(x, s.on->rssm->observe(s.on->encode(x.image), x.action, x.is_first));
+  };
+  EXPECT_EQ(every(2).item<double>(), 0.0);
+  EXPECT_GT(every(3).item<double>(), 0.0);
+  auto cfg = test::tinyConfig();
+  EXPECT_THROW(test::tinyConfig({"world_model.kl.overshoot=" + std::to_string(cfg.world_model.length)}), ConfigError);
+}
+
 TEST(WorldModel, InverseDynamicsLossReadsTheActionBetweenTwoStatesAndShapesThem) {
   auto rb = spriteReplay(300, 2);
   std::mt19937_64 rng(0);

@@ -75,6 +75,11 @@ struct KlConfig {
   double balance = 0.8;  ///< weight of the prior-training term KL(sg(post) || prior)
   double scale = 1.0;    ///< scale of the KL loss
   bool free_avg = true;  ///< apply free nats to the batch mean (true) or per element (false)
+  /// Latent overshooting (PlaNet; 1: none, as the paper): the prior rolled d = 2..overshoot steps
+  /// from each posterior state under the recorded actions also learns to predict the posterior d
+  /// steps later, so the state must carry what decides where several actions lead (the heading).
+  int overshoot = 1;
+  double overshoot_scale = 1.0;  ///< weight of the mean overshooting KL (no free nats)
 };
 
 /// Adam with global-norm clipping and decoupled weight decay (param *= 1 - wd, per update).

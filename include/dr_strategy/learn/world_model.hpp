@@ -26,7 +26,7 @@ WmInputs toInputs(const ReplayBatch& b, const torch::Device& device);
 struct WmLoss {
   torch::Tensor total;       ///< scalar: kl.scale * kl + image_scale * image + embed_scale * embed
                              ///< (+ prior_image_scale * prior_image + prior_embed_scale * prior_embed
-                             ///< + inverse_scale * inverse)
+                             ///< + inverse_scale * inverse + kl.overshoot_scale * overshoot)
   torch::Tensor kl_loss;     ///< scalar, balanced with free nats (before kl.scale)
   torch::Tensor kl_value;    ///< scalar: mean KL(post || prior)
   torch::Tensor image_loss;  ///< scalar: per-frame Gaussian NLL, 0.5 * sum of squared errors
@@ -34,6 +34,7 @@ struct WmLoss {
   torch::Tensor prior_image_loss;  ///< scalar like image_loss, decoded from the prior (if scaled)
   torch::Tensor prior_embed_loss;  ///< scalar like embed_loss, predicted from the prior (if scaled)
   torch::Tensor inverse_loss;      ///< scalar: squared error of the inverse-dynamics head (if scaled)
+  torch::Tensor overshoot_loss;    ///< scalar: mean KL(sg post_{t+d} || d-step prior), d >= 2 (if kl.overshoot > 1)
   RssmObservation obs;       ///< posterior and prior, [B, T, ...]
   torch::Tensor embed;       ///< [B, T, E] encoder output
   torch::Tensor feat;        ///< [B, T, F] posterior features
@@ -69,6 +70,9 @@ class WorldModelImpl : public torch::nn::Module {
   /// posterior's stochastic part at t (never the deterministic state at t, which holds action t).
   /// [B, T-1, F + stoch * classes].
   static torch::Tensor inverseInput(const torch::Tensor& feat, const torch::Tensor& post_stoch);
+  /// Latent overshooting (kl.overshoot = D > 1): mean over d = 2..D and every start t whose
+  /// rollout crosses no is_first of KL(sg post_{t+d} || prior rolled d steps from post_t).
+  torch::Tensor overshootLoss(const WmInputs& in, const RssmObservation& obs);
   /// The training loss over a batch; `start` [B, ...] continues earlier sequences.
   WmLoss loss(const WmInputs& in, const RssmState* start = nullptr);
   /// Open-loop evaluation on sequences of length >= context + K (no gradients).
