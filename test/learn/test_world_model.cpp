@@ -184,9 +184,11 @@ TEST(WorldModel, EveryParameterGetsAGradient) {
 
 TEST(WorldModel, GaussianLatentsGiveEveryParameterAGradient) {
   // rssm.discrete false: the same model over Gaussian latents, with the prior's image and embedding
-  // losses (which read the prior's expected latent) on, so every path is exercised.
+  // losses (which read the prior's expected latent) and overshooting (the Gaussian KL over
+  // several prior steps) on, so every path is exercised.
   auto cfg = test::tinyConfig({"world_model.rssm.discrete=false", "world_model.kl.free=0.0",
-                               "world_model.loss_scales.prior_image=1.0", "world_model.loss_scales.prior_embed=1.0"});
+                               "world_model.loss_scales.prior_image=1.0", "world_model.loss_scales.prior_embed=1.0",
+                               "world_model.kl.overshoot=3"});
   cfg.world_model.action_dim = 2;
   torch::manual_seed(0);
   WorldModel wm(cfg.world_model);
@@ -196,6 +198,8 @@ TEST(WorldModel, GaussianLatentsGiveEveryParameterAGradient) {
   auto l = wm->loss(toInputs(rb.sample(4, 8, rng), torch::kCPU));
   EXPECT_TRUE(std::isfinite(l.total.item<double>()));
   EXPECT_GT(l.kl_value.mean().item<double>(), 0.0);
+  ASSERT_TRUE(l.overshoot_loss.defined());
+  EXPECT_GT(l.overshoot_loss.item<double>(), 0.0);
   l.total.backward();
   for (const auto& p : wm->named_parameters()) {
     ASSERT_TRUE(p.value().grad().defined()) << p.key();
