@@ -104,11 +104,33 @@ torch::Tensor ConvDecoderImpl::forward(const torch::Tensor& feat) {
       const int64_t o = (side - 1) * 2 + kernels_[i];
       if (o != x.size(2)) x = x.narrow(2, 0, o).narrow(3, 0, o);
     } else {
-      x = l->as<torch::nn::ConvTranspose2d>()->forward(x);
+      const auto& tc = l->as<torch::nn::ConvTranspose2d>();
+      x = transposedConvStride2(x, tc->weight, tc->bias);
     }
     if (i + 1 < n) x = torch::elu(x);
   }
   return x;
+}
+
+torch::Tensor transposedConvStride2(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& bias) {
+  // Output pixel 2m + p of a stride-2 transposed conv is sum_q x[m - q] W[p + 2q]: for each
+  // phase p (per axis) a plain correlation of x with the sub-kernel W[p + 2q], flipped, over a
+  // "full" padding of K - 1, K = ceil(k / 2). The four phases become one conv with 4 Cout
+  // output channels (the sub-kernels padded with zeros to K x K), interleaved by the
+  // sub-pixel shuffle and cropped. CPU convolutions take a fast path; ConvTranspose2d takes
+  // im2col. Every weight is used exactly once, so gradients are those of the transposed conv.
+  const int64_t cin = weight.size(0), cout = weight.size(1), k = weight.size(2), K = (k + 1) / 2;
+  auto w = torch::constant_pad_nd(weight, {0, 2 * K - k, 0, 2 * K - k})  // [Cin, Cout, 2K, 2K]
+               .reshape({cin, cout, K, 2, K, 2})                          // j = 2q + p
+               .flip({2, 4})                                               // correlation: a = K-1-q
+               .permute({1, 3, 5, 0, 2, 4})                                // [Cout, py, px, Cin, a, b]
+               .reshape({cout * 4, cin, K, K})
+               .contiguous(torch::MemoryFormat::ChannelsLast);
+  auto b = bias.defined() ? bias.repeat_interleave(4) : torch::Tensor();
+  auto y = subpixelShuffle(torch::conv2d(x, w, b, /*stride=*/1, /*padding=*/K - 1));
+  const int64_t oh = (x.size(2) - 1) * 2 + k, ow = (x.size(3) - 1) * 2 + k;
+  if (y.size(2) != oh || y.size(3) != ow) y = y.narrow(2, 0, oh).narrow(3, 0, ow);
+  return y;
 }
 
 torch::Tensor subpixelShuffle(const torch::Tensor& x) {

@@ -125,6 +125,25 @@ TEST(WorldModel, SubpixelLayerEqualsKernel6TransposedConv) {
   EXPECT_TRUE(torch::equal(subpixelShuffle(z), torch::pixel_shuffle(z, 2)));
 }
 
+TEST(WorldModel, TransposedConvByPhasesIsTorchsTransposedConvWithItsGradients) {
+  // The paper's decoder layers (kernels 5 and 6, and 3, 4), channels-last as the decoder runs them.
+  torch::manual_seed(0);
+  for (int64_t k : {3, 4, 5, 6}) {
+    auto x = torch::randn({3, 5, 6, 6}).contiguous(torch::MemoryFormat::ChannelsLast).requires_grad_(true);
+    auto w = torch::randn({5, 4, k, k}).contiguous(torch::MemoryFormat::ChannelsLast).requires_grad_(true);
+    auto b = torch::randn({4}).requires_grad_(true);
+    auto ref = torch::conv_transpose2d(x, w, b, /*stride=*/2);
+    auto got = transposedConvStride2(x, w, b);
+    ASSERT_EQ(got.sizes(), ref.sizes()) << "k = " << k;
+    EXPECT_TRUE(torch::allclose(got, ref, 1e-4, 1e-5)) << "k = " << k;
+    auto g = torch::randn_like(ref);
+    auto grads_ref = torch::autograd::grad({ref}, {x, w, b}, {g});
+    auto grads_got = torch::autograd::grad({got}, {x, w, b}, {g});
+    for (size_t i = 0; i < 3; ++i)
+      EXPECT_TRUE(torch::allclose(grads_got[i], grads_ref[i], 1e-4, 1e-4)) << "k = " << k << ", input " << i;
+  }
+}
+
 TEST(WorldModel, LinearStartDecoderComputesTheProjectionAndFirstLayerAsOneMap) {
   // The paper's decoder: a dense projection, then a transposed conv of the 1x1 map, with no
   // activation between them: one linear map. Fold random weights of the two into the linear

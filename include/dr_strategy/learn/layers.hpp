@@ -82,6 +82,11 @@ class ConvDecoderImpl : public torch::nn::Module {
 };
 TORCH_MODULE(ConvDecoder);
 
+/// ConvTranspose2d with stride 2 and no padding: x [N, Cin, H, W], weight [Cin, Cout, k, k]
+/// (square), bias [Cout] or undefined -> [N, Cout, 2(H-1) + k, 2(W-1) + k]. The same function
+/// and gradients as torch's, computed as one conv over the four output phases (faster on CPU).
+torch::Tensor transposedConvStride2(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& bias);
+
 /// pixel_shuffle(x, 2) for channels-last x [N, 4C, H, W] -> [N, C, 2H, 2W] (channels-last).
 torch::Tensor subpixelShuffle(const torch::Tensor& x);
 
