@@ -38,7 +38,8 @@ int cmdReplay(const std::vector<std::string>& argv) {
   std::mt19937_64 rng(static_cast<std::uint64_t>(args.integer("seed", 0)));
   const int T = static_cast<int>(length);
   std::uint64_t crossing = 0;
-  double max_move = 0;
+  double max_move = 0, sum_move = 0;
+  std::uint64_t moves = 0, still = 0;  // steps with a pose before them; those that did not move
   for (long long done = 0; done < samples;) {
     const int B = static_cast<int>(std::min<long long>(64, samples - done));
     const ReplayBatch b = rb.sample(B, T, rng);
@@ -51,7 +52,11 @@ int cmdReplay(const std::vector<std::string>& argv) {
           const float* p = &b.state[j * rc.state_dim];
           const float* q = &b.state[(j - 1) * rc.state_dim];
           const double move = std::hypot(p[0] - q[0], p[1] - q[1]);
-          if (std::isfinite(move)) max_move = std::max(max_move, move);
+          if (!std::isfinite(move)) continue;
+          max_move = std::max(max_move, move);
+          sum_move += move;
+          ++moves;
+          still += move < 1e-3;
         }
       }
       crossing += crosses;
@@ -59,8 +64,14 @@ int cmdReplay(const std::vector<std::string>& argv) {
     done += B;
   }
   std::cout << "sampled " << samples << " sequences of " << T << " steps: " << crossing << " cross streams";
-  if (rc.state_dim >= 2) std::cout << "; largest move between consecutive steps (episode starts excepted) " << max_move;
-  std::cout << "\nstreams=" << streams.size() << " crossing=" << crossing << " max_move=" << max_move << std::endl;
+  const double still_share = moves ? static_cast<double>(still) / static_cast<double>(moves) : 0.0;
+  if (rc.state_dim >= 2 && moves) {
+    std::cout << "; largest move between consecutive steps (episode starts excepted) " << max_move
+              << ", mean " << sum_move / static_cast<double>(moves) << "; " << 100 * still_share
+              << "% of steps did not move (a zero action, or a move into a wall, which is rejected)";
+  }
+  std::cout << "\nstreams=" << streams.size() << " crossing=" << crossing << " still=" << still_share
+            << " max_move=" << max_move << std::endl;
   return 0;
 }
 
