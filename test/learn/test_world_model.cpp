@@ -126,16 +126,18 @@ TEST(WorldModel, SubpixelLayerEqualsKernel6TransposedConv) {
 }
 
 TEST(WorldModel, TransposedConvByPhasesIsTorchsTransposedConvWithItsGradients) {
-  // The paper's decoder layers (kernels 5 and 6, and 3, 4), channels-last as the decoder runs them.
+  // The paper's decoder layers (kernels 5 and 6, and 3, 4; its first layer grows a 1 x 1 map),
+  // channels-last as the decoder runs them.
   torch::manual_seed(0);
+  for (int64_t side : {1, 6})
   for (int64_t k : {3, 4, 5, 6}) {
-    auto x = torch::randn({3, 5, 6, 6}).contiguous(torch::MemoryFormat::ChannelsLast).requires_grad_(true);
+    auto x = torch::randn({3, 5, side, side}).contiguous(torch::MemoryFormat::ChannelsLast).requires_grad_(true);
     auto w = torch::randn({5, 4, k, k}).contiguous(torch::MemoryFormat::ChannelsLast).requires_grad_(true);
     auto b = torch::randn({4}).requires_grad_(true);
     auto ref = torch::conv_transpose2d(x, w, b, /*stride=*/2);
     auto got = transposedConvStride2(x, w, b);
-    ASSERT_EQ(got.sizes(), ref.sizes()) << "k = " << k;
-    EXPECT_TRUE(torch::allclose(got, ref, 1e-4, 1e-5)) << "k = " << k;
+    ASSERT_EQ(got.sizes(), ref.sizes()) << "k = " << k << ", side " << side;
+    EXPECT_TRUE(torch::allclose(got, ref, 1e-4, 1e-5)) << "k = " << k << ", side " << side;
     auto g = torch::randn_like(ref);
     auto grads_ref = torch::autograd::grad({ref}, {x, w, b}, {g});
     auto grads_got = torch::autograd::grad({got}, {x, w, b}, {g});
