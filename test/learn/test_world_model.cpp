@@ -274,31 +274,38 @@ double cellGrad(WorldModel& wm) {
   return g;
 }
 
+// Sum of |gradient| over a module's parameters (a parameter without a gradient counts 0).
+double gradSum(const torch::nn::Module& m) {
+  double g = 0;
+  for (const auto& p : m.parameters())
+    if (p.grad().defined()) g += p.grad().abs().sum().item<double>();
+  return g;
+}
+
+// The switched loss `part` is absent without its switch, positive with it, and adds to the
+// total at `scale`.
+void expectAddedLoss(const SwitchedLoss& s, torch::Tensor WmLoss::*part, double scale) {
+  EXPECT_FALSE((s.base.*part).defined());  // the paper's loss: off by default
+  ASSERT_TRUE((s.l.*part).defined());
+  EXPECT_GT((s.l.*part).item<double>(), 0.0);
+  EXPECT_NEAR(s.l.total.item<double>(), s.base.total.item<double>() + scale * (s.l.*part).item<double>(), 1e-3);
+}
+
 }  // namespace
 
 TEST(WorldModel, PriorEmbedLossTrainsTheDynamicsToPredictTheNextEmbedding) {
   auto s = switchedLoss("world_model.loss_scales.prior_embed=0.5");
-  EXPECT_FALSE(s.base.prior_embed_loss.defined());  // the paper's loss: off by default
-  ASSERT_TRUE(s.l.prior_embed_loss.defined());
-  EXPECT_GT(s.l.prior_embed_loss.item<double>(), 0.0);
-  EXPECT_NEAR(s.l.total.item<double>(), s.base.total.item<double>() + 0.5 * s.l.prior_embed_loss.item<double>(), 1e-3);
+  expectAddedLoss(s, &WmLoss::prior_embed_loss, 0.5);
   // Its gradient reaches the recurrent dynamics and the embedding head, never the decoder.
   s.l.prior_embed_loss.backward();
-  double head = 0, dec = 0;
-  for (const auto& p : s.on->embed_head->parameters()) head += p.grad().abs().sum().item<double>();
-  for (const auto& p : s.on->decoder->parameters())
-    if (p.grad().defined()) dec += p.grad().abs().sum().item<double>();
   EXPECT_GT(cellGrad(s.on), 0.0);
-  EXPECT_GT(head, 0.0);
-  EXPECT_EQ(dec, 0.0);
+  EXPECT_GT(gradSum(*s.on->embed_head), 0.0);
+  EXPECT_EQ(gradSum(*s.on->decoder), 0.0);
 }
 
 TEST(WorldModel, PriorImageLossTrainsTheDynamicsToPredictTheNextFrame) {
   auto s = switchedLoss("world_model.loss_scales.prior_image=0.5");
-  EXPECT_FALSE(s.base.prior_image_loss.defined());  // the paper's loss: off by default
-  ASSERT_TRUE(s.l.prior_image_loss.defined());
-  EXPECT_GT(s.l.prior_image_loss.item<double>(), 0.0);
-  EXPECT_NEAR(s.l.total.item<double>(), s.base.total.item<double>() + 0.5 * s.l.prior_image_loss.item<double>(), 1e-3);
+  expectAddedLoss(s, &WmLoss::prior_image_loss, 0.5);
   // Its gradient reaches the recurrent dynamics (the state before the frame), not only the decoder.
   s.l.prior_image_loss.backward();
   EXPECT_GT(cellGrad(s.on), 0.0);
@@ -306,20 +313,12 @@ TEST(WorldModel, PriorImageLossTrainsTheDynamicsToPredictTheNextFrame) {
 
 TEST(WorldModel, OvershootingTrainsTheMultiStepPriorAndMasksRolloutsAcrossEpisodes) {
   auto s = switchedLoss("world_model.kl.overshoot=4");
-  EXPECT_FALSE(s.base.overshoot_loss.defined());  // the paper's loss: off by default
-  ASSERT_TRUE(s.l.overshoot_loss.defined());
-  EXPECT_GT(s.l.overshoot_loss.item<double>(), 0.0);
-  EXPECT_NEAR(s.l.total.item<double>(), s.base.total.item<double>() + s.l.overshoot_loss.item<double>(), 1e-3);
+  expectAddedLoss(s, &WmLoss::overshoot_loss, 1.0);  // kl.overshoot_scale's default
   // Its gradient reaches the dynamics and the encoder (through the start state), never the decoder.
   s.l.overshoot_loss.backward();
   EXPECT_GT(cellGrad(s.on), 0.0);
-  double enc = 0, dec = 0;
-  for (const auto& p : s.on->encoder->parameters())
-    if (p.grad().defined()) enc += p.grad().abs().sum().item<double>();
-  for (const auto& p : s.on->decoder->parameters())
-    if (p.grad().defined()) dec += p.grad().abs().sum().item<double>();
-  EXPECT_GT(enc, 0.0);
-  EXPECT_EQ(dec, 0.0);
+  EXPECT_GT(gradSum(*s.on->encoder), 0.0);
+  EXPECT_EQ(gradSum(*s.on->decoder), 0.0);
 
   // A rollout never crosses an is_first: with an episode start every other step no two-step
   // rollout is left, and the loss is zero; with one every third step only d = 2 remains.
