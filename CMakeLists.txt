@@ -27,7 +27,7 @@ generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs actionlib_msgs
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES drs_core drs_sim drs_node_common
-  CATKIN_DEPENDS ${DRS_ROS_DEPS} message_runtime)
+  CATKIN_DEPENDS ${DRS_ROS_DEPS} image_transport message_runtime)
 
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -114,9 +114,12 @@ target_link_libraries(drs_node_common PUBLIC drs_core ${catkin_LIBRARIES})
 add_dependencies(drs_node_common ${PROJECT_NAME}_generate_messages_cpp)
 set(DRS_NODE_TARGETS drs_node_common)
 
+# The camera goes out through image_transport (only the simulator publishes images).
+find_package(image_transport REQUIRED)
 add_library(drs_node_sim src/node/simulator_node.cpp)
 target_compile_options(drs_node_sim PRIVATE ${DRS_WARN})
-target_link_libraries(drs_node_sim PUBLIC drs_node_common drs_sim)
+target_include_directories(drs_node_sim PUBLIC ${image_transport_INCLUDE_DIRS})
+target_link_libraries(drs_node_sim PUBLIC drs_node_common drs_sim ${image_transport_LIBRARIES})
 list(APPEND DRS_NODE_TARGETS drs_node_sim)
 
 add_executable(simulator src/node/simulator_main.cpp)
@@ -187,7 +190,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_conversions PRIVATE drs_node_common)
   # rostest nodes (gtest inside a ROS node) and their launch files.
   add_executable(test_simulator_node test/node/test_simulator_node.cpp)
-  target_link_libraries(test_simulator_node PRIVATE drs_node_common GTest::gtest)
+  target_link_libraries(test_simulator_node PRIVATE drs_node_common ${image_transport_LIBRARIES} GTest::gtest)
   add_dependencies(test_simulator_node ${PROJECT_NAME}_generate_messages_cpp)
   add_test(NAME rostest_simulator
            COMMAND rostest ${PROJECT_SOURCE_DIR}/test/node/simulator.test)

@@ -24,6 +24,7 @@
   <depend>tf2_ros</depend>
   <depend>rosbag</depend>
   <depend>actionlib</depend>
+  <depend>image_transport</depend>
   <depend>actionlib_msgs</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>

@@ -83,7 +83,7 @@ std_msgs::ColorRGBA rgba(const Color& c, float a = 1.0f) {
 }  // namespace
 
 SimulatorNode::SimulatorNode(ros::NodeHandle nh, ros::NodeHandle pnh, const SimulatorParams& params)
-    : params_(params), nh_(nh), pnh_(pnh) {
+    : params_(params), nh_(nh), pnh_(pnh), it_(nh) {
   EnvOptions opt;
   opt.image_size = params_.image_size;
   env_ = makeEnv(params_.world, opt);
@@ -113,8 +113,9 @@ SimulatorNode::SimulatorNode(ros::NodeHandle nh, ros::NodeHandle pnh, const Simu
     st.push_back(toTf(cam, params_.map_frame, params_.camera_frame, now));
     static_tf_.sendTransform(st);
   }
-  image_pub_ = nh_.advertise<sensor_msgs::Image>("camera/image_raw", 10);
-  info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("camera/camera_info", 10);
+  // As a ROS camera driver: camera/image_raw with camera/camera_info beside it, and every
+  // image_transport plugin installed (compressed, theora) under camera/image_raw/<transport>.
+  camera_pub_ = it_.advertiseCamera("camera/image_raw", 10);
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("world_markers", 1, true);
   if (params_.publish_clock) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
@@ -152,8 +153,6 @@ dr_strategy::Observation SimulatorNode::publish(const Observation& obs) {
   cam.frame_id = params_.camera_frame;
   dr_strategy::Observation msg = toObservationMsg(obs, cam);
   last_obs_ = msg;
-  image_pub_.publish(msg.image);
-
   sensor_msgs::CameraInfo info;
   info.header = cam;
   info.width = obs.image.width;
@@ -168,7 +167,7 @@ dr_strategy::Observation SimulatorNode::publish(const Observation& obs) {
   info.K = {f, 0, obs.image.width / 2.0, 0, f, obs.image.height / 2.0, 0, 0, 1};
   info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   info.P = {f, 0, obs.image.width / 2.0, 0, 0, f, obs.image.height / 2.0, 0, 0, 0, 1, 0};
-  info_pub_.publish(info);
+  camera_pub_.publish(msg.image, info);
 
   const Pose2& p = obs.state.pose;
   const bool kitchen = joint_pub_ != nullptr;

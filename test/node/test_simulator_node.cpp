@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include <image_transport/image_transport.h>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <tf2_ros/buffer.h>
@@ -66,10 +67,16 @@ TEST(SimulatorNode, BadActionsAreRefusedAndChangeNothing) {
 
 TEST(SimulatorNode, PublishesCameraInfoTfAndMarkers) {
   ros::NodeHandle nh;
+  // Through image_transport, as a camera client subscribes: image and camera_info in pairs.
+  image_transport::ImageTransport it(nh);
+  sensor_msgs::ImageConstPtr image;
   sensor_msgs::CameraInfoConstPtr info;
   visualization_msgs::MarkerArrayConstPtr markers;
-  auto s1 = nh.subscribe<sensor_msgs::CameraInfo>("/camera/camera_info", 1,
-                                                  [&](const sensor_msgs::CameraInfoConstPtr& m) { info = m; });
+  auto s1 = it.subscribeCamera("/camera/image_raw", 1,
+                               [&](const sensor_msgs::ImageConstPtr& i, const sensor_msgs::CameraInfoConstPtr& m) {
+                                 image = i;
+                                 info = m;
+                               });
   auto s2 = nh.subscribe<visualization_msgs::MarkerArray>(
       "/world_markers", 1, [&](const visualization_msgs::MarkerArrayConstPtr& m) { markers = m; });
   tf2_ros::Buffer buffer;
@@ -81,7 +88,11 @@ TEST(SimulatorNode, PublishesCameraInfoTfAndMarkers) {
     ros::Duration(0.05).sleep();
   }
   ASSERT_TRUE(info);
+  ASSERT_TRUE(image);
   EXPECT_EQ(info->width, 64u);
+  EXPECT_EQ(image->width, info->width);
+  EXPECT_EQ(image->encoding, "rgb8");
+  EXPECT_EQ(image->header.stamp, info->header.stamp);
   EXPECT_EQ(info->header.frame_id, "camera_optical");
   ASSERT_TRUE(markers);  // latched
   EXPECT_GT(markers->markers.size(), 36u);  // 4 floors + 36 boxes + walls + goals

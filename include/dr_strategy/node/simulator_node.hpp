@@ -3,6 +3,7 @@
 #include <memory>
 #include <string>
 
+#include <image_transport/image_transport.h>
 #include <ros/ros.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
@@ -59,7 +60,9 @@ class SimulatorNode {
   SimulatorParams params_;
   ros::NodeHandle nh_, pnh_;
   std::unique_ptr<Env> env_;
-  ros::Publisher image_pub_, info_pub_, odom_pub_, markers_pub_, clock_pub_;
+  image_transport::ImageTransport it_;
+  image_transport::CameraPublisher camera_pub_;  ///< camera/image_raw + camera/camera_info
+  ros::Publisher odom_pub_, markers_pub_, clock_pub_;
   ros::ServiceServer step_srv_, reset_srv_, observe_srv_, render_srv_, goals_srv_;
   dr_strategy::Observation last_obs_;  ///< the last observation published (for ~observe)
   tf2_ros::TransformBroadcaster tf_;
