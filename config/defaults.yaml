@@ -8,12 +8,13 @@ seed: 0
 
 world_model:
   image_size: 64
+  compass: false       # true: the odometry's heading beside the image (not the paper; docs/options.md)
   encoder: {depth: 48, kernels: [4, 4, 4, 4], frames: 1}   # 64 -> 31 -> 14 -> 6 -> 2: embed 2x2x384 = 1536; frames 2: each frame beside the one before (world-model experiment)
   decoder: {depth: 48, kernels: [5, 5, 6, 6], kind: conv_transpose, linear_start: false, channels: []}   # 1 -> 5 -> 13 -> 30 -> 64; linear_start: the first layer as one linear map (docs/options.md); channels: per layer but the last ([]: from depth)
   rssm: {deter: 200, hidden: 200, stoch: 32, classes: 32, update_bias: -1.0, discrete: true}   # discrete false: Gaussian latents (DreamerV1; docs/options.md)
   embed_head: {layers: 4, units: 400, grad: false}
   kl: {free: 1.0, balance: 0.8, scale: 1.0, free_avg: true, overshoot: 1, overshoot_scale: 1.0}  # overshoot 1: none, as the paper
-  loss_scales: {image: 1.0, embed: 1.0, prior_image: 0.0, prior_embed: 0.0, inverse: 0.0}  # prior_*, inverse: 0 as the paper (docs/options.md)
+  loss_scales: {image: 1.0, embed: 1.0, prior_image: 0.0, prior_embed: 0.0, inverse: 0.0, compass: 1.0}  # prior_*, inverse: 0 as the paper (docs/options.md)
   opt: {lr: 3.0e-4, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}
   batch: 50
   length: 50

@@ -192,7 +192,7 @@ struct Agent::Impl {
     } else {
       torch::NoGradGuard ng;
       embed = wm->model()->encode(in.image, in.is_first);
-      post = rssm().observe(embed, in.action, in.is_first).post;
+      post = rssm().observe(wm->model()->postInput(embed, in.compass), in.action, in.is_first).post;
       feat = rssm().feat(post);
     }
     lap("world_model");
@@ -303,7 +303,7 @@ struct Agent::Impl {
     return wm->model()->encode(t).reshape({1, E});
   }
 
-  std::vector<float> act(const Image& obs, bool is_first, bool sample) {
+  std::vector<float> act(const Image& obs, bool is_first, bool sample, double yaw) {
     torch::NoGradGuard ng;
     auto embed = encodeImage(obs);
     if (!has_latent) {
@@ -315,7 +315,8 @@ struct Agent::Impl {
     auto first = torch::full({1}, is_first ? 1.0f : 0.0f, torch::TensorOptions().device(device));
     // The posterior is always sampled, as DreamerV2's policy does in evaluation too
     // (eval_state_mean off): trials of one goal differ; `sample` only picks mean actions.
-    latent = rssm().obsStep(latent, prev_action, embed, first, /*sample=*/true).post;
+    auto post_in = wm->model()->postInput(embed, learn::compassOf({static_cast<float>(yaw)}, device));
+    latent = rssm().obsStep(latent, prev_action, post_in, first, /*sample=*/true).post;
     auto feat = rssm().feat(latent);
     StrategyInputs in;
     in.landmark_mse = [&](int l) { return (latent.deter[0] - lm_deters[l]).pow(2).mean().item<double>(); };
@@ -351,7 +352,8 @@ struct Agent::Impl {
     auto zero = torch::zeros({1, A}, torch::TensorOptions().device(device));
     for (int k = 0; k < std::max(1, cfg.strategy.goal_warmup); ++k) {
       auto first = torch::full({1}, k == 0 ? 1.0f : 0.0f, torch::TensorOptions().device(device));
-      s = rssm().obsStep(s, zero, goal_embed, first, false).post;
+      // A goal image comes without a heading: the compass (if any) goes in as unknown.
+      s = rssm().obsStep(s, zero, wm->model()->postInput(goal_embed, {}), first, false).post;
     }
     // achiever.goal_embed: predicted: the goal as the embedding head sees its posterior state.
     if (achiever->predictedGoals()) goal_embed = wm->model()->embed_head->forward(rssm().feat(s));
@@ -447,8 +449,8 @@ void Agent::beginExplore() { impl_->strategy.beginExplore(); }
 
 void Agent::beginGoal(const Image& goal, bool achiever_only) { impl_->beginGoal(goal, achiever_only); }
 
-std::vector<float> Agent::act(const Image& obs, bool is_first, bool sample) {
-  return impl_->act(obs, is_first, sample);
+std::vector<float> Agent::act(const Image& obs, bool is_first, bool sample, double yaw) {
+  return impl_->act(obs, is_first, sample, yaw);
 }
 
 const ActInfo& Agent::info() const { return impl_->strategy.info(); }

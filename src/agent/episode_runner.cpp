@@ -44,7 +44,7 @@ GoalTrace reachGoal(Env& env, Agent& agent, const GoalTarget& goal, const Observ
       break;
     }
     auto t0 = Clock::now();
-    const std::vector<float> a = agent.act(obs.image, first, limits.sample);
+    const std::vector<float> a = agent.act(obs.image, first, limits.sample, obs.state.pose.yaw);
     tr.act_seconds.push_back(seconds(t0));
     first = false;
     tr.distance = agent.info().goal_distance;

@@ -156,7 +156,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
     session_start = false;
     const bool acting = st.frames >= static_cast<std::uint64_t>(cfg.train.seed_frames);
     if (acting) {
-      action = agent.act(obs.image, obs.is_first);
+      action = agent.act(obs.image, obs.is_first, true, obs.state.pose.yaw);
       highway.observe(agent.info());
     } else {
       for (auto& a : action) a = uni(rng);

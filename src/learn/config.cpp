@@ -148,10 +148,11 @@ void WorldModelConfig::validate(const std::string& where) const {
 
 WorldModelConfig parseWorldModel(const YamlField& f) {
   f.onlyKeys({"image_size", "action_dim", "encoder", "decoder", "rssm", "embed_head", "kl",
-               "loss_scales", "opt", "batch", "length"});
+               "loss_scales", "opt", "batch", "length", "compass"});
   WorldModelConfig c;
   c.image_size = positiveInt(f["image_size"]);
   if (f.has("action_dim")) c.action_dim = f["action_dim"].as<int>();
+  if (f.has("compass")) c.compass = f["compass"].as<bool>();
   {
     auto e = f["encoder"];
     e.onlyKeys({"depth", "kernels", "frames"});
@@ -210,12 +211,13 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
   }
   {
     auto s = f["loss_scales"];
-    s.onlyKeys({"image", "embed", "prior_image", "prior_embed", "inverse"});
+    s.onlyKeys({"image", "embed", "prior_image", "prior_embed", "inverse", "compass"});
     c.image_scale = nonNegative(s["image"]);
     c.embed_scale = nonNegative(s["embed"]);
     if (s.has("prior_image")) c.prior_image_scale = nonNegative(s["prior_image"]);
     if (s.has("prior_embed")) c.prior_embed_scale = nonNegative(s["prior_embed"]);
     if (s.has("inverse")) c.inverse_scale = nonNegative(s["inverse"]);
+    if (s.has("compass")) c.compass_scale = nonNegative(s["compass"]);
   }
   {
     auto o = f["opt"];
@@ -240,6 +242,7 @@ YAML::Node toYaml(const WorldModelConfig& c) {
   YAML::Node n;
   n["image_size"] = c.image_size;
   n["action_dim"] = c.action_dim;
+  n["compass"] = c.compass;
   n["encoder"]["depth"] = c.encoder.depth;
   n["encoder"]["kernels"] = c.encoder.kernels;
   n["encoder"]["frames"] = c.encoder.frames;
@@ -268,6 +271,7 @@ YAML::Node toYaml(const WorldModelConfig& c) {
   n["loss_scales"]["prior_image"] = c.prior_image_scale;
   n["loss_scales"]["prior_embed"] = c.prior_embed_scale;
   n["loss_scales"]["inverse"] = c.inverse_scale;
+  n["loss_scales"]["compass"] = c.compass_scale;
   n["opt"]["lr"] = c.opt.lr;
   n["opt"]["eps"] = c.opt.eps;
   n["opt"]["clip"] = c.opt.clip;
@@ -373,6 +377,7 @@ std::vector<std::string> architectureDiff(const WorldModelConfig& a, const World
   std::vector<std::string> out;
   YAML::Node x = toYaml(a), y = toYaml(b);
   const char* fields[][2] = {{"image_size", nullptr},  {"action_dim", nullptr},
+                             {"compass", nullptr},
                              {"encoder", "depth"},     {"encoder", "kernels"},
                              {"encoder", "frames"},
                              {"decoder", "depth"},     {"decoder", "kernels"},

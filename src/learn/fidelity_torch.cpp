@@ -150,7 +150,8 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
   auto in = toInputs(hb, dev);
   const int64_t B = hb.batch;
   auto embed = model.encode(in.image.narrow(1, 0, C), in.is_first.narrow(1, 0, C));
-  auto obs = rssm.observe(embed, in.action.narrow(1, 0, C), in.is_first.narrow(1, 0, C), nullptr, /*sample=*/false);
+  auto obs = rssm.observe(model.postInput(embed, in.compass.defined() ? in.compass.narrow(1, 0, C) : torch::Tensor()),
+                          in.action.narrow(1, 0, C), in.is_first.narrow(1, 0, C), nullptr, /*sample=*/false);
   auto start = obs.post.at(C - 1);
   auto prior = rssm.imagineActions(start, in.action.narrow(1, C, K), spec.sample);  // [B, K, ...]
   auto pred = (model.decode(rssm.feat(prior)) + 0.5).clamp(0, 1);                    // [B, K, 3, S, S]
@@ -197,7 +198,7 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
       auto pin = toInputs(pb, dev);
       auto z = (by_embed || by_pixels
                     ? frameKeys(pin.image)
-                    : latent(rssm, rssm.observe(model.encode(pin.image, pin.is_first), pin.action, pin.is_first, nullptr, false).post,
+                    : latent(rssm, rssm.observe(model.postInput(model.encode(pin.image, pin.is_first), pin.compass), pin.action, pin.is_first, nullptr, false).post,
                              spec.probe_input)).narrow(1, warm, PL - warm);
       auto p = poses(pb).to(dev).narrow(1, warm, PL - warm);
       z = z.reshape({-1, z.size(-1)});

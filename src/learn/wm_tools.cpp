@@ -185,7 +185,7 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
       std::ostringstream extra;
       extra << "update " << n << " loss " << fmt(m.at("loss")) << " image " << fmt(m.at("image")) << " kl " << fmt(m.at("kl"))
             << " embed " << fmt(m.at("embed"));
-      for (const char* k : {"prior_image", "prior_embed", "inverse", "overshoot"})  // the switched-on losses
+      for (const char* k : {"prior_image", "prior_embed", "inverse", "overshoot", "compass"})  // the switched-on losses
         if (m.count(k)) extra << " " << k << " " << fmt(m.at(k));
       extra << " gnorm " << fmt(m.at("grad_norm"), 3) << " skipped " << trainer.skipped();
       progress.update(static_cast<std::uint64_t>(n - start_updates), extra.str(), n == o.updates);
@@ -353,7 +353,7 @@ int benchWorldModel(const BenchWmOptions& o, std::ostream& out) {
       torch::Tensor x, e, feat;
       RssmObservation obs;
       time("encoder fwd", [&] { x = model->preprocess(in.image); e = model->encoder->forward(model->encoderInput(x, B, T, in.is_first)).view({B, T, -1}); });
-      time("rssm observe fwd", [&] { obs = model->rssm->observe(e, in.action, in.is_first); });
+      time("rssm observe fwd", [&] { obs = model->rssm->observe(model->postInput(e, in.compass), in.action, in.is_first); });
       feat = model->rssm->feat(obs.post).flatten(0, 1);
       time("decoder fwd", [&] { model->decoder->forward(feat); });
       time("embed head fwd", [&] { model->embed_head->forward(feat); });

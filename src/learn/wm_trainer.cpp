@@ -33,6 +33,7 @@ WmUpdate WorldModelTrainer::update(const WmInputs& in) {
   if (u.out.prior_embed_loss.defined()) u.metrics["prior_embed"] = u.out.prior_embed_loss.item<double>();
   if (u.out.inverse_loss.defined()) u.metrics["inverse"] = u.out.inverse_loss.item<double>();
   if (u.out.overshoot_loss.defined()) u.metrics["overshoot"] = u.out.overshoot_loss.item<double>();
+  if (u.out.compass_loss.defined()) u.metrics["compass"] = u.out.compass_loss.item<double>();
   for (const auto& [k, v] : u.metrics)
     if (!std::isfinite(v) && u.applied) {
       // A metric that is not part of the gradient (none today) went bad: report, do not hide.

@@ -1,6 +1,8 @@
 #include "dr_strategy/learn/world_model.hpp"
 
 #include <algorithm>
+#include <cmath>
+
 #include "dr_strategy/core/error.hpp"
 
 namespace drs::learn {
@@ -15,7 +17,23 @@ WmInputs toInputs(const ReplayBatch& b, const torch::Device& device) {
                   .to(device, false, true);
   in.is_first = torch::from_blob(const_cast<std::uint8_t*>(b.is_first.data()), {B, T}, torch::kUInt8)
                     .to(device, torch::kFloat32, false, true);
+  if (b.state_dim >= 3) {  // stateVector(): x, y, yaw, ...
+    std::vector<float> yaw(static_cast<std::size_t>(B * T));
+    for (std::size_t i = 0; i < yaw.size(); ++i) yaw[i] = b.state[i * b.state_dim + 2];
+    in.compass = compassOf(yaw, device).view({B, T, 2});
+    in.compass_known = in.compass.abs().sum(-1).gt(0).to(torch::kFloat32);
+  }
   return in;
+}
+
+torch::Tensor compassOf(const std::vector<float>& yaws, const torch::Device& device) {
+  std::vector<float> v(2 * yaws.size(), 0.0f);
+  for (std::size_t i = 0; i < yaws.size(); ++i)
+    if (std::isfinite(yaws[i])) {
+      v[2 * i] = std::cos(yaws[i]);
+      v[2 * i + 1] = std::sin(yaws[i]);
+    }
+  return torch::from_blob(v.data(), {static_cast<int64_t>(yaws.size()), 2}, torch::kFloat32).to(device, false, true);
 }
 
 torch::Device parseDevice(const std::string& s) {
@@ -35,11 +53,19 @@ WorldModelImpl::WorldModelImpl(const WorldModelConfig& c) : c_(c) {
                                                     std::to_string(c.action_dim));
   c.validate("world_model");
   encoder = register_module("encoder", ConvEncoder(c));
-  rssm = register_module("rssm", Rssm(c.rssm, c.action_dim, c.embedDim()));
+  rssm = register_module("rssm", Rssm(c.rssm, c.action_dim, c.postInputDim()));
   decoder = register_module("decoder", ConvDecoder(c));
   embed_head = register_module("embed_head", Mlp(c.featDim(), c.embedDim(), c.embed_head.layers, c.embed_head.units));
   if (c.inverse_scale > 0)
     inverse_head = register_module("inverse_head", Mlp(c.featDim() + c.rssm.stochDim(), c.action_dim, 2, 256));
+  if (c.compass) compass_head = register_module("compass_head", Mlp(c.featDim(), 2, 2, 256));
+}
+
+torch::Tensor WorldModelImpl::postInput(const torch::Tensor& embed, const torch::Tensor& compass) const {
+  if (!c_.compass) return embed;
+  auto shape = embed.sizes().vec();
+  shape.back() = 2;
+  return torch::cat({embed, compass.defined() ? compass.reshape(shape).to(embed.dtype()) : torch::zeros(shape, embed.options())}, -1);
 }
 
 torch::Tensor WorldModelImpl::preprocess(const torch::Tensor& image) const {
@@ -82,7 +108,7 @@ WmLoss WorldModelImpl::loss(const WmInputs& in, const RssmState* start) {
   const int64_t B = in.image.size(0), T = in.image.size(1);
   auto target = preprocess(in.image);  // [B*T, 3, S, S]
   out.embed = encoder->forward(encoderInput(target, B, T, in.is_first)).view({B, T, -1});
-  out.obs = rssm->observe(out.embed, in.action, in.is_first, start);
+  out.obs = rssm->observe(postInput(out.embed, in.compass), in.action, in.is_first, start);
   auto kl = RssmImpl::klLoss(out.obs.post, out.obs.prior, c_.kl, rssm->config().discrete);
   out.kl_loss = kl.loss;
   out.kl_value = kl.value.mean();
@@ -120,6 +146,14 @@ WmLoss WorldModelImpl::loss(const WmInputs& in, const RssmState* start) {
     auto err = (pred - in.action.narrow(1, 1, T - 1)).square().sum(-1);
     out.inverse_loss = (err * keep).sum() / keep.sum().clamp_min(1.0);
     out.total = out.total + c_.inverse_scale * out.inverse_loss;
+  }
+  if (c_.compass) {
+    // Unknown yaws (no state kept, NaN) are not scored.
+    auto known = in.compass_known.defined() ? in.compass_known.flatten() : torch::zeros({B * T}, flat.options());
+    auto target = in.compass.defined() ? in.compass.reshape({B * T, 2}) : torch::zeros({B * T, 2}, flat.options());
+    auto err = 0.5 * (compass_head->forward(flat) - target).square().sum(-1);
+    out.compass_loss = (err * known).sum() / known.sum().clamp_min(1.0);
+    out.total = out.total + c_.compass_scale * out.compass_loss;
   }
   if (c_.kl.overshoot > 1 && T > 2) {
     out.overshoot_loss = overshootLoss(in, out.obs);
@@ -171,8 +205,9 @@ OpenLoop WorldModelImpl::openLoop(const WmInputs& in, int context, int horizon) 
   const int64_t B = in.image.size(0), S = c_.image_size;
   auto ctx_img = in.image.narrow(1, 0, context);
   auto embed = encode(ctx_img, in.is_first.narrow(1, 0, context));
-  auto obs = rssm->observe(embed, in.action.narrow(1, 0, context), in.is_first.narrow(1, 0, context),
-                           nullptr, /*sample=*/false);
+  auto compass = in.compass.defined() ? in.compass.narrow(1, 0, context) : torch::Tensor();
+  auto obs = rssm->observe(postInput(embed, compass), in.action.narrow(1, 0, context),
+                           in.is_first.narrow(1, 0, context), nullptr, /*sample=*/false);
   auto start = obs.post.at(context - 1);
   auto prior = rssm->imagineActions(start, in.action.narrow(1, context, horizon), /*sample=*/false);
   auto to01 = [&](const torch::Tensor& img, int64_t k) {

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/learn/wm_trainer.hpp"
 #include "test_util.hpp"
@@ -380,6 +383,75 @@ TEST(WorldModel, InverseDynamicsLossReadsTheActionBetweenTwoStatesAndShapesThem)
   WorldModel off(plain.world_model);
   EXPECT_FALSE(off->inverse_head);
   EXPECT_FALSE(off->loss(in).inverse_loss.defined());
+}
+
+TEST(WorldModel, CompassGoesIntoThePosteriorAndIsDecodedFromTheState) {
+  // toInputs: cos, sin of the recorded yaw; an unknown (NaN) yaw is zeros and not known.
+  ReplayConfig rc;
+  rc.capacity = 100;
+  rc.chunk = 100;
+  rc.image_size = 16;
+  rc.action_dim = 2;
+  rc.state_dim = 3;
+  ReplayBuffer rb(rc);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int t = 0; t < 8; ++t)
+    rb.add(Image(16, 16), {0.f, 0.f}, t == 0, false, {0.f, 0.f, t == 3 ? nan : 0.5f * t});
+  auto x = toInputs(rb.gather({0}, 8), torch::kCPU);
+  ASSERT_TRUE(x.compass.defined());
+  EXPECT_NEAR(x.compass[0][2][0].item<double>(), std::cos(1.0), 1e-6);
+  EXPECT_NEAR(x.compass[0][2][1].item<double>(), std::sin(1.0), 1e-6);
+  EXPECT_EQ(x.compass[0][3].abs().sum().item<double>(), 0.0);
+  EXPECT_EQ(x.compass_known.sum().item<double>(), 7.0);
+
+  auto sprites = spriteReplay(300, 2);
+  std::mt19937_64 rng(0);
+  auto in = toInputs(sprites.sample(4, 8, rng), torch::kCPU);
+  auto randomYaws = [&](WmInputs& b) {  // a heading the frames do not show, turning at random
+    auto yaw = (torch::rand({4, 1}) * 6.28 + torch::randn({4, 8}).mul(0.3).cumsum(1));
+    b.compass = torch::stack({yaw.cos(), yaw.sin()}, -1);
+    b.compass_known = torch::ones({4, 8});
+  };
+  randomYaws(in);
+  auto cfg = test::tinyConfig({"world_model.compass=true", "world_model.loss_scales.compass=10"});
+  torch::manual_seed(0);
+  WorldModel wm(cfg.world_model);
+  auto l = wm->loss(in);
+  ASSERT_TRUE(l.compass_loss.defined());
+  EXPECT_GT(l.compass_loss.item<double>(), 0.0);
+  const auto& c = cfg.world_model;
+  EXPECT_NEAR(l.total.item<double>(), c.kl.scale * l.kl_loss.item<double>() + c.image_scale * l.image_loss.item<double>() +
+                                          c.embed_scale * l.embed_loss.item<double>() + 10 * l.compass_loss.item<double>(),
+              1e-3);
+  // The posterior reads it: another heading, another first posterior.
+  {
+    torch::NoGradGuard ng;
+    auto e = wm->encode(in.image);
+    auto a = wm->rssm->observe(wm->postInput(e, in.compass), in.action, in.is_first, nullptr, false).post;
+    auto b = wm->rssm->observe(wm->postInput(e, -in.compass), in.action, in.is_first, nullptr, false).post;
+    EXPECT_GT((a.logits.select(1, 0) - b.logits.select(1, 0)).abs().sum().item<double>(), 1e-3);
+    EXPECT_EQ(wm->postInput(e, torch::Tensor()).size(-1), e.size(-1) + 2);  // unknown: zeros
+  }
+  // Unknown headings are not scored; a model without the compass ignores it (the paper's).
+  WmInputs unknown = in;
+  unknown.compass_known = torch::zeros({4, 8});
+  EXPECT_EQ(wm->loss(unknown).compass_loss.item<double>(), 0.0);
+  WorldModel plain(test::tinyConfig().world_model);
+  EXPECT_FALSE(plain->loss(in).compass_loss.defined());
+  EXPECT_TRUE(plain->postInput(in.image, in.compass).is_same(in.image));
+
+  // Learning: the state carries the heading it was given, the head reads it back (at scale 1
+  // the image loss's gradient drowns it for hundreds of updates: 0.53 -> 0.42 in 600).
+  WorldModelTrainer tr(cfg);
+  double first = 0, last = 0;
+  for (int i = 0; i < 200; ++i) {
+    auto b = toInputs(sprites.sample(4, 8, rng), torch::kCPU);
+    randomYaws(b);
+    const double v = tr.update(b).metrics.at("compass");
+    if (i < 10) first += v / 10;
+    if (i >= 190) last += v / 10;
+  }
+  EXPECT_LT(last, 0.5 * first) << "compass loss " << first << " -> " << last;
 }
 
 TEST(WorldModel, NonFiniteUpdateIsSkippedAndCounted) {

@@ -3,6 +3,7 @@
 // explorer and achiever, the strategies that drive them, learning and checkpoints.
 // Torch-free interface (pimpl), so nodes and tools that use it compile without libtorch headers.
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -69,8 +70,10 @@ class Agent {
   void beginGoal(const Image& goal, bool achiever_only = false);
   /// Feeds the observation that followed the previous action (`is_first` at a stream start)
   /// and returns the next action. `sample` = false takes the policies' means (evaluation); the
-  /// latent state is sampled from the posterior either way.
-  std::vector<float> act(const Image& obs, bool is_first, bool sample = true);
+  /// latent state is sampled from the posterior either way. `yaw`: the robot's heading from
+  /// odometry (radians), read only by a world model with compass on (NaN: unknown).
+  std::vector<float> act(const Image& obs, bool is_first, bool sample = true,
+                         double yaw = std::numeric_limits<double>::quiet_NaN());
   /// State of the strategy after the last act().
   const ActInfo& info() const;
 

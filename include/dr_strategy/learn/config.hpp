@@ -114,6 +114,13 @@ struct WorldModelConfig {
   /// asks the state for the heading (a move's sign shows only against it) and for what the
   /// actions change.
   double inverse_scale = 0.0;
+  /// The robot's heading (cos, sin of the odometry's yaw) as a second observation beside the
+  /// image (false: images only, as the paper): it goes into the posterior beside the image's
+  /// embedding and is decoded from the state (loss compass_scale), as DreamerV3 encodes and
+  /// decodes every vector observation. The paper's top-down view never shows the heading; a
+  /// robot's odometry always has it. Steps without a known yaw (NaN) go in as zeros, unscored.
+  bool compass = false;
+  double compass_scale = 1.0;  ///< the compass head's loss scale (if compass)
   OptimConfig opt;                  ///< model optimizer
   int batch = 50;                   ///< sequences per batch
   int length = 50;                  ///< steps per sequence
@@ -124,6 +131,9 @@ struct WorldModelConfig {
   int embedDim() const;
   /// Size of the model state feature: the stochastic part (stoch * classes) + deter.
   int featDim() const { return rssm.stochDim() + rssm.deter; }
+  /// Size of what the posterior reads beside the deterministic state: the embedding, and the
+  /// compass's two numbers if on.
+  int postInputDim() const { return embedDim() + (compass ? 2 : 0); }
   /// Side of the decoder output; must equal image_size (checked by validate()).
   int decoderOutSide() const;
   /// Throws ConfigError naming the field if sizes are inconsistent (e.g. decoder output size).

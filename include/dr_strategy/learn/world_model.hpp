@@ -17,10 +17,16 @@ struct WmInputs {
   torch::Tensor image;     ///< [B, T, S, S, 3] uint8 (rgb8 frames as stored in replay)
   torch::Tensor action;    ///< [B, T, A] float; action t led to frame t
   torch::Tensor is_first;  ///< [B, T] float 0/1
+  /// [B, T, 2] float: cos, sin of the recorded yaw, zeros where it is unknown (or no state
+  /// was kept); undefined if the batch keeps no state. The model reads it only with compass on.
+  torch::Tensor compass;
+  torch::Tensor compass_known;  ///< [B, T] float 0/1: the yaw of the step is known
 };
 
 /// Copies a replay batch to tensors on `device`.
 WmInputs toInputs(const ReplayBatch& b, const torch::Device& device);
+/// The compass observation [N, 2] of yaws (radians; NaN: unknown, zeros) on `device`.
+torch::Tensor compassOf(const std::vector<float>& yaws, const torch::Device& device);
 
 /// Everything loss() computed; tensors keep their graph unless detached by the caller.
 struct WmLoss {
@@ -35,6 +41,7 @@ struct WmLoss {
   torch::Tensor prior_embed_loss;  ///< scalar like embed_loss, predicted from the prior (if scaled)
   torch::Tensor inverse_loss;      ///< scalar: squared error of the inverse-dynamics head (if scaled)
   torch::Tensor overshoot_loss;    ///< scalar: mean KL(sg post_{t+d} || d-step prior), d >= 2 (if kl.overshoot > 1)
+  torch::Tensor compass_loss;      ///< scalar: per-step 0.5 * squared error of the compass head (if compass)
   RssmObservation obs;       ///< posterior and prior, [B, T, ...]
   torch::Tensor embed;       ///< [B, T, E] encoder output
   torch::Tensor feat;        ///< [B, T, F] posterior features
@@ -64,6 +71,10 @@ class WorldModelImpl : public torch::nn::Module {
   torch::Tensor encode(const torch::Tensor& image, const torch::Tensor& is_first = {});
   /// Preprocessed frames [B T, 3, S, S] as the encoder takes them (encoder.frames).
   torch::Tensor encoderInput(const torch::Tensor& x, int64_t B, int64_t T, const torch::Tensor& is_first) const;
+  /// What the posterior reads beside the deterministic state: the embedding [..., E], with the
+  /// compass [..., 2] after it if the model has one (an undefined compass goes in as zeros:
+  /// unknown). [..., postInputDim()].
+  torch::Tensor postInput(const torch::Tensor& embed, const torch::Tensor& compass) const;
   /// feat [..., F] -> image mean [..., 3, S, S] in the preprocessed range.
   torch::Tensor decode(const torch::Tensor& feat);
   /// The inverse head's input for each step t >= 1 of a [B, T] sequence: feature t-1 and the
@@ -86,6 +97,7 @@ class WorldModelImpl : public torch::nn::Module {
   ConvDecoder decoder{nullptr};  ///< feature -> image
   Mlp embed_head{nullptr};       ///< feature -> predicted embedding
   Mlp inverse_head{nullptr};     ///< state t-1 + stochastic part of t -> the action between (if scaled)
+  Mlp compass_head{nullptr};     ///< feature -> cos, sin of the heading (if compass)
 
  private:
   WorldModelConfig c_;
