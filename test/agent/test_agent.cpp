@@ -551,3 +551,19 @@ TEST(Agent, CuriosityComputedForServingLeavesTheRunUnchanged) {
   EXPECT_NEAR(sum, 1.0, 1e-9);
   EXPECT_EQ(plain, with);
 }
+
+TEST(Agent, ACompassModelActsOnTheYawAndThePapersIgnoresIt) {
+  auto actions = [](const std::vector<std::string>& set, double yaw) {
+    auto [run, cfg] = tiny(set);
+    Agent a(run, cfg);
+    auto replay = syntheticReplay(run.world_model.image_size, 400, 1);  // no yaw kept: unknown
+    Metrics m = a.update(replay);
+    EXPECT_TRUE(std::isfinite(m["wm/loss"]));
+    a.beginExplore();
+    Image img(run.world_model.image_size, run.world_model.image_size);
+    torch::manual_seed(5);  // the posterior is sampled
+    return a.act(img, true, false, yaw);
+  };
+  EXPECT_NE(actions({"world_model.compass=true"}, 0.0), actions({"world_model.compass=true"}, 2.0));
+  EXPECT_EQ(actions({}, 0.0), actions({}, 2.0));
+}
