@@ -31,13 +31,12 @@ target_link_libraries(drs_train PUBLIC drs_agent drs_sim)
 
 function(drs_agent_tests)
   drs_gtest(test_agent
-    ${PROJECT_SOURCE_DIR}/test/agent/test_modules.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_agent.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_episode_runner.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_goal_server.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_strategy.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_learning.cpp
-    ${PROJECT_SOURCE_DIR}/test/agent/test_actor.cpp)
+    ${PROJECT_SOURCE_DIR}/test/agent/test_train_loop.cpp)
   target_link_libraries(test_agent PRIVATE drs_train)
   target_precompile_headers(test_agent PRIVATE <torch/torch.h>)
 endfunction()

@@ -41,7 +41,10 @@ function(drs_learn_tests)
     ${PROJECT_SOURCE_DIR}/test/learn/test_world_model.cpp
     ${PROJECT_SOURCE_DIR}/test/learn/test_checkpoint.cpp
     ${PROJECT_SOURCE_DIR}/test/learn/test_learning.cpp
-    ${PROJECT_SOURCE_DIR}/test/learn/test_fidelity.cpp)
+    ${PROJECT_SOURCE_DIR}/test/learn/test_fidelity.cpp
+    ${PROJECT_SOURCE_DIR}/test/learn/test_actor_critic.cpp
+    ${PROJECT_SOURCE_DIR}/test/learn/test_explore.cpp
+    ${PROJECT_SOURCE_DIR}/test/learn/test_landmarks.cpp)
   target_link_libraries(test_learn PRIVATE drs_learn)
   target_compile_definitions(test_learn PRIVATE DRS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_precompile_headers(test_learn PRIVATE <torch/torch.h>)

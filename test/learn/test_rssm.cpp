@@ -187,3 +187,19 @@ TEST(Rssm, GaussianLatentsHaveTheirShapesKlAndReparameterisedSamples) {
   EXPECT_EQ(kl.value.sizes(), (std::vector<int64_t>{B, T}));
   EXPECT_GT(kl.value.min().item<double>(), 0.0);
 }
+
+TEST(Sampling, OneHotByScatterIsTorchsOneHot) {
+  auto idx = torch::randint(7, {4, 3, 5}, torch::kInt64);
+  auto want = torch::nn::functional::one_hot(idx, 7).to(torch::kFloat);
+  EXPECT_TRUE(torch::equal(oneHot(idx, 7, torch::kFloat), want));
+  // The straight-through sample: its value is the one-hot of the argmax; its gradient the softmax's.
+  auto logits = torch::randn({6, 4, 7}).requires_grad_(true);
+  auto s = RssmImpl::sampleStraightThrough(logits, false);
+  auto probs = torch::softmax(logits, -1);
+  auto ref = torch::nn::functional::one_hot(logits.argmax(-1), 7).to(torch::kFloat) + probs - probs.detach();
+  EXPECT_TRUE(torch::equal(s, ref));
+  auto w = torch::randn({6, 4, 7});
+  auto g = torch::autograd::grad({(s * w).sum()}, {logits})[0];
+  auto g_ref = torch::autograd::grad({(ref * w).sum()}, {logits})[0];
+  EXPECT_TRUE(torch::allclose(g, g_ref));
+}
