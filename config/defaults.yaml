@@ -14,7 +14,7 @@ world_model:
   rssm: {deter: 200, hidden: 200, stoch: 32, classes: 32, update_bias: -1.0, discrete: true}   # discrete false: Gaussian latents (DreamerV1; docs/options.md)
   embed_head: {layers: 4, units: 400, grad: false}
   kl: {free: 1.0, balance: 0.8, scale: 1.0, free_avg: true, overshoot: 1, overshoot_scale: 1.0}  # overshoot 1: none, as the paper
-  loss_scales: {image: 1.0, embed: 1.0, prior_image: 0.0, prior_embed: 0.0, inverse: 0.0, compass: 1.0}  # prior_*, inverse: 0 as the paper (docs/options.md)
+  loss_scales: {image: 1.0, embed: 1.0, prior_image: 0.0, prior_embed: 0.0, inverse: 0.0, compass: 10.0}  # prior_*, inverse: 0 as the paper (docs/options.md)
   opt: {lr: 3.0e-4, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}
   batch: 50
   length: 50

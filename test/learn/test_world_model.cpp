@@ -413,7 +413,7 @@ TEST(WorldModel, CompassGoesIntoThePosteriorAndIsDecodedFromTheState) {
     b.compass_known = torch::ones({4, 8});
   };
   randomYaws(in);
-  auto cfg = test::tinyConfig({"world_model.compass=true", "world_model.loss_scales.compass=10"});
+  auto cfg = test::tinyConfig({"world_model.compass=true"});  // loss_scales.compass: 10
   torch::manual_seed(0);
   WorldModel wm(cfg.world_model);
   auto l = wm->loss(in);

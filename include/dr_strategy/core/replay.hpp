@@ -19,7 +19,7 @@ struct ReplayConfig {
   int action_dim = 2;                ///< floats per action
   std::uint64_t chunk = 1000;        ///< steps per chunk file on disk (<= capacity)
   /// Floats of ground truth per step (stateVector(): x, y, yaw, then the world's joints); 0 =
-  /// none. Diagnostics only: no model ever reads it.
+  /// none. Diagnostics, except the yaw a world model with compass on reads.
   int state_dim = 0;
 };
 

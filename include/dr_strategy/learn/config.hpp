@@ -120,7 +120,7 @@ struct WorldModelConfig {
   /// decodes every vector observation. The paper's top-down view never shows the heading; a
   /// robot's odometry always has it. Steps without a known yaw (NaN) go in as zeros, unscored.
   bool compass = false;
-  double compass_scale = 1.0;  ///< the compass head's loss scale (if compass)
+  double compass_scale = 10.0;  ///< the compass head's loss scale (if compass; at 1 the image loss drowns it)
   OptimConfig opt;                  ///< model optimizer
   int batch = 50;                   ///< sequences per batch
   int length = 50;                  ///< steps per sequence
