@@ -13,12 +13,7 @@ namespace fs = std::filesystem;
 
 namespace {
 ReplayBuffer spriteReplay() {
-  ReplayConfig rc;
-  rc.capacity = 10000;
-  rc.image_size = 16;
-  rc.action_dim = 2;
-  rc.chunk = 1000;
-  ReplayBuffer rb(rc);
+  ReplayBuffer rb(test::replayConfig(16, 10000));
   test::fillSpriteWorld(rb, 600, 7);
   return rb;
 }

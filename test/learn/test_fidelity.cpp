@@ -47,14 +47,7 @@ FidelityResult rowsFor(std::vector<int> ks) {
 }
 
 // Replay for 16 px sprite walks with their poses (test::fillSpriteWorld).
-ReplayConfig spriteConfig(std::uint64_t capacity) {
-  ReplayConfig rc;
-  rc.capacity = capacity;
-  rc.image_size = 16;
-  rc.action_dim = 2;
-  rc.state_dim = 3;
-  return rc;
-}
+ReplayConfig spriteConfig(std::uint64_t capacity) { return test::replayConfig(16, capacity, 1000, 3); }
 
 // A small measurement of a tiny model: 8 windows of 3 + 5 steps, a k-NN probe of 500 states.
 FidelitySpec smallSpec() {
@@ -144,12 +137,7 @@ TEST(Fidelity, UnknownPosesAreLeftOut) {
 
 // Held-out windows never contain an episode start after their first step.
 TEST(Fidelity, StartsAvoidEpisodeBoundaries) {
-  ReplayConfig rc;
-  rc.image_size = 4;
-  rc.action_dim = 2;
-  rc.capacity = 1000;
-  rc.chunk = 100;
-  ReplayBuffer rb(rc);
+  ReplayBuffer rb(test::replayConfig(4, 1000, 100));
   Image im(4, 4);
   for (int g = 0; g < 100; ++g) rb.add(im, {0.f, 0.f}, g % 25 == 0, false);
   auto starts = fidelityStarts({&rb, rb.begin(), rb.end()}, 10, 50);

@@ -12,11 +12,7 @@ using namespace drs::learn;
 // imagined 10-step rollouts beat copying the last observed frame on held-out sequences.
 TEST(Learning, TinyModelLearnsSpriteDynamics) {
   auto cfg = test::tinyConfig();
-  ReplayConfig rc;
-  rc.capacity = 100000;
-  rc.image_size = 16;
-  rc.action_dim = 2;
-  rc.chunk = 1000;
+  const ReplayConfig rc = test::replayConfig(16, 100000);
   ReplayBuffer train(rc), held(rc);
   test::fillSpriteWorld(train, 4000, 11);
   test::fillSpriteWorld(held, 600, 12345);  // another random walk: never trained on

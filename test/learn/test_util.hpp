@@ -22,6 +22,18 @@ inline learn::RunConfig tinyConfig(const std::vector<std::string>& overrides = {
   return c;
 }
 
+/// A replay config of `image_size` frames and two-float actions; `state_dim` floats of ground
+/// truth per step (0: none).
+inline ReplayConfig replayConfig(int image_size, std::uint64_t capacity, std::uint64_t chunk = 1000, int state_dim = 0) {
+  ReplayConfig rc;
+  rc.image_size = image_size;
+  rc.action_dim = 2;
+  rc.capacity = capacity;
+  rc.chunk = chunk;
+  rc.state_dim = state_dim;
+  return rc;
+}
+
 /// A 16x16 world: a bright 3x3 square on a dark gradient, moved by round(1.5 * action) pixels
 /// per step (clamped to the frame). Random-walk actions, held for 3 steps. With state_dim >= 3
 /// the square's pixel position is kept as the ground truth (x, y, yaw 0).

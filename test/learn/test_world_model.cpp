@@ -12,12 +12,7 @@ using namespace drs::learn;
 
 namespace {
 ReplayBuffer spriteReplay(int steps, std::uint64_t seed, int size = 16) {
-  ReplayConfig rc;
-  rc.capacity = 100000;
-  rc.image_size = size;
-  rc.action_dim = 2;
-  rc.chunk = 1000;
-  ReplayBuffer rb(rc);
+  ReplayBuffer rb(test::replayConfig(size, 100000));
   test::fillSpriteWorld(rb, steps, seed);
   return rb;
 }
@@ -387,13 +382,7 @@ TEST(WorldModel, InverseDynamicsLossReadsTheActionBetweenTwoStatesAndShapesThem)
 
 TEST(WorldModel, CompassGoesIntoThePosteriorAndIsDecodedFromTheState) {
   // toInputs: cos, sin of the recorded yaw; an unknown (NaN) yaw is zeros and not known.
-  ReplayConfig rc;
-  rc.capacity = 100;
-  rc.chunk = 100;
-  rc.image_size = 16;
-  rc.action_dim = 2;
-  rc.state_dim = 3;
-  ReplayBuffer rb(rc);
+  ReplayBuffer rb(test::replayConfig(16, 100, 100, 3));
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (int t = 0; t < 8; ++t)
     rb.add(Image(16, 16), {0.f, 0.f}, t == 0, false, {0.f, 0.f, t == 3 ? nan : 0.5f * t});
