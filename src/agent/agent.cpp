@@ -315,7 +315,8 @@ struct Agent::Impl {
     auto first = torch::full({1}, is_first ? 1.0f : 0.0f, torch::TensorOptions().device(device));
     // The posterior is always sampled, as DreamerV2's policy does in evaluation too
     // (eval_state_mean off): trials of one goal differ; `sample` only picks mean actions.
-    auto post_in = wm->model()->postInput(embed, learn::compassOf({static_cast<float>(yaw)}, device));
+    auto compass = wm->model()->config().compass ? learn::compassOf({static_cast<float>(yaw)}, device) : torch::Tensor();
+    auto post_in = wm->model()->postInput(embed, compass);
     latent = rssm().obsStep(latent, prev_action, post_in, first, /*sample=*/true).post;
     auto feat = rssm().feat(latent);
     StrategyInputs in;
