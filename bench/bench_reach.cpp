@@ -8,6 +8,7 @@
 // --make-run DIR writes config.yaml + checkpoint.pt of the untrained agent (for serve mode) and exits.
 // --service times the running dr_strategy node's reach_goal_image service instead (full path:
 // client -> node -> act + ~step per step), --steps per call, 3 calls; prints service_steps_per_s.
+// --trace F writes a chrome trace (torch's autograd profiler) of the in-process goal steps.
 // Last line: steps_per_s=<in-process> [ros_steps_per_s=<through ~step>].
 #include <algorithm>
 #include <chrono>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include <ros/ros.h>
+#include <torch/csrc/autograd/profiler_legacy.h>
 
 #include "dr_strategy/EvalGoals.h"
 #include "dr_strategy/ReachGoalImage.h"
@@ -66,7 +68,7 @@ Result runGoal(drs::agent::Agent& ag, drs::Env& env, const drs::Image& goal, int
 
 int main(int argc, char** argv) {
   drs::preferPassiveOpenMp(argv);
-  std::string preset = "cpu", world = "four_rooms", make_run;
+  std::string preset = "cpu", world = "four_rooms", make_run, trace;
   int steps = 2000, threads = 1;
   bool use_ros = false, service = false;
   for (int i = 1; i < argc; ++i) {
@@ -79,6 +81,7 @@ int main(int argc, char** argv) {
     else if (a == "--ros") use_ros = true;
     else if (a == "--service") service = true;
     else if (a == "--make-run") make_run = next();
+    else if (a == "--trace") trace = next();
     else if (a.rfind("__", 0) == 0 || a.find(":=") != std::string::npos) continue;
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
@@ -128,6 +131,10 @@ int main(int argc, char** argv) {
     }
     const drs::Image goal = env->renderState(env->goals().back().state);
     runGoal(ag, *env, goal, 50);  // warm-up
+    if (!trace.empty()) {
+      torch::autograd::profiler::RecordProfile guard(trace);
+      runGoal(ag, *env, goal, steps);
+    }
     Result r = runGoal(ag, *env, goal, steps);
     std::printf("preset=%s world=%s image=%d threads=%d steps=%d\n", preset.c_str(), world.c_str(),
                 run.world_model.image_size, threads, steps);

@@ -37,6 +37,7 @@ set_source_files_properties(${DRS_LEARN_SOURCES} PROPERTIES SKIP_PRECOMPILE_HEAD
 function(drs_learn_tests)
   drs_gtest(test_learn
     ${PROJECT_SOURCE_DIR}/test/learn/test_config.cpp
+    ${PROJECT_SOURCE_DIR}/test/learn/test_layers.cpp
     ${PROJECT_SOURCE_DIR}/test/learn/test_rssm.cpp
     ${PROJECT_SOURCE_DIR}/test/learn/test_world_model.cpp
     ${PROJECT_SOURCE_DIR}/test/learn/test_checkpoint.cpp

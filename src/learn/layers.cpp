@@ -4,6 +4,20 @@ namespace drs::learn {
 
 namespace F = torch::nn::functional;
 
+torch::Tensor linear(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
+  if (x.dim() != 2 || x.size(0) != 1) return F::linear(x, w, b);
+  auto y = b.defined() ? torch::addmv(b, w, x[0]) : torch::mv(w, x[0]);
+  return y.unsqueeze(0);
+}
+
+torch::Tensor linear(const torch::Tensor& x, const torch::nn::Linear& l) { return linear(x, l->weight, l->bias); }
+
+torch::Tensor addmm(const torch::Tensor& c, const torch::Tensor& x, const torch::Tensor& m) {
+  if (x.dim() != 2 || x.size(0) != 1) return torch::addmm(c, x, m);
+  // c is [1, n] or [n] (broadcast): the result keeps addmm's [1, n].
+  return torch::addmv(c.reshape({-1}), m.t(), x[0]).unsqueeze(0);
+}
+
 MlpImpl::MlpImpl(int in, int out, int layers, int units) {
   hidden_ = register_module("hidden", torch::nn::ModuleList());
   int last = in;
@@ -16,8 +30,11 @@ MlpImpl::MlpImpl(int in, int out, int layers, int units) {
 
 torch::Tensor MlpImpl::forward(const torch::Tensor& x) {
   torch::Tensor h = x;
-  for (const auto& l : *hidden_) h = torch::elu(l->as<torch::nn::Linear>()->forward(h));
-  return out_->forward(h);
+  for (const auto& l : *hidden_) {
+    const auto* lin = l->as<torch::nn::Linear>();
+    h = torch::elu(linear(h, lin->weight, lin->bias));
+  }
+  return linear(h, out_);
 }
 
 GruCellImpl::GruCellImpl(int in, int size, double update_bias)
@@ -27,7 +44,7 @@ GruCellImpl::GruCellImpl(int in, int size, double update_bias)
 }
 
 torch::Tensor GruCellImpl::forward(const torch::Tensor& x, const torch::Tensor& h) {
-  return forwardProjected(torch::matmul(x, layer_->weight.narrow(1, 0, in_).t()), h);
+  return forwardProjected(linear(x, layer_->weight.narrow(1, 0, in_), torch::Tensor()), h);
 }
 
 torch::Tensor GruCellImpl::hiddenWeightT() const { return layer_->weight.narrow(1, in_, size_).t(); }
@@ -39,7 +56,7 @@ torch::Tensor GruCellImpl::forwardProjected(const torch::Tensor& xw, const torch
 torch::Tensor GruCellImpl::forwardProjected(const torch::Tensor& xw, const torch::Tensor& h,
                                             const torch::Tensor& w_h_t) {
   // parts = W_x x + W_h h + b, without concatenating [x, h].
-  auto parts = torch::addmm(xw + layer_->bias, h, w_h_t);
+  auto parts = learn::addmm(xw + layer_->bias, h, w_h_t);
   parts = norm_->forward(parts);
   auto chunks = parts.chunk(3, -1);
   auto reset = torch::sigmoid(chunks[0]);

@@ -69,11 +69,11 @@ torch::Tensor RssmImpl::sampleStraightThrough(const torch::Tensor& logits, bool 
 }
 
 RssmState RssmImpl::priorFromDeter(const torch::Tensor& deter, bool sample) {
-  auto h = torch::elu(img_out_->forward(deter));
+  auto h = torch::elu(linear(deter, img_out_));
   auto shape = deter.sizes().vec();
   shape.back() = c_.stoch;
   shape.push_back(c_.paramsPer());
-  auto logits = img_dist_->forward(h).view(shape);
+  auto logits = linear(h, img_dist_).view(shape);
   return {logits, draw(logits, sample), deter};
 }
 
@@ -81,7 +81,7 @@ RssmState RssmImpl::imgStep(const RssmState& prev, const torch::Tensor& action, 
   // img_in([stoch, action]) as two products, without concatenating the inputs.
   const int sc = c_.stochDim();
   const auto& w = img_in_->weight;
-  auto x = torch::elu(torch::addmm(F::linear(action, w.narrow(1, sc, action_dim_), img_in_->bias),
+  auto x = torch::elu(learn::addmm(linear(action, w.narrow(1, sc, action_dim_), img_in_->bias),
                                    prev.stoch.flatten(-2), w.narrow(1, 0, sc).t()));
   auto deter = cell_->forward(x, prev.deter);
   return priorFromDeter(deter, sample);
@@ -93,8 +93,8 @@ RssmObservation RssmImpl::obsStep(const RssmState& prev, const torch::Tensor& ac
   auto m = (1 - is_first).unsqueeze(-1);
   RssmState p{prev.logits, prev.stoch * m.unsqueeze(-1), prev.deter * m};
   RssmState prior = imgStep(p, action * m, sample);
-  auto h = torch::elu(obs_out_->forward(torch::cat({prior.deter, embed}, -1)));
-  auto logits = obs_dist_->forward(h).view({-1, c_.stoch, c_.paramsPer()});
+  auto h = torch::elu(linear(torch::cat({prior.deter, embed}, -1), obs_out_));
+  auto logits = linear(h, obs_dist_).view({-1, c_.stoch, c_.paramsPer()});
   return {{logits, draw(logits, sample), prior.deter}, prior};
 }
 

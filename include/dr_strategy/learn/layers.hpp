@@ -8,6 +8,16 @@
 
 namespace drs::learn {
 
+/// x W^T + b, as torch::nn::functional::linear, for x [B, in]. A single row (acting: batch 1) is
+/// a matrix-vector product: BLAS's gemm on one row is 3-6x slower than its gemv (measured with
+/// libtorch 1.13 + OpenBLAS, one thread: 76 us against 25 us for 456 -> 400). The same function
+/// up to float rounding; autograd works through either.
+torch::Tensor linear(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b);
+/// The same for a torch::nn::Linear.
+torch::Tensor linear(const torch::Tensor& x, const torch::nn::Linear& l);
+/// c + x m, as torch::addmm, for x [B, k] and m [k, n]: one row as a matrix-vector product.
+torch::Tensor addmm(const torch::Tensor& c, const torch::Tensor& x, const torch::Tensor& m);
+
 /// `layers` x (Linear(units) + ELU), then Linear(out). forward: [N..., in] -> [N..., out].
 class MlpImpl : public torch::nn::Module {
  public:
