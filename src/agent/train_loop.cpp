@@ -58,6 +58,7 @@ Metrics replayFidelity(Agent& agent, const ReplayBuffer& replay) {
   learn::FidelitySpec spec;
   spec.horizons = {1, 5, 15};
   spec.sequences = 32;
+  spec.goal_warmup = agent.config().strategy.goal_warmup;
   // The spec's default probe, k-NN over 80,000 latents: cheap enough for every few thousand frames.
   spec.strip_sequences = 0;
   learn::FidelityResult r;
@@ -206,7 +207,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
           out << "fidelity at frame " << st.frames << ": imagined pose error " << std::setprecision(3)
               << fm.at("fidelity/pos_k5") << " (k=5), " << fm.at("fidelity/pos_k15") << " (k=15), share "
               << 100 * fm.at("fidelity/share_k15") << "% (k=15), probe floor " << fm.at("fidelity/floor")
-              << std::defaultfloat << "\n";
+              << ", goal latent " << fm.at("fidelity/goal") << std::defaultfloat << "\n";
       }
     }
     if (st.frames >= next_ckpt || dir.checkpointDue(cfg.train.checkpoint_seconds)) {

@@ -47,7 +47,9 @@ std::string fidelityTable(const FidelityResult& r) {
   o << "   0 | " << std::setw(15) << std::setprecision(5) << r.recon_mse << " |         - | ";
   if (r.has_pose)
     o << std::setw(10) << std::setprecision(3) << r.floor_pos << " | " << std::setw(7) << std::setprecision(1)
-      << r.floor_yaw_deg << " deg |         - |     - (reconstruction; probe floor)\n";
+      << r.floor_yaw_deg << " deg |         - |     - (reconstruction; probe floor)\n"
+      << "goal |               - |         - | " << std::setw(10) << std::setprecision(3) << r.goal_pos
+      << " |           - |         - |     - (the frame alone, as a goal image)\n";
   else
     o << "         - |           - |         - |     - (reconstruction)\n";
   for (const auto& x : r.rows) {
@@ -69,7 +71,7 @@ std::string fidelityJson(const FidelityResult& r, const std::map<std::string, st
   for (const auto& [k, v] : info) o << "\"" << k << "\": \"" << v << "\", ";
   o << "\"sequences\": " << r.sequences << ", \"probe_states\": " << r.probe_states
     << ", \"has_pose\": " << (r.has_pose ? "true" : "false") << ", \"floor_pos\": " << num(r.floor_pos)
-    << ", \"floor_yaw_deg\": " << num(r.floor_yaw_deg) << ", \"recon_mse\": " << num(r.recon_mse) << ", \"rows\": [";
+    << ", \"floor_yaw_deg\": " << num(r.floor_yaw_deg) << ", \"goal_pos\": " << num(r.goal_pos) << ", \"recon_mse\": " << num(r.recon_mse) << ", \"rows\": [";
   for (std::size_t i = 0; i < r.rows.size(); ++i) {
     const auto& x = r.rows[i];
     o << (i ? ", " : "") << "{\"k\": " << x.k << ", \"mse_model\": " << num(x.mse_model) << ", \"mse_copy\": "
@@ -156,7 +158,10 @@ void addFidelityMetrics(const FidelityResult& r, const std::vector<int>& ks, std
     }
   }
   m["fidelity/recon"] = r.recon_mse;
-  if (r.has_pose) m["fidelity/floor"] = r.floor_pos;
+  if (r.has_pose) {
+    m["fidelity/floor"] = r.floor_pos;
+    m["fidelity/goal"] = r.goal_pos;
+  }
 }
 
 }  // namespace drs::learn

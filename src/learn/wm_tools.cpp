@@ -153,7 +153,7 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
       out << "fidelity at update " << trainer.updates() << " (" << fmt(train_seconds / 60, 3)
           << " min): pose error k=5 " << fmt(r.rows[2].pos_error, 3) << ", k=15 " << fmt(r.rows[4].pos_error, 3)
           << " (true move " << fmt(r.rows[4].true_move, 3) << ", share " << fmt(100 * r.rows[4].share, 3)
-          << "%), probe floor " << fmt(r.floor_pos, 3) << "; image MSE k=15 " << fmt(r.rows[4].mse_model, 3)
+          << "%), probe floor " << fmt(r.floor_pos, 3) << ", goal latent " << fmt(r.goal_pos, 3) << "; image MSE k=15 " << fmt(r.rows[4].mse_model, 3)
           << " vs copy " << fmt(r.rows[4].mse_copy, 3) << std::endl;
   };
   const std::int64_t start_updates = trainer.updates();

@@ -168,6 +168,18 @@ TEST(Fidelity, MeasuresATinyModelWithAndWithoutPoses) {
   EXPECT_NE(fidelityJson(r).find("\"pos_error\""), std::string::npos);
   EXPECT_NE(fidelityJson(r).find("\"recon_mse\""), std::string::npos);
   EXPECT_GT(fidelityPlot(r, "t").width, 0);
+  // The goal latent: the last context frame fed alone for goal_warmup steps, placed by the probe.
+  EXPECT_TRUE(std::isfinite(r.goal_pos) && r.goal_pos > 0) << r.goal_pos;
+  EXPECT_NE(fidelityTable(r).find("as a goal image"), std::string::npos);
+  EXPECT_NE(fidelityJson(r).find("\"goal_pos\""), std::string::npos);
+  std::map<std::string, double> m;
+  addFidelityMetrics(r, spec.horizons, m);
+  EXPECT_DOUBLE_EQ(m.at("fidelity/goal"), r.goal_pos);
+  FidelitySpec one = spec;
+  one.goal_warmup = 1;
+  const auto r1 = measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, one);
+  EXPECT_DOUBLE_EQ(r1.floor_pos, r.floor_pos);  // the same windows and probe
+  EXPECT_NE(r1.goal_pos, r.goal_pos);            // but the goal's latent took fewer steps
 
   ReplayConfig rc = spriteConfig(10000);
   rc.state_dim = 0;

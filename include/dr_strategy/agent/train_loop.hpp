@@ -68,7 +68,8 @@ std::pair<learn::RunConfig, AgentConfig> runConfigs(const TrainOptions& o);
 
 /// Imagination fidelity of the agent's world model (learn/fidelity.hpp, k = 1, 5, 15) on the
 /// newest replay steps (2,000 or a tenth, whichever is less: barely trained on yet), poses read
-/// by a probe over the rest: "fidelity/pos_k5", "fidelity/share_k15", ... (pose entries only if
+/// by a probe over the rest: "fidelity/pos_k5", "fidelity/share_k15", "fidelity/goal" (the goal
+/// latent's error, with the agent's goal_warmup), ... (pose entries only if
 /// replay keeps ground truth). Empty if replay is too short.
 Metrics replayFidelity(Agent& agent, const ReplayBuffer& replay);
 

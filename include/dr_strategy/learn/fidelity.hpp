@@ -36,6 +36,9 @@ struct FidelitySpec {
   /// frames themselves: the floor that a perfect encoder would reach through this probe)
   std::string probe_input = "deter";
   bool sample = false;                     ///< sample the prior while imagining (false: its mode)
+  /// Zero-action steps a frame is fed alone to form a goal's latent, as the agent encodes a goal
+  /// image (agent.strategy.goal_warmup), for goal_pos.
+  int goal_warmup = 3;
   int strip_sequences = 4;                 ///< sequences drawn in the frame strip
   std::uint64_t seed = 0;                  ///< picks the probe's sequences
 };
@@ -64,6 +67,10 @@ struct FidelityResult {
   bool has_pose = false;      ///< the data kept ground-truth poses
   double floor_pos = 0;       ///< k = 0: the probe's error on the posterior latents (its floor)
   double floor_yaw_deg = 0;   ///< same for the heading
+  /// The probe's error on the latent of the last context frame fed alone as a goal image is
+  /// (from the initial state, goal_warmup zero-action steps, no compass): how well a goal's
+  /// latent, from which the agent picks the goal's landmark, places the goal. Latent probes only.
+  double goal_pos = 0;
   /// k = 0 for the frames: image MSE of the posterior's reconstruction of the last context frame
   /// (how sharply the model draws what it has just seen; the imagined rows cannot beat it)
   double recon_mse = 0;
@@ -83,7 +90,7 @@ std::string fidelityJson(const FidelityResult& r, const std::map<std::string, st
 /// Error against k for each measure, with the frame strip below.
 Image fidelityPlot(const FidelityResult& r, const std::string& title);
 /// Adds "fidelity/pos_k<k>", "fidelity/share_k<k>", "fidelity/mse_k<k>", "fidelity/copy_k<k>"
-/// for the given ks (those measured) and "fidelity/floor" to `m`.
+/// for the given ks (those measured), "fidelity/floor" and "fidelity/goal" to `m`.
 void addFidelityMetrics(const FidelityResult& r, const std::vector<int>& ks, std::map<std::string, double>& m);
 
 }  // namespace drs::learn
