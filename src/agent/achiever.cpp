@@ -149,6 +149,24 @@ double Achiever::goalDistance(learn::WorldModelImpl& model, const torch::Tensor&
   return td_->forward(model.embed_head->forward(feat), goal_embed).item<double>();
 }
 
+torch::Tensor Achiever::plan(learn::RssmImpl& rssm, const RssmState& now, const torch::Tensor& goal_deter) {
+  const int N = cfg_.plan_candidates, H = cfg_.goal_offset, rounds = 4, elite = std::min(8, N);
+  const std::int64_t A = rssm.actionDim();
+  auto opts = goal_deter.options();
+  auto mean = torch::zeros({H, A}, opts), std = torch::ones({H, A}, opts);
+  RssmState start{now.logits.expand({N, -1, -1}), now.stoch.expand({N, -1, -1}), now.deter.expand({N, -1})};
+  for (int r = 0; r < rounds; ++r) {
+    auto acts = (mean + std * learn::normalLike(torch::zeros({N, H, A}, opts))).clamp(-1.0, 1.0);
+    auto deters = rssm.imagineActions(start, acts, /*sample=*/false).deter;  // [N, H, D]
+    auto cost = (deters - goal_deter.unsqueeze(0)).norm(2, -1).mean(1);   // [N]
+    auto best = std::get<1>(cost.topk(elite, 0, /*largest=*/false));
+    auto e = acts.index_select(0, best);
+    mean = e.mean(0);
+    std = e.std(0, /*unbiased=*/false) + 0.05;
+  }
+  return mean.slice(0, 0, 1);
+}
+
 void Achiever::save(learn::CheckpointWriter& w) const {
   w.module("temporal_distance", *td_);
   w.optimizer("temporal_distance", *td_opt_);

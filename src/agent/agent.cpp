@@ -83,6 +83,7 @@ struct Agent::Impl {
   torch::Tensor prev_action;   // [1, A]
   torch::Tensor goal_embed;    // [1, E]
   torch::Tensor goal_cond;     // [1, C] the achiever's goal input (embedding or G-landmark deter)
+  torch::Tensor goal_deter;    // [1, D] the goal image's latent deter (G-landmark; the planner's target)
   torch::Tensor lm_deters;     // [N, D] decoded landmarks, refreshed at picks and goals
   torch::Tensor recent_goals;  // [M, C] goal inputs of the last batch's states (lexa_explore)
   std::string trace_path;      // profile the next update into this chrome trace
@@ -333,7 +334,10 @@ struct Agent::Impl {
     torch::Tensor action;
     switch (phase) {
       case Phase::Highway: action = highway->act(feat, strategy.info().landmark, sample); break;
-      case Phase::Achiever: action = achiever->act(feat, goal_cond, sample); break;
+      case Phase::Achiever:
+        action = achiever->plans() && strategy.goalMode() ? achiever->plan(rssm(), latent, goal_deter)
+                                                          : achiever->act(feat, goal_cond, sample);
+        break;
       case Phase::Explorer: action = explorer->act(feat, sample); break;
     }
     if (!strategy.goalMode() && cfg.strategy.explore_noise > 0)
@@ -358,6 +362,7 @@ struct Agent::Impl {
     }
     // achiever.goal_embed: predicted: the goal as the embedding head sees its posterior state.
     if (achiever->predictedGoals()) goal_embed = wm->model()->embed_head->forward(rssm().feat(s));
+    goal_deter = s.deter;
     goal_cond = achiever->deterGoals() ? s.deter : goal_embed;
     strategy.beginGoal(static_cast<int>(landmarks->assign(s.deter).item<int64_t>()), achiever_only);
   }

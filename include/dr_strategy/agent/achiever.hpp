@@ -39,6 +39,11 @@ class Achiever {
   double learnTemporalDistance(const torch::Tensor& embed, std::mt19937_64& rng);
   /// Predicted temporal distance (in horizons) from features [1, F] to the goal embedding [1, E].
   double goalDistance(learn::WorldModelImpl& model, const torch::Tensor& feat, const torch::Tensor& goal_embed);
+  /// planner "cem": the first action [1, A] of the action sequence (goal_offset steps) whose
+  /// imagined deters from `now` stay nearest `goal_deter` [1, D] on average, found by the
+  /// cross-entropy method (AchieverConfig::planner).
+  torch::Tensor plan(learn::RssmImpl& rssm, const learn::RssmState& now, const torch::Tensor& goal_deter);
+  bool plans() const { return cfg_.planner == "cem"; }
   /// Action [1, A] from features [1, F] towards the goal input `goal` [1, C].
   torch::Tensor act(const torch::Tensor& feat, const torch::Tensor& goal, bool sample = true) {
     return ac_.act(torch::cat({feat, goal}, -1), sample);

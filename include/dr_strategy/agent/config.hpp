@@ -102,6 +102,13 @@ struct AchieverConfig {
   /// actions did reach, learned without imagination. Only where the action changes (a decision;
   /// a held action would be cloned from the state's memory of its last action).
   double replay_bc = 0;
+  /// How the achiever acts: "policy" (the paper: its actor) or "cem" (a yardstick, not the paper:
+  /// at every step the cross-entropy method searches plan_candidates action sequences of
+  /// goal_offset steps in the frozen model's imagination for the one whose deters stay nearest
+  /// the goal's latent deter (4 rounds, the best 8 refit a Gaussian) and takes its first action.
+  /// It needs no learning: what a perfect optimiser of the deter distance gets from this model).
+  std::string planner = "policy";
+  int plan_candidates = 64;
   learn::OptimConfig td_opt{3e-4, 1e-5, 100, 1e-6};
 };
 
