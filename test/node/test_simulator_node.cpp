@@ -178,11 +178,16 @@ TEST(SimulatorNode, RandomRequestsAreAnsweredAndTheNodeKeepsServing) {
   auto value = [&] {
     return rng() % 2 ? specials[rng() % specials.size()] : std::uniform_real_distribution<float>(-40, 40)(rng);
   };
+  // Persistent connections: 300 calls without 300 master lookups, which under a loaded machine
+  // failed once in a CI run (a call returned false with the node still serving).
+  ros::NodeHandle nh;
+  auto step_client = nh.serviceClient<dr_strategy::Step>("/simulator/step", true);
+  auto render_client = nh.serviceClient<dr_strategy::RenderGoal>("/simulator/render_goal", true);
   for (int i = 0; i < 150; ++i) {
     dr_strategy::Step s;
     s.request.action.resize(rng() % 2 ? 2 : rng() % 6);
     for (auto& a : s.request.action) a = value();
-    ASSERT_TRUE(ros::service::call("/simulator/step", s)) << "step call " << i;
+    ASSERT_TRUE(step_client.call(s)) << "step call " << i;
     if (!s.response.success) EXPECT_FALSE(s.response.message.empty());
     dr_strategy::RenderGoal r;
     r.request.goal_index = static_cast<int>(rng() % 12) - 3;
@@ -191,7 +196,7 @@ TEST(SimulatorNode, RandomRequestsAreAnsweredAndTheNodeKeepsServing) {
     r.request.pose.theta = value();
     r.request.joints.resize(rng() % 4);
     for (auto& j : r.request.joints) j = value();
-    ASSERT_TRUE(ros::service::call("/simulator/render_goal", r)) << "render_goal call " << i;
+    ASSERT_TRUE(render_client.call(r)) << "render_goal call " << i;
     if (r.response.success)
       EXPECT_EQ(r.response.image.data.size(), 64u * 64u * 3u);
     else
