@@ -353,13 +353,7 @@ struct Agent::Impl {
     goal_embed = encodeImage(goal);
     lm_deters = landmarks->landmarkDeters();
     // G-landmark: feed the goal image for a few zero-action steps, encode the posterior deter.
-    RssmState s = rssm().initial(1);
-    auto zero = torch::zeros({1, A}, torch::TensorOptions().device(device));
-    for (int k = 0; k < std::max(1, cfg.strategy.goal_warmup); ++k) {
-      auto first = torch::full({1}, k == 0 ? 1.0f : 0.0f, torch::TensorOptions().device(device));
-      // A goal image comes without a heading: the compass (if any) goes in as unknown.
-      s = rssm().obsStep(s, zero, wm->model()->postInput(goal_embed, {}), first, false).post;
-    }
+    const RssmState s = wm->model()->goalLatent(goal_embed, cfg.strategy.goal_warmup);
     // achiever.goal_embed: predicted: the goal as the embedding head sees its posterior state.
     if (achiever->predictedGoals()) goal_embed = wm->model()->embed_head->forward(rssm().feat(s));
     goal_deter = s.deter;

@@ -228,13 +228,7 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
   } else {
     scorePoses(pr, latent(rssm, start, spec.probe_input), latent(rssm, prior, spec.probe_input), hp, C, r);
     // The last context frame as a goal image: alone, from the initial state, no heading.
-    auto goal_embed = embed.select(1, C - 1);
-    auto zero = torch::zeros({B, in.action.size(2)}, goal_embed.options());
-    RssmState g = rssm.initial(B);
-    for (int k = 0; k < std::max(1, spec.goal_warmup); ++k) {
-      auto first = torch::full({B}, k == 0 ? 1.0f : 0.0f, goal_embed.options());
-      g = rssm.obsStep(g, zero, model.postInput(goal_embed, {}), first, false).post;
-    }
+    const RssmState g = model.goalLatent(embed.select(1, C - 1), spec.goal_warmup);
     auto p0 = hp.select(1, C - 1);
     auto known = p0.isfinite().all(1);
     auto est = pr.predict(latent(rssm, g, spec.probe_input).contiguous());

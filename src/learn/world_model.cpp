@@ -61,6 +61,18 @@ WorldModelImpl::WorldModelImpl(const WorldModelConfig& c) : c_(c) {
   if (c.compass) compass_head = register_module("compass_head", Mlp(c.featDim(), 2, 2, 256));
 }
 
+RssmState WorldModelImpl::goalLatent(const torch::Tensor& embed, int warmup) {
+  const int64_t B = embed.size(0);
+  auto zero = torch::zeros({B, c_.action_dim}, embed.options());
+  const auto in = postInput(embed, {});
+  RssmState s = rssm->initial(B);
+  for (int k = 0; k < std::max(1, warmup); ++k) {
+    auto first = torch::full({B}, k == 0 ? 1.0f : 0.0f, embed.options());
+    s = rssm->obsStep(s, zero, in, first, /*sample=*/false).post;
+  }
+  return s;
+}
+
 torch::Tensor WorldModelImpl::postInput(const torch::Tensor& embed, const torch::Tensor& compass) const {
   if (!c_.compass) return embed;
   auto shape = embed.sizes().vec();

@@ -75,6 +75,10 @@ class WorldModelImpl : public torch::nn::Module {
   /// compass [..., 2] after it if the model has one (an undefined compass goes in as zeros:
   /// unknown). [..., postInputDim()].
   torch::Tensor postInput(const torch::Tensor& embed, const torch::Tensor& compass) const;
+  /// A goal image's posterior, as the agent encodes a goal: its embedding [B, E] fed alone for
+  /// max(1, warmup) zero-action steps from the initial state, without a heading (a goal image has
+  /// none: the compass, if any, is unknown), the posterior's mode.
+  RssmState goalLatent(const torch::Tensor& embed, int warmup);
   /// feat [..., F] -> image mean [..., 3, S, S] in the preprocessed range.
   torch::Tensor decode(const torch::Tensor& feat);
   /// The inverse head's input for each step t >= 1 of a [B, T] sequence: feature t-1 and the
