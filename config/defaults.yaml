@@ -78,8 +78,8 @@ agent:
     value_grad: true             # false: the achiever learns through its rewards only
     reinforce: 0.0               # share of REINFORCE in its actor gradient (0: dynamics, the paper)
     replay_bc: 0.0               # weight of hindsight behaviour cloning on real replay (0: the paper)
-    planner: policy              # or cem: act by searching action sequences in imagination (a yardstick)
-    plan_candidates: 64          # cem: action sequences per round
+    planner: policy              # or cem / gradient: act by searching action sequences in imagination
+    plan_candidates: 64          # cem: action sequences per round (gradient: a quarter of it)
     td_opt: {lr: 3.0e-4, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}
   strategy:
     strategic_explore: true

@@ -10,6 +10,7 @@
   <arg name="max_steps" default="0" doc="steps per trial (0: the world's limit)"/>
   <arg name="starts" default="world" doc="world: the world's start; near:R: R units from each goal, achiever only"/>
   <arg name="threads" default="0"/>
+  <arg name="set" default="" doc="space-separated agent.* overrides of how the run acts (serve.launch's set)"/>
   <arg name="out" default="$(arg run)/eval_ros"/>
   <arg name="rviz" default="false"/>
   <include file="$(find dr_strategy)/launch/serve.launch">
@@ -17,6 +18,7 @@
     <arg name="run" value="$(arg run)"/>
     <arg name="image_size" value="$(arg image_size)"/>
     <arg name="threads" value="$(arg threads)"/>
+    <arg name="set" value="$(arg set)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="required" value="false"/>
   </include>

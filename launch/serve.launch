@@ -6,6 +6,7 @@
   <arg name="preset" default="" doc="unused: the camera size is the run's (kept for older command lines)"/>
   <arg name="image_size" default="0" doc="camera size (0: world_model.image_size of the config the run uses, from drs config): RUN/config.yaml's"/>
   <arg name="threads" default="0"/>
+  <arg name="set" default="" doc="space-separated agent.* overrides of how the run acts, e.g. agent.achiever.planner=gradient"/>
   <arg name="max_steps" default="0" doc="default goal step limit (0: the world's)"/>
   <arg name="reach_distance" default="0.1" doc="'reached' below this predicted temporal distance"/>
   <arg name="simulator" default="true" doc="start the simulator too"/>
@@ -24,6 +25,7 @@
     <param name="mode" value="serve"/>
     <param name="run" value="$(arg run)"/>
     <param name="threads" value="$(arg threads)"/>
+    <param name="set" value="$(arg set)"/>
     <param name="max_steps" value="$(arg max_steps)"/>
     <param name="reach_distance" value="$(arg reach_distance)"/>
   </node>

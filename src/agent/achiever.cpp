@@ -150,6 +150,35 @@ double Achiever::goalDistance(learn::WorldModelImpl& model, const torch::Tensor&
 }
 
 torch::Tensor Achiever::plan(learn::RssmImpl& rssm, const RssmState& now, const torch::Tensor& goal_deter) {
+  return cfg_.planner == "gradient" ? gradientPlan(rssm, now, goal_deter) : cemPlan(rssm, now, goal_deter);
+}
+
+torch::Tensor Achiever::gradientPlan(learn::RssmImpl& rssm, const RssmState& now, const torch::Tensor& goal_deter) {
+  // plan_candidates / 4 sequences, 8 Adam steps on their pre-tanh actions through the model's
+  // mode imagination (the straight-through categorical, as the actor's gradient sees it): about
+  // the compute of cem's 4 rounds of plan_candidates rollouts. Gradients go to the actions only.
+  const int N = std::max(1, cfg_.plan_candidates / 4), H = cfg_.goal_offset, iters = 8;
+  const std::int64_t A = rssm.actionDim();
+  torch::AutoGradMode grad_on(true);
+  RssmState start{now.logits.expand({N, -1, -1}), now.stoch.expand({N, -1, -1}), now.deter.expand({N, -1})};
+  auto u = (0.5 * learn::normalLike(torch::zeros({N, H, A}, goal_deter.options()))).requires_grad_(true);
+  torch::optim::Adam opt({u}, torch::optim::AdamOptions(0.3));
+  torch::Tensor cost;
+  for (int i = 0; i <= iters; ++i) {
+    auto deters = rssm.imagineActions(start, torch::tanh(u), /*sample=*/false).deter;  // [N, H, D]
+    cost = (deters - goal_deter.unsqueeze(0)).norm(2, -1).mean(1);                   // [N]
+    if (i == iters) break;
+    auto g = torch::autograd::grad({cost.sum()}, {u});
+    opt.zero_grad();
+    u.mutable_grad() = g[0];
+    opt.step();
+  }
+  torch::NoGradGuard ng;
+  const auto best = cost.argmin().item<std::int64_t>();
+  return torch::tanh(u[best].slice(0, 0, 1));
+}
+
+torch::Tensor Achiever::cemPlan(learn::RssmImpl& rssm, const RssmState& now, const torch::Tensor& goal_deter) {
   const int N = cfg_.plan_candidates, H = cfg_.goal_offset, rounds = 4, elite = std::min(8, N);
   const std::int64_t A = rssm.actionDim();
   auto opts = goal_deter.options();

@@ -147,7 +147,7 @@ void fields(V& v, AchieverConfig& c) {
   v.any("value_grad", c.value_grad);
   v.num("reinforce", c.reinforce, 0, 1);
   v.num("replay_bc", c.replay_bc, 0, 1e6);
-  v.choice("planner", c.planner, {"policy", "cem"});
+  v.choice("planner", c.planner, {"policy", "cem", "gradient"});
   v.pos("plan_candidates", c.plan_candidates);
   v.section("td_opt", c.td_opt);
 }

@@ -46,11 +46,14 @@ std::pair<learn::RunConfig, AgentConfig> runDirConfigs(const std::string& dir, c
   return rc;
 }
 
-std::unique_ptr<Agent> loadRun(const std::string& run_dir, int threads) {
+std::unique_ptr<Agent> loadRun(const std::string& run_dir, int threads, const std::vector<std::string>& overrides) {
+  for (const auto& o : overrides)
+    if (o.rfind("agent.", 0) != 0)
+      throw ConfigError(o, "a trained run takes overrides of agent.* fields only (its checkpoint fixes the rest)");
   RunDirectory files(run_dir);
   if (!fs::exists(files.configPath())) throw DataError(run_dir + ": no config.yaml (not a run directory?)");
   if (!fs::exists(files.checkpointPath())) throw DataError(run_dir + ": no checkpoint.pt yet");
-  auto [run, cfg] = storedConfigs(files.configPath());
+  auto [run, cfg] = storedConfigs(files.configPath(), overrides);
   if (threads > 0) run.threads = threads;
   auto agent = std::make_unique<Agent>(run, cfg);
   agent->load(files.checkpointPath());

@@ -152,8 +152,9 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
     j["success_rate"] = r.successRate();
     j["within"] = r.withinShares();
     j["mean_closest"] = r.meanClosest();
-    for (const char* k : {"achiever/return", "achiever/progress", "achiever/replay_progress", "achiever/bc_nll",
-                          "achiever/td_own", "achiever/td_goal", "temporal_distance/loss"})
+    for (const char* k : {"achiever/return", "achiever/progress", "achiever/replay_progress", "achiever/std",
+                          "achiever/saturated", "achiever/bc_nll", "achiever/td_own", "achiever/td_goal",
+                          "temporal_distance/loss"})
       if (last.count(k) && std::isfinite(last[k])) j[k] = last[k];
     log << j.dump() << "\n";
     log.flush();
@@ -184,6 +185,7 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
     std::ostringstream x;
     x << "ach ret " << fmt(last["achiever/return"]) << " progress " << fmt(last["achiever/progress"])
       << " replay progress " << fmt(last.count("achiever/replay_progress") ? last["achiever/replay_progress"] : NAN)
+      << " std " << fmt(last["achiever/std"]) << " saturated " << fmt(last["achiever/saturated"])
       << " td " << fmt(last["temporal_distance/loss"]);
     if (last.count("achiever/bc_nll")) x << " bc nll " << fmt(last["achiever/bc_nll"]);
     if (last.count("achiever/td_own")) x << " td own/goal " << fmt(last["achiever/td_own"]) << "/" << fmt(last["achiever/td_goal"]);

@@ -37,7 +37,7 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh, const AgentNodePar
   RosEnvParams ep;
   ep.simulator = params_.simulator;
   if (params_.mode == "serve") {
-    agent_ = agent::loadRun(params_.run, params_.threads);
+    agent_ = agent::loadRun(params_.run, params_.threads, params_.overrides);
     ep.image_size = agent_->imageSize();
     env_ = std::make_unique<RosEnv>(nh_, ep);
     if (env_->actionDim() != agent_->actionDim())

@@ -47,7 +47,7 @@ int cmdTrain(const std::vector<std::string>& argv) {
 }
 
 int cmdEval(const std::vector<std::string>& argv) {
-  const tool::Args a(argv, {"run", "world", "trials", "out", "threads", "seed", "starts", "steps"});
+  const tool::Args a(argv, {"run", "world", "trials", "out", "threads", "seed", "starts", "steps", "set"});
   agent::EvalOptions eval;
   eval.trials = static_cast<int>(a.integer("trials", 0));
   eval.seed = static_cast<std::uint64_t>(a.integer("seed", 0));
@@ -55,7 +55,7 @@ int cmdEval(const std::vector<std::string>& argv) {
   eval.max_steps = static_cast<int>(a.integer("steps", 0));
   if (eval.max_steps < 0) a.fail("--steps must be >= 0 (0: the world's limit)");
   const std::string run = a.str("run");
-  auto ag = agent::loadRun(run, static_cast<int>(a.integer("threads", 0)));
+  auto ag = agent::loadRun(run, static_cast<int>(a.integer("threads", 0)), a.list("set"));
   std::string world = a.str("world", "");
   if (world.empty()) {
     YamlField st = YamlField::loadFile(run + "/state.yaml");

@@ -35,7 +35,7 @@ const char* kUsage = R"(usage: drs COMMAND [options]
         the paper's training loop (resumes RUN if it holds a checkpoint); evaluates at the end
         agents: drstrategy lexa lexa_explore no_strategic_explore no_strategic_achieve no_focused
   eval --run RUN [--world W] [--trials N] [--starts world|near:R] [--steps N] [--out DIR]
-        [--threads T] [--seed S]
+        [--threads T] [--seed S] [--set agent.a.b=v]...
         every goal of the world, trials each; per-goal table, eval.json, map.png, landmarks.png;
         near:R starts every trial R units from its goal, achiever only (RUN/eval_near_R)
   train-achiever --wm WM_RUN --out RUN [--data DIR] [--world four_rooms] [--updates 2000]

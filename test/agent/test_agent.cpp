@@ -570,24 +570,27 @@ TEST(Agent, ACompassModelActsOnTheYawAndThePapersIgnoresIt) {
 
 // The planner (achiever.planner: cem) acts in goal mode by searching the model's imagination:
 // its actions are in range and depend on the goal image; in exploration the policy acts.
-TEST(Agent, ThePlannerActsTowardsTheGoalItWasGiven) {
-  auto [run, cfg] = tiny({"agent.achiever.planner=cem", "agent.achiever.plan_candidates=16"});
-  Agent a(run, cfg);
-  auto replay = syntheticReplay(run.world_model.image_size, 400, 1);
-  a.update(replay);
-  const int S = run.world_model.image_size;
-  Image obs(S, S), dark(S, S), bright(S, S);
-  for (auto& v : bright.data) v = 250;
-  for (std::size_t i = 0; i < dark.data.size(); i += 3) dark.data[i] = 200;  // red
-  auto planned = [&](const Image& goal) {
-    a.beginGoal(goal, /*achiever_only=*/true);
-    torch::manual_seed(7);
-    return a.act(obs, true, false);
-  };
-  const auto to_bright = planned(bright), to_dark = planned(dark);
-  ASSERT_EQ(to_bright.size(), static_cast<std::size_t>(run.world_model.action_dim));
-  for (float v : to_bright) EXPECT_TRUE(v >= -1.0f && v <= 1.0f) << v;
-  EXPECT_NE(to_bright, to_dark);
-  EXPECT_EQ(planned(bright), to_bright);  // the same goal and seed: the same plan
-  EXPECT_EQ(a.info().phase, Phase::Achiever);
+TEST(Agent, ThePlannersActTowardsTheGoalTheyWereGiven) {
+  for (const std::string planner : {"cem", "gradient"}) {
+    SCOPED_TRACE(planner);
+    auto [run, cfg] = tiny({"agent.achiever.planner=" + planner, "agent.achiever.plan_candidates=16"});
+    Agent a(run, cfg);
+    auto replay = syntheticReplay(run.world_model.image_size, 400, 1);
+    a.update(replay);
+    const int S = run.world_model.image_size;
+    Image obs(S, S), dark(S, S), bright(S, S);
+    for (auto& v : bright.data) v = 250;
+    for (std::size_t i = 0; i < dark.data.size(); i += 3) dark.data[i] = 200;  // red
+    auto planned = [&](const Image& goal) {
+      a.beginGoal(goal, /*achiever_only=*/true);
+      torch::manual_seed(7);
+      return a.act(obs, true, false);
+    };
+    const auto to_bright = planned(bright), to_dark = planned(dark);
+    ASSERT_EQ(to_bright.size(), static_cast<std::size_t>(run.world_model.action_dim));
+    for (float v : to_bright) EXPECT_TRUE(v >= -1.0f && v <= 1.0f) << v;
+    EXPECT_NE(to_bright, to_dark);
+    EXPECT_EQ(planned(bright), to_bright);  // the same goal and seed: the same plan
+    EXPECT_EQ(a.info().phase, Phase::Achiever);
+  }
 }

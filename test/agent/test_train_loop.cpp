@@ -7,7 +7,9 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "dr_strategy/agent/run_dir.hpp"
 #include "dr_strategy/agent/train_loop.hpp"
+#include "dr_strategy/core/error.hpp"
 #include "fake_env.hpp"
 
 using namespace drs;
@@ -82,5 +84,13 @@ TEST(Actor, ActsWithoutLearningAndTakesModelsOnlyAtEpisodeStarts) {
   if (fs::exists(dir / "actor" / "replay"))
     for (const auto& e : fs::directory_iterator(dir / "actor" / "replay")) chunks += e.path().extension() == ".drsr";
   EXPECT_EQ(chunks, 0u);
+  // drs eval --set and serve's ~set: a loaded run acts with agent.* overrides; the rest is the
+  // checkpoint's and is refused.
+  const std::string actor = (dir / "actor").string();
+  EXPECT_NE(loadRun(actor, 1, {"agent.achiever.planner=gradient"})->configText().find("planner: gradient"),
+            std::string::npos);
+  EXPECT_EQ(loadRun(actor, 1)->configText().find("planner: gradient"), std::string::npos);
+  EXPECT_THROW(loadRun(actor, 1, {"world_model.rssm.deter=8"}), ConfigError);
+  EXPECT_THROW(loadRun(actor, 1, {"agent.achiever.planner=dijkstra"}), ConfigError);
   fs::remove_all(dir);
 }

@@ -42,8 +42,9 @@ class Achiever {
   /// planner "cem": the first action [1, A] of the action sequence (goal_offset steps) whose
   /// imagined deters from `now` stay nearest `goal_deter` [1, D] on average, found by the
   /// cross-entropy method (AchieverConfig::planner).
+  /// planner "gradient": the same search by gradient descent on the actions through the model.
   torch::Tensor plan(learn::RssmImpl& rssm, const learn::RssmState& now, const torch::Tensor& goal_deter);
-  bool plans() const { return cfg_.planner == "cem"; }
+  bool plans() const { return cfg_.planner != "policy"; }
   /// Action [1, A] from features [1, F] towards the goal input `goal` [1, C].
   torch::Tensor act(const torch::Tensor& feat, const torch::Tensor& goal, bool sample = true) {
     return ac_.act(torch::cat({feat, goal}, -1), sample);
@@ -56,6 +57,8 @@ class Achiever {
   void load(learn::CheckpointReader& r);
 
  private:
+  torch::Tensor cemPlan(learn::RssmImpl& rssm, const learn::RssmState& now, const torch::Tensor& goal_deter);
+  torch::Tensor gradientPlan(learn::RssmImpl& rssm, const learn::RssmState& now, const torch::Tensor& goal_deter);
   /// Hindsight behaviour cloning (achiever.replay_bc): minus the mean log-likelihood of the
   /// replay's actions towards the states they reached 1..goal_offset steps later.
   torch::Tensor replayCloningLoss(const ImagineBatch& b, learn::WorldModelImpl& model);

@@ -107,6 +107,8 @@ struct AchieverConfig {
   /// goal_offset steps in the frozen model's imagination for the one whose deters stay nearest
   /// the goal's latent deter (4 rounds, the best 8 refit a Gaussian) and takes its first action.
   /// It needs no learning: what a perfect optimiser of the deter distance gets from this model).
+  /// "gradient": the same search by Adam on plan_candidates / 4 action sequences through the
+  /// model's mode imagination (8 steps).
   std::string planner = "policy";
   int plan_candidates = 64;
   learn::OptimConfig td_opt{3e-4, 1e-5, 100, 1e-6};

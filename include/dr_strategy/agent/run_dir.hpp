@@ -74,7 +74,10 @@ std::pair<learn::RunConfig, AgentConfig> presetConfigs(const std::string& preset
 std::pair<learn::RunConfig, AgentConfig> storedConfigs(const std::string& config_path,
                                                        const std::vector<std::string>& overrides = {});
 /// Loads the agent of a run directory (its config.yaml and checkpoint.pt) to serve or evaluate
-/// it; never changes the directory (a trainer may be writing it).
-std::unique_ptr<Agent> loadRun(const std::string& run_dir, int threads = 0);
+/// it; never changes the directory (a trainer may be writing it). `overrides` ("agent.a.b=v")
+/// change how the loaded agent acts (agent.achiever.planner, strategy numbers); anything outside
+/// agent. is refused, since the checkpoint fixes the world model.
+std::unique_ptr<Agent> loadRun(const std::string& run_dir, int threads = 0,
+                               const std::vector<std::string>& overrides = {});
 
 }  // namespace drs::agent

@@ -33,7 +33,7 @@ struct AgentNodeParams {
   std::uint64_t frames = 100000;       ///< ~frames (train): total env frames of the run
   std::uint64_t seed = 0;              ///< ~seed
   int threads = 0;                     ///< ~threads: torch threads (0 = the preset's)
-  std::vector<std::string> overrides;  ///< ~set: "a.b=value" preset overrides (train)
+  std::vector<std::string> overrides;  ///< ~set: "a.b=value" preset overrides (train); agent.* only (serve)
   std::string simulator = "simulator"; ///< ~simulator: namespace of the simulator's services
   int max_steps = 0;                   ///< ~max_steps: default goal step limit (0 = the world's)
   double reach_distance = 0.1;         ///< ~reach_distance: "reached" below this predicted distance
