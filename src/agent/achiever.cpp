@@ -47,7 +47,8 @@ std::map<std::string, double> Achiever::learn(const ImagineBatch& b, learn::Worl
   if (cfg_.reinforce >= 1) no_grad.emplace();
   learn::ActorRecord actor;  // the actor's distribution along the rollout, for the actor loss
   auto traj = b.rssm.imagine(
-      b.start, [&](const torch::Tensor& f) { return ac_.act(torch::cat({f, cond}, -1), actor); }, H);
+      b.start, [&](const torch::Tensor& f) { return ac_.act(torch::cat({f, cond}, -1), actor); }, H,
+      cfg_.imagine_sample);
   const bool td_reward = cfg_.reward == "temporal_distance";
   torch::Tensor reward, pred;
   // L2 distance of the imagined deters to the goal's deter; progress = how much closer a

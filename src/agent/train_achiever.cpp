@@ -85,7 +85,7 @@ double goalDependence(Agent& agent, Env& env, double radius, int steps, const st
 
 int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
   if (o.wm_run.empty() || o.out.empty()) throw InvalidInput("train-achiever: --wm WM_RUN and --out RUN are required");
-  if (o.updates < 0 || o.eval_every <= 0 || o.steps <= 0 || o.trials <= 0 || !(o.near_radius > 0))
+  if (o.updates < 0 || o.eval_every <= 0 || o.steps <= 0 || o.trials <= 0 || o.near_radius < 0)
     throw InvalidInput("train-achiever: --updates >= 0, --eval-every, --steps, --trials and the near radius must be positive");
   for (const std::string& s : o.overrides)
     if (s.rfind("agent.", 0) != 0)
@@ -106,7 +106,10 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
   run_dir.removeTemps(out);
   const bool resume = run_dir.resumable();
   // The wm run's config may predate an agent field: storedConfigs fills in its default.
-  auto configs = storedConfigs(resume ? run_dir.configPath() : wm.configPath(), o.overrides);
+  // From the world's start the achiever drives alone too: this agent has no trained landmarks.
+  std::vector<std::string> overrides = o.overrides;
+  if (o.near_radius == 0) overrides.push_back("agent.strategy.strategic_achieve=false");
+  auto configs = storedConfigs(resume ? run_dir.configPath() : wm.configPath(), overrides);
   learn::RunConfig& run = configs.first;
   const AgentConfig& cfg = configs.second;
   if (o.threads > 0) run.threads = o.threads;
@@ -197,8 +200,9 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
   }
   checkpoint();
   evaluateNow(true);
-  goalDependence(agent, *env, o.near_radius, o.steps, o.out + "/goal_dependence.png", out);
-  out << "wrote " << o.out << "/{checkpoint.pt, achiever.jsonl, eval_" << starts << "/, goal_dependence.png}" << std::endl;
+  if (o.near_radius > 0) goalDependence(agent, *env, o.near_radius, o.steps, o.out + "/goal_dependence.png", out);
+  out << "wrote " << o.out << "/{checkpoint.pt, achiever.jsonl, eval_" << starts << "/"
+      << (o.near_radius > 0 ? ", goal_dependence.png}" : "}") << std::endl;
   return 0;
 }
 

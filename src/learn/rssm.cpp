@@ -157,7 +157,7 @@ RssmState RssmImpl::imagineActions(const RssmState& start, const torch::Tensor& 
   return {torch::stack(l, 1), torch::stack(s, 1), torch::stack(d, 1)};
 }
 
-ImaginedTrajectory RssmImpl::imagine(const RssmState& start, const LatentPolicy& policy, int horizon) {
+ImaginedTrajectory RssmImpl::imagine(const RssmState& start, const LatentPolicy& policy, int horizon, bool sample) {
   std::vector<torch::Tensor> l{start.logits}, s{start.stoch}, d{start.deter}, a;
   for (auto* v : {&l, &s, &d, &a}) v->reserve(horizon + 1);
   a.push_back(torch::zeros({start.deter.size(0), action_dim_}, start.deter.options()));
@@ -169,7 +169,7 @@ ImaginedTrajectory RssmImpl::imagine(const RssmState& start, const LatentPolicy&
       f = feat(state);
     }
     auto action = policy(f);
-    state = imgStep(state, action, true);
+    state = imgStep(state, action, sample);
     l.push_back(state.logits);
     s.push_back(state.stoch);
     d.push_back(state.deter);

@@ -82,7 +82,6 @@ int cmdTrainAchiever(const std::vector<std::string>& argv) {
   o.updates = static_cast<int>(a.integer("updates", o.updates));
   o.eval_every = static_cast<int>(a.integer("eval-every", o.eval_every));
   o.near_radius = parseStarts(a.str("starts", "near:3"));
-  if (o.near_radius <= 0) a.fail("train-achiever evaluates from near starts: --starts near:R");
   o.steps = static_cast<int>(a.integer("steps", o.steps));
   o.trials = static_cast<int>(a.integer("trials", o.trials));
   o.seed = static_cast<std::uint64_t>(a.integer("seed", 0));

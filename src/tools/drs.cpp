@@ -39,9 +39,10 @@ const char* kUsage = R"(usage: drs COMMAND [options]
         every goal of the world, trials each; per-goal table, eval.json, map.png, landmarks.png;
         near:R starts every trial R units from its goal, achiever only (RUN/eval_near_R)
   train-achiever --wm WM_RUN --out RUN [--data DIR] [--world four_rooms] [--updates 2000]
-        [--eval-every 500] [--starts near:3] [--steps 200] [--trials 10] [--seed 0] [--threads T]
+        [--eval-every 500] [--starts near:3|world] [--steps 200] [--trials 10] [--seed 0] [--threads T]
         [--set agent.a.b=v]...
         the achiever alone on a frozen train-wm world model; near-start evaluations as it learns
+        (world: from the world's start, still the achiever alone)
   fidelity --run RUN [--data DIR] [--probe-data DIR] [--out DIR] [--context 5] [--sample]
         imagination fidelity in world units (pose error, share of the true move, image MSE)
   config [--run RUN] [--preset P] [--set a.b=v]... [--sets WORDS] [--get a.b.c]

@@ -110,6 +110,10 @@ struct AchieverConfig {
   /// "gradient": the same search by Adam on plan_candidates / 4 action sequences through the
   /// model's mode imagination (8 steps).
   std::string planner = "policy";
+  /// The achiever's imagination draws each step's stochastic state (true, the paper) or takes
+  /// its mode (false: a deterministic rollout, as the planners search; the straight-through
+  /// gradient is then the softmax's at the mode).
+  bool imagine_sample = true;
   int plan_candidates = 64;
   learn::OptimConfig td_opt{3e-4, 1e-5, 100, 1e-6};
 };

@@ -75,7 +75,8 @@ class RssmImpl : public torch::nn::Module {
   RssmState imagineActions(const RssmState& start, const torch::Tensor& actions, bool sample = true);
   /// Prior rollout under a policy for `horizon` steps from `start` [N, ...] (time-major result).
   /// Gradients flow through the dynamics into the actions (the policy sees detached features).
-  ImaginedTrajectory imagine(const RssmState& start, const LatentPolicy& policy, int horizon);
+  /// `sample`: each step's stochastic state drawn (true) or its mode.
+  ImaginedTrajectory imagine(const RssmState& start, const LatentPolicy& policy, int horizon, bool sample = true);
 
   /// Feature of a state: [..., S * C + D].
   torch::Tensor feat(const RssmState& s) const;
