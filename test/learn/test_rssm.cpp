@@ -119,6 +119,27 @@ TEST(Rssm, ShapesOfObserveImagineAndSteps) {
   EXPECT_EQ(open.deter.sizes(), (std::vector<int64_t>{B, 4, 20}));
 }
 
+TEST(Rssm, ImagineWithoutSamplingIsTheModesOpenLoopRollout) {
+  // imagine(sample = false) follows the latent's mode: the same rollout every time, and the one
+  // imagineActions(sample = false) gives for the actions it took; with sampling, rollouts differ.
+  torch::manual_seed(5);
+  RssmConfig rc;
+  rc.deter = 16;
+  rc.hidden = 10;
+  rc.stoch = 4;
+  rc.classes = 6;
+  Rssm rssm(rc, 2, 5);
+  torch::NoGradGuard ng;
+  auto start = rssm->observe(torch::randn({3, 4, 5}), torch::randn({3, 4, 2}), torch::zeros({3, 4})).post.at(3);
+  auto policy = [](const torch::Tensor& f) { return torch::tanh(f.narrow(-1, 0, 2) * 3.0); };
+  auto a = rssm->imagine(start, policy, 6, /*sample=*/false), b = rssm->imagine(start, policy, 6, false);
+  EXPECT_TRUE(torch::equal(a.state.deter, b.state.deter));
+  auto open = rssm->imagineActions(start, a.action.slice(0, 1).transpose(0, 1), /*sample=*/false);
+  EXPECT_TRUE(torch::allclose(open.deter.transpose(0, 1), a.state.deter.slice(0, 1), 1e-5, 1e-6));
+  auto c = rssm->imagine(start, policy, 6), d = rssm->imagine(start, policy, 6);
+  EXPECT_FALSE(torch::equal(c.state.stoch, d.state.stoch));
+}
+
 TEST(Rssm, FastObserveMatchesStepwiseObsStep) {
   // observe() precomputes input projections; it must equal obsStep() applied step by step.
   torch::manual_seed(4);
