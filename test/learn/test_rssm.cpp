@@ -15,6 +15,17 @@ torch::Tensor logitsOf(std::vector<std::vector<double>> probs) {
   for (auto& p : probs) rows.push_back(torch::log(torch::tensor(p, torch::kFloat64)));
   return torch::stack(rows, 0);  // [S, C]
 }
+
+// A small RSSM: deter, hidden, stoch x classes latents, action_dim A, embedding E.
+Rssm smallRssm(int deter, int hidden, int stoch, int classes, int A, int E, bool discrete = true) {
+  RssmConfig rc;
+  rc.deter = deter;
+  rc.hidden = hidden;
+  rc.stoch = stoch;
+  rc.classes = classes;  // unused by Gaussian latents
+  rc.discrete = discrete;
+  return Rssm(rc, A, E);
+}
 }  // namespace
 
 TEST(Rssm, KlMatchesHandComputedValue) {
@@ -95,12 +106,7 @@ TEST(Rssm, SamplesFollowTheCategoricalProbabilities) {
 
 TEST(Rssm, ShapesOfObserveImagineAndSteps) {
   torch::manual_seed(3);
-  RssmConfig rc;
-  rc.deter = 20;
-  rc.hidden = 12;
-  rc.stoch = 4;
-  rc.classes = 5;
-  Rssm rssm(rc, 3, 7);
+  Rssm rssm = smallRssm(20, 12, 4, 5, 3, 7);
   const int B = 2, T = 6;
   auto obs = rssm->observe(torch::randn({B, T, 7}), torch::randn({B, T, 3}), torch::zeros({B, T}));
   EXPECT_EQ(obs.post.logits.sizes(), (std::vector<int64_t>{B, T, 4, 5}));
@@ -123,12 +129,7 @@ TEST(Rssm, ImagineWithoutSamplingIsTheModesOpenLoopRollout) {
   // imagine(sample = false) follows the latent's mode: the same rollout every time, and the one
   // imagineActions(sample = false) gives for the actions it took; with sampling, rollouts differ.
   torch::manual_seed(5);
-  RssmConfig rc;
-  rc.deter = 16;
-  rc.hidden = 10;
-  rc.stoch = 4;
-  rc.classes = 6;
-  Rssm rssm(rc, 2, 5);
+  Rssm rssm = smallRssm(16, 10, 4, 6, 2, 5);
   torch::NoGradGuard ng;
   auto start = rssm->observe(torch::randn({3, 4, 5}), torch::randn({3, 4, 2}), torch::zeros({3, 4})).post.at(3);
   auto policy = [](const torch::Tensor& f) { return torch::tanh(f.narrow(-1, 0, 2) * 3.0); };
@@ -143,12 +144,7 @@ TEST(Rssm, ImagineWithoutSamplingIsTheModesOpenLoopRollout) {
 TEST(Rssm, FastObserveMatchesStepwiseObsStep) {
   // observe() precomputes input projections; it must equal obsStep() applied step by step.
   torch::manual_seed(4);
-  RssmConfig rc;
-  rc.deter = 16;
-  rc.hidden = 10;
-  rc.stoch = 3;
-  rc.classes = 4;
-  Rssm rssm(rc, 2, 6);
+  Rssm rssm = smallRssm(16, 10, 3, 4, 2, 6);
   const int B = 3, T = 5;
   auto embed = torch::randn({B, T, 6}), action = torch::randn({B, T, 2});
   auto first = torch::zeros({B, T});
@@ -189,13 +185,7 @@ TEST(Rssm, GaussianLatentsHaveTheirShapesKlAndReparameterisedSamples) {
   EXPECT_NEAR(params.grad().select(-1, 0).mean().item<double>(), 1.0, 1e-9);
   EXPECT_TRUE(torch::equal(RssmImpl::sampleGaussian(params, false).squeeze(-1), params.select(-1, 0)));
 
-  RssmConfig rc;
-  rc.deter = 20;
-  rc.hidden = 12;
-  rc.stoch = 6;
-  rc.classes = 5;  // unused by Gaussian latents
-  rc.discrete = false;
-  Rssm rssm(rc, 3, 7);
+  Rssm rssm = smallRssm(20, 12, 6, 5, 3, 7, /*discrete=*/false);
   const int B = 2, T = 4;
   auto obs = rssm->observe(torch::randn({B, T, 7}), torch::randn({B, T, 3}), torch::zeros({B, T}));
   EXPECT_EQ(obs.post.logits.sizes(), (std::vector<int64_t>{B, T, 6, 2}));
