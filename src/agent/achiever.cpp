@@ -150,6 +150,18 @@ double Achiever::goalDistance(learn::WorldModelImpl& model, const torch::Tensor&
   return td_->forward(model.embed_head->forward(feat), goal_embed).item<double>();
 }
 
+namespace {
+// The planners' cost of action sequences [N, H, A] from `now` [1, ...]: the mean L2 distance of
+// their mode-imagined deters to the goal's deter [1, D]. [N], with the graph to the actions.
+torch::Tensor planCost(learn::RssmImpl& rssm, const RssmState& now, const torch::Tensor& acts,
+                       const torch::Tensor& goal_deter) {
+  const std::int64_t N = acts.size(0);
+  RssmState start{now.logits.expand({N, -1, -1}), now.stoch.expand({N, -1, -1}), now.deter.expand({N, -1})};
+  auto deters = rssm.imagineActions(start, acts, /*sample=*/false).deter;  // [N, H, D]
+  return (deters - goal_deter.unsqueeze(0)).norm(2, -1).mean(1);
+}
+}  // namespace
+
 torch::Tensor Achiever::plan(learn::RssmImpl& rssm, const RssmState& now, const torch::Tensor& goal_deter) {
   return cfg_.planner == "gradient" ? gradientPlan(rssm, now, goal_deter) : cemPlan(rssm, now, goal_deter);
 }
@@ -161,13 +173,11 @@ torch::Tensor Achiever::gradientPlan(learn::RssmImpl& rssm, const RssmState& now
   const int N = std::max(1, cfg_.plan_candidates / 4), H = cfg_.goal_offset, iters = 8;
   const std::int64_t A = rssm.actionDim();
   torch::AutoGradMode grad_on(true);
-  RssmState start{now.logits.expand({N, -1, -1}), now.stoch.expand({N, -1, -1}), now.deter.expand({N, -1})};
   auto u = (0.5 * learn::normalLike(torch::zeros({N, H, A}, goal_deter.options()))).requires_grad_(true);
   torch::optim::Adam opt({u}, torch::optim::AdamOptions(0.3));
   torch::Tensor cost;
   for (int i = 0; i <= iters; ++i) {
-    auto deters = rssm.imagineActions(start, torch::tanh(u), /*sample=*/false).deter;  // [N, H, D]
-    cost = (deters - goal_deter.unsqueeze(0)).norm(2, -1).mean(1);                   // [N]
+    cost = planCost(rssm, now, torch::tanh(u), goal_deter);
     if (i == iters) break;
     auto g = torch::autograd::grad({cost.sum()}, {u});
     opt.zero_grad();
@@ -184,11 +194,9 @@ torch::Tensor Achiever::cemPlan(learn::RssmImpl& rssm, const RssmState& now, con
   const std::int64_t A = rssm.actionDim();
   auto opts = goal_deter.options();
   auto mean = torch::zeros({H, A}, opts), std = torch::ones({H, A}, opts);
-  RssmState start{now.logits.expand({N, -1, -1}), now.stoch.expand({N, -1, -1}), now.deter.expand({N, -1})};
   for (int r = 0; r < rounds; ++r) {
     auto acts = (mean + std * learn::normalLike(torch::zeros({N, H, A}, opts))).clamp(-1.0, 1.0);
-    auto deters = rssm.imagineActions(start, acts, /*sample=*/false).deter;  // [N, H, D]
-    auto cost = (deters - goal_deter.unsqueeze(0)).norm(2, -1).mean(1);   // [N]
+    auto cost = planCost(rssm, now, acts, goal_deter);
     auto best = std::get<1>(cost.topk(elite, 0, /*largest=*/false));
     auto e = acts.index_select(0, best);
     mean = e.mean(0);

@@ -86,7 +86,7 @@ double goalDependence(Agent& agent, Env& env, double radius, int steps, const st
 int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
   if (o.wm_run.empty() || o.out.empty()) throw InvalidInput("train-achiever: --wm WM_RUN and --out RUN are required");
   if (o.updates < 0 || o.eval_every <= 0 || o.steps <= 0 || o.trials <= 0 || o.near_radius < 0)
-    throw InvalidInput("train-achiever: --updates >= 0, --eval-every, --steps, --trials and the near radius must be positive");
+    throw InvalidInput("train-achiever: --updates >= 0, --eval-every, --steps and --trials > 0, the near radius >= 0 (0: the world's start)");
   for (const std::string& s : o.overrides)
     if (s.rfind("agent.", 0) != 0)
       throw InvalidInput("train-achiever: --set " + s + ": only agent.* fields (the world model is the wm run's, frozen)");

@@ -568,7 +568,7 @@ TEST(Agent, ACompassModelActsOnTheYawAndThePapersIgnoresIt) {
   EXPECT_EQ(actions({}, 0.0), actions({}, 2.0));
 }
 
-// The planner (achiever.planner: cem) acts in goal mode by searching the model's imagination:
+// The planners (achiever.planner: cem, gradient) act in goal mode by searching the model's imagination:
 // its actions are in range and depend on the goal image; in exploration the policy acts.
 TEST(Agent, ThePlannersActTowardsTheGoalTheyWereGiven) {
   for (const std::string planner : {"cem", "gradient"}) {

@@ -9,8 +9,10 @@
 // to the same corner whatever the reward (also with the reward set to zero), and then every goal
 // gets the same action. Two limits were measured (docs/experiments.md, "How faithful is imagination"):
 // imagined open-loop, the replay's own actions close only 18-38% of the deter distance to a goal
-// in this room (achiever/replay_progress), and the achiever closes 3% of it. Enable it when it
-// passes.
+// in this room (achiever/replay_progress), and the achiever closes 3% of it. On the four_rooms
+// compass model (docs/experiments.md, 2026-12-18) the learned achiever does improve, but only
+// from about 10,000 updates on (mean closest 2.73 -> 1.60 in 30,000 updates, 73 minutes): far
+// beyond this test's budget of about 3 minutes. Enable it when it passes.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
