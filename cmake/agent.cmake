@@ -7,6 +7,7 @@ add_library(drs_agent
   ${PROJECT_SOURCE_DIR}/src/agent/config.cpp
   ${PROJECT_SOURCE_DIR}/src/agent/agent.cpp
   ${PROJECT_SOURCE_DIR}/src/agent/highway.cpp
+  ${PROJECT_SOURCE_DIR}/src/agent/routes.cpp
   ${PROJECT_SOURCE_DIR}/src/agent/explorer.cpp
   ${PROJECT_SOURCE_DIR}/src/agent/achiever.cpp
   ${PROJECT_SOURCE_DIR}/src/agent/strategy.cpp
@@ -35,6 +36,7 @@ function(drs_agent_tests)
     ${PROJECT_SOURCE_DIR}/test/agent/test_episode_runner.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_goal_server.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_strategy.cpp
+    ${PROJECT_SOURCE_DIR}/test/agent/test_routes.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_learning.cpp
     ${PROJECT_SOURCE_DIR}/test/agent/test_train_loop.cpp)
   target_link_libraries(test_agent PRIVATE drs_train)

@@ -91,6 +91,13 @@ agent:
     arrive_mse: 0.07
     goal_warmup: 3
     explore_noise: 0.0
+  route:                       # goal mode's way to the goal's room (docs/options.md; not the paper)
+    mode: highway              # or graph: hop by hop over a graph of replay states, planned
+    planner: gradient          # graph: the search that drives each hop (cem / gradient)
+    nodes: 64                  # graph: k-means centres of the replay's posterior deters
+    sequences: 256             # graph: replay windows observed to build it
+    min_edge: 2                # graph: transitions that make an edge
+    iters: 20                  # graph: Lloyd rounds
   train:
     seed_frames: 4000          # maze 1000, kitchen 2500
     train_every: 10

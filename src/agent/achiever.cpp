@@ -162,8 +162,9 @@ torch::Tensor planCost(learn::RssmImpl& rssm, const RssmState& now, const torch:
 }
 }  // namespace
 
-torch::Tensor Achiever::plan(learn::RssmImpl& rssm, const RssmState& now, const torch::Tensor& goal_deter) {
-  return cfg_.planner == "gradient" ? gradientPlan(rssm, now, goal_deter) : cemPlan(rssm, now, goal_deter);
+torch::Tensor Achiever::plan(learn::RssmImpl& rssm, const RssmState& now, const torch::Tensor& goal_deter,
+                             const std::string& planner) {
+  return planner == "gradient" ? gradientPlan(rssm, now, goal_deter) : cemPlan(rssm, now, goal_deter);
 }
 
 torch::Tensor Achiever::gradientPlan(learn::RssmImpl& rssm, const RssmState& now, const torch::Tensor& goal_deter) {

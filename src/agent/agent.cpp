@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <ostream>
 #include <random>
 
 #include <ATen/record_function.h>
@@ -18,6 +19,7 @@
 #include "dr_strategy/agent/achiever.hpp"
 #include "dr_strategy/agent/explorer.hpp"
 #include "dr_strategy/agent/highway.hpp"
+#include "dr_strategy/agent/routes.hpp"
 #include "dr_strategy/agent/strategy.hpp"
 #include "dr_strategy/learn/checkpoint.hpp"
 #include "dr_strategy/learn/landmarks.hpp"
@@ -86,6 +88,8 @@ struct Agent::Impl {
   torch::Tensor goal_deter;    // [1, D] the goal image's latent deter (G-landmark; the planner's target)
   torch::Tensor lm_deters;     // [N, D] decoded landmarks, refreshed at picks and goals
   torch::Tensor recent_goals;  // [M, C] goal inputs of the last batch's states (lexa_explore)
+  RouteGraph routes;           // agent.route.mode graph: built by buildRoutes()
+  int goal_node = -1;          // the goal's node of `routes`
   std::string trace_path;      // profile the next update into this chrome trace
 
   // Run the policy phases on two lanes (CPU, two or more threads). Not while torch's profiler
@@ -327,13 +331,31 @@ struct Agent::Impl {
       return explorer->curiosity(rssm(), lm_deters, cfg.imagine.horizon);
     };
     in.lexa_goals = [&] { return recent_goals.defined() ? recent_goals.size(0) : std::int64_t{0}; };
+    // Over a route graph: the node the latent is in, and the hop towards the goal's node.
+    const bool routed = strategy.goalMode() && goal_node >= 0;
+    int here = -1;
+    if (routed) {
+      auto d = latent.deter[0].to(torch::kCPU).contiguous();
+      here = routes.node(d.data_ptr<float>());
+      in.arrived = [&] { return here == goal_node; };
+    }
     std::int64_t lexa_goal = -1;
     const Phase phase = strategy.next(in, rng, lexa_goal);
     if (lexa_goal >= 0) goal_cond = recent_goals[lexa_goal].unsqueeze(0);
     if (strategy.goalMode()) strategy.info().goal_distance = achiever->goalDistance(*wm->model(), feat, goal_embed);
     torch::Tensor action;
     switch (phase) {
-      case Phase::Highway: action = highway->act(feat, strategy.info().landmark, sample); break;
+      case Phase::Highway:
+        if (routed) {
+          strategy.info().route_hops = routes.hops(here, goal_node);
+          const int hop = routes.nextHop(here, goal_node);  // -1: no route, straight at the goal
+          auto target = hop < 0 ? goal_deter
+                                : torch::from_blob(const_cast<float*>(routes.centre(hop)), {1, D}, torch::kFloat32).to(device);
+          action = achiever->plan(rssm(), latent, target, cfg.route.planner);
+        } else {
+          action = highway->act(feat, strategy.info().landmark, sample);
+        }
+        break;
       case Phase::Achiever:
         action = achiever->plans() && strategy.goalMode() ? achiever->plan(rssm(), latent, goal_deter)
                                                           : achiever->act(feat, goal_cond, sample);
@@ -359,6 +381,41 @@ struct Agent::Impl {
     goal_deter = s.deter;
     goal_cond = achiever->deterGoals() ? s.deter : goal_embed;
     strategy.beginGoal(static_cast<int>(landmarks->assign(s.deter).item<int64_t>()), achiever_only);
+    goal_node = -1;
+    if (cfg.route.mode == "graph") {
+      if (routes.empty())
+        throw InvalidInput("agent.route.mode graph: no route graph yet (Agent::buildRoutes from the run's replay)");
+      auto d = s.deter[0].to(torch::kCPU).contiguous();
+      goal_node = routes.node(d.data_ptr<float>());
+    }
+  }
+
+  void buildRoutes(const ReplayBuffer& replay, std::ostream& out) {
+    if (cfg.route.mode != "graph") return;
+    torch::NoGradGuard ng;
+    const int T = run.world_model.length, B = cfg.route.sequences;
+    if (replay.windows(T) == 0) throw DataError("agent.route: the replay holds no window of " + std::to_string(T) + " steps");
+    // Not the training streams (the replay draw's nor torch's): routes leave learning as it was.
+    std::mt19937_64 r(run.seed * 104729 + 3);
+    learn::GeneratorScope own(run.seed * 104729 + 5);
+    std::vector<float> deters;
+    std::vector<std::uint8_t> first;
+    deters.reserve(static_cast<std::size_t>(B) * T * D);
+    for (int done = 0; done < B;) {
+      const int b = std::min(64, B - done);  // observe in slices of 64 windows
+      learn::WmInputs in = learn::toInputs(replay.sample(b, T, r), device);
+      auto embed = wm->model()->encode(in.image, in.is_first);
+      auto post = rssm().observe(wm->model()->postInput(embed, in.compass), in.action, in.is_first).post;
+      auto d = post.deter.to(torch::kCPU).contiguous();  // [b, T, D]
+      deters.insert(deters.end(), d.data_ptr<float>(), d.data_ptr<float>() + d.numel());
+      auto f = in.is_first.to(torch::kCPU).to(torch::kUInt8).contiguous();
+      first.insert(first.end(), f.data_ptr<std::uint8_t>(), f.data_ptr<std::uint8_t>() + f.numel());
+      done += b;
+    }
+    routes.build(deters, first, B, T, D, cfg.route, run.seed * 7 + 1);
+    out << "route graph: " << routes.nodes() << " nodes, " << routes.edges() << " edges, "
+        << static_cast<int>(100 * routes.reachable() + 0.5) << "% of node pairs connected, from " << B * T
+        << " replay states" << std::endl;
   }
 
   std::string configText() const {
@@ -428,6 +485,8 @@ struct Agent::Impl {
     }
     has_latent = false;
     strategy.resetSchedule();
+    routes = RouteGraph{};  // its centres are the old model's deters: buildRoutes() again
+    goal_node = -1;
   }
 };
 
@@ -448,6 +507,8 @@ std::int64_t Agent::updates() const { return impl_->updates; }
 void Agent::beginExplore() { impl_->strategy.beginExplore(); }
 
 void Agent::beginGoal(const Image& goal, bool achiever_only) { impl_->beginGoal(goal, achiever_only); }
+void Agent::buildRoutes(const ReplayBuffer& replay, std::ostream& out) { impl_->buildRoutes(replay, out); }
+bool Agent::needsRoutes() const { return impl_->cfg.route.mode == "graph"; }
 
 std::vector<float> Agent::act(const Image& obs, bool is_first, bool sample, double yaw) {
   return impl_->act(obs, is_first, sample, yaw);

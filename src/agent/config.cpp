@@ -166,6 +166,16 @@ void fields(V& v, StrategyConfig& c) {
 }
 
 template <typename V>
+void fields(V& v, RouteConfig& c) {
+  v.choice("mode", c.mode, {"highway", "graph"});
+  v.choice("planner", c.planner, {"cem", "gradient"});
+  v.pos("nodes", c.nodes);
+  v.pos("sequences", c.sequences);
+  v.pos("min_edge", c.min_edge);
+  v.nonNeg("iters", c.iters);
+}
+
+template <typename V>
 void fields(V& v, TrainConfig& c) {  // replay_chunk is replay.chunk now (learn::moveRenamedFields)
   v.nonNeg("seed_frames", c.seed_frames);
   v.pos("train_every", c.train_every);
@@ -186,6 +196,7 @@ void fields(V& v, AgentConfig& c) {
   v.section("explorer", c.explorer);
   v.section("achiever", c.achiever);
   v.section("strategy", c.strategy);
+  v.section("route", c.route);
   v.section("train", c.train);
 }
 

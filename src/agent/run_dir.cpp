@@ -1,8 +1,10 @@
 #include "dr_strategy/agent/run_dir.hpp"
 
 #include <filesystem>
+#include <sstream>
 
 #include "dr_strategy/core/error.hpp"
+#include "dr_strategy/learn/wm_tools.hpp"
 
 namespace drs::agent {
 
@@ -46,7 +48,19 @@ std::pair<learn::RunConfig, AgentConfig> runDirConfigs(const std::string& dir, c
   return rc;
 }
 
-std::unique_ptr<Agent> loadRun(const std::string& run_dir, int threads, const std::vector<std::string>& overrides) {
+void buildRunRoutes(Agent& agent, const std::string& run_dir, std::ostream& log) {
+  if (!agent.needsRoutes()) return;
+  RunDirectory files(run_dir);
+  if (!fs::is_directory(files.replayDir()))
+    throw DataError(run_dir + ": agent.route.mode graph builds its routes from the run's replay, and " +
+                    files.replayDir() + " is missing");
+  learn::RunConfig run = storedConfigs(files.configPath()).first;
+  ReplayBuffer replay = learn::loadReplayData(run, files.replayDir(), log);
+  agent.buildRoutes(replay, log);
+}
+
+std::unique_ptr<Agent> loadRun(const std::string& run_dir, int threads, const std::vector<std::string>& overrides,
+                               std::ostream* log) {
   for (const auto& o : overrides)
     if (o.rfind("agent.", 0) != 0)
       throw ConfigError(o, "a trained run takes overrides of agent.* fields only (its checkpoint fixes the rest)");
@@ -57,6 +71,8 @@ std::unique_ptr<Agent> loadRun(const std::string& run_dir, int threads, const st
   if (threads > 0) run.threads = threads;
   auto agent = std::make_unique<Agent>(run, cfg);
   agent->load(files.checkpointPath());
+  std::ostringstream quiet;
+  buildRunRoutes(*agent, run_dir, log ? *log : quiet);
   return agent;
 }
 

@@ -107,11 +107,11 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
   const bool resume = run_dir.resumable();
   // The wm run's config may predate an agent field: storedConfigs fills in its default.
   // From the world's start the achiever drives alone too: this agent has no trained landmarks.
-  std::vector<std::string> overrides = o.overrides;
-  if (o.near_radius == 0) overrides.push_back("agent.strategy.strategic_achieve=false");
-  auto configs = storedConfigs(resume ? run_dir.configPath() : wm.configPath(), overrides);
+  // (Over a route graph the graph stands in for the highway.)
+  auto configs = storedConfigs(resume ? run_dir.configPath() : wm.configPath(), o.overrides);
   learn::RunConfig& run = configs.first;
-  const AgentConfig& cfg = configs.second;
+  AgentConfig& cfg = configs.second;
+  if (o.near_radius == 0 && cfg.route.mode != "graph") cfg.strategy.strategic_achieve = false;
   if (o.threads > 0) run.threads = o.threads;
   if (!resume) run.seed = o.seed;
   ReplayBuffer replay = learn::loadReplayData(run, data, out);
@@ -130,6 +130,7 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
     out << "world model of " << o.wm_run << " (frozen)" << std::endl;
   }
   run_dir.writeConfig(agent.configText());
+  agent.buildRoutes(replay, out);  // agent.route.mode graph: the frozen model's graph of this replay
 
   EnvOptions eo;
   eo.image_size = agent.imageSize();

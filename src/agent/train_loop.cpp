@@ -217,6 +217,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
     if (st.frames >= next_eval && acting) {
       if (hooks.evaluate) {
         std::string dir = o.out + "/eval_" + std::to_string(st.frames);
+        agent.buildRoutes(replay, out);  // agent.route.mode graph: from the replay as it is now
         EvalReport r = hooks.evaluate(agent, dir);
         recordEval(o.out, st.frames, wallSeconds(), r, out);
         out << "eval at frame " << st.frames << ": success " << std::fixed << std::setprecision(1)
@@ -234,6 +235,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   }
   progress.update(st.frames, "done", true);
   if (o.final_eval && hooks.evaluate) {
+    agent.buildRoutes(replay, out);
     EvalReport r = hooks.evaluate(agent, o.out + "/eval");
     recordEval(o.out, st.frames, st.seconds, r, out);
     out << "final success rate " << std::fixed << std::setprecision(1) << 100 * r.successRate() << "% ("

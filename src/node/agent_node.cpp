@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 
 #include "dr_strategy/Experience.h"
@@ -37,7 +38,9 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh, const AgentNodePar
   RosEnvParams ep;
   ep.simulator = params_.simulator;
   if (params_.mode == "serve") {
-    agent_ = agent::loadRun(params_.run, params_.threads, params_.overrides);
+    std::ostringstream routes;
+    agent_ = agent::loadRun(params_.run, params_.threads, params_.overrides, &routes);
+    if (!routes.str().empty()) ROS_INFO("dr_strategy: %s", routes.str().c_str());
     ep.image_size = agent_->imageSize();
     env_ = std::make_unique<RosEnv>(nh_, ep);
     if (env_->actionDim() != agent_->actionDim())
@@ -221,6 +224,9 @@ void AgentNode::showRun() {
 void AgentNode::loadCheckpoint(const std::string& path) {
   try {
     agent_->load(path);
+    std::ostringstream routes;
+    agent::buildRunRoutes(*agent_, params_.run, routes);  // agent.route.mode graph: for the new model
+    if (!routes.str().empty()) ROS_INFO("dr_strategy: %s", routes.str().c_str());
     std::lock_guard<std::mutex> l(viz_mutex_);
     showRun();
     std_msgs::String m;

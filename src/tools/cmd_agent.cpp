@@ -55,7 +55,7 @@ int cmdEval(const std::vector<std::string>& argv) {
   eval.max_steps = static_cast<int>(a.integer("steps", 0));
   if (eval.max_steps < 0) a.fail("--steps must be >= 0 (0: the world's limit)");
   const std::string run = a.str("run");
-  auto ag = agent::loadRun(run, static_cast<int>(a.integer("threads", 0)), a.list("set"));
+  auto ag = agent::loadRun(run, static_cast<int>(a.integer("threads", 0)), a.list("set"), &std::cout);
   std::string world = a.str("world", "");
   if (world.empty()) {
     YamlField st = YamlField::loadFile(run + "/state.yaml");

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <random>
+#include <sstream>
 
 #include "dr_strategy/agent/agent.hpp"
 #include "dr_strategy/agent/landmark_poses.hpp"
@@ -593,4 +594,59 @@ TEST(Agent, ThePlannersActTowardsTheGoalTheyWereGiven) {
     EXPECT_EQ(planned(bright), to_bright);  // the same goal and seed: the same plan
     EXPECT_EQ(a.info().phase, Phase::Achiever);
   }
+}
+
+TEST(Agent, OverARouteGraphGoalsNeedTheGraphWhichLeavesLearningAsItWas) {
+  const std::vector<std::string> graph = {"agent.route.mode=graph", "agent.route.nodes=8", "agent.route.sequences=8",
+                                          "agent.achiever.plan_candidates=16"};
+  auto [run, cfg] = tiny(graph);
+  const int S = run.world_model.image_size;
+  auto replay = syntheticReplay(S, 400, 1);
+  Image obs(S, S), goal(S, S);
+  for (auto& v : goal.data) v = 250;
+  auto twoUpdates = [&](bool routes_between) {
+    Agent a(run, cfg);
+    a.update(replay);
+    if (routes_between) {
+      EXPECT_THROW(a.beginGoal(goal), InvalidInput);  // no graph yet: the error says what to call
+      std::ostringstream log;
+      a.buildRoutes(replay, log);
+      EXPECT_NE(log.str().find("route graph: 8 nodes"), std::string::npos) << log.str();
+    }
+    return a.update(replay);
+  };
+  const Metrics without = twoUpdates(false), with = twoUpdates(true);
+  EXPECT_EQ(without.at("wm/loss"), with.at("wm/loss"));
+  EXPECT_EQ(without.at("achiever/return"), with.at("achiever/return"));
+
+  {  // With the graph, a goal is driven hop by hop (or handed to the achiever in its node).
+    Agent a(run, cfg);
+    a.update(replay);
+    std::ostringstream log;
+    a.buildRoutes(replay, log);
+    a.beginGoal(goal);
+    for (int i = 0; i < 3; ++i) {
+      auto act = a.act(obs, i == 0, false);
+      for (float v : act) EXPECT_TRUE(v >= -1.0f && v <= 1.0f) << v;
+      if (a.info().phase == Phase::Achiever) {
+        EXPECT_TRUE(a.info().highway_arrived);  // in the goal's node
+      }
+    }
+  }
+
+  // A loaded checkpoint is another model: its graph is built again.
+  Agent a(run, cfg);
+  std::ostringstream log;
+  a.buildRoutes(replay, log);
+  const auto path = std::filesystem::temp_directory_path() / "drs_routes_ckpt.pt";
+  a.save(path.string());
+  a.load(path.string());
+  EXPECT_THROW(a.beginGoal(goal), InvalidInput);
+  std::filesystem::remove(path);
+  // The paper's highway needs no graph.
+  auto [run2, cfg2] = tiny();
+  Agent b(run2, cfg2);
+  EXPECT_FALSE(b.needsRoutes());
+  b.buildRoutes(replay, log);  // a no-op
+  b.beginGoal(goal);
 }

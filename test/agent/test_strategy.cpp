@@ -71,6 +71,32 @@ TEST(Strategy, GoalModeHandsOverAtArrivalOrAtTheEvalLimit) {
   }
 }
 
+TEST(Strategy, OverARouteGraphArrivalIsTheGoalsNodeNotTheLandmarkTest) {
+  std::mt19937_64 rng(0);
+  std::int64_t lexa = 0;
+  Strategy s(config());
+  Script sc{{0.01}};  // the landmark test would hand over at once
+  s.beginGoal(3);
+  auto in = sc.inputs();
+  int step = 0;
+  in.arrived = [&] { return step >= 4; };  // in the goal's node from step 4
+  std::vector<Phase> phases;
+  for (; step < 6; ++step) {
+    phases.push_back(s.next(in, rng, lexa));
+    s.acted();
+  }
+  EXPECT_EQ(phases, (std::vector<Phase>{Phase::Highway, Phase::Highway, Phase::Highway, Phase::Highway,
+                                        Phase::Achiever, Phase::Achiever}));
+  EXPECT_EQ(s.info().switch_step, 4);
+  EXPECT_TRUE(s.info().highway_arrived);
+  // Exploring, the landmark test still decides (the graph is for goals only).
+  s.beginExplore();
+  Script ex{{0.01}};
+  auto in2 = ex.inputs();
+  in2.arrived = [] { return false; };
+  EXPECT_EQ(s.next(in2, rng, lexa), Phase::Explorer);  // picked landmark 2, arrived at once
+}
+
 TEST(Strategy, WithoutStrategicAchievementTheAchieverDrivesFromTheStart) {
   AgentConfig c = config();
   c.strategy.strategic_achieve = false;

@@ -87,9 +87,10 @@ TEST(Actor, ActsWithoutLearningAndTakesModelsOnlyAtEpisodeStarts) {
   // drs eval --set and serve's ~set: a loaded run acts with agent.* overrides; the rest is the
   // checkpoint's and is refused.
   const std::string actor = (dir / "actor").string();
-  EXPECT_NE(loadRun(actor, 1, {"agent.achiever.planner=gradient"})->configText().find("planner: gradient"),
-            std::string::npos);
-  EXPECT_EQ(loadRun(actor, 1)->configText().find("planner: gradient"), std::string::npos);
+  EXPECT_EQ(loadRun(actor, 1, {"agent.achiever.planner=gradient"})->config().achiever.planner, "gradient");
+  EXPECT_EQ(loadRun(actor, 1)->config().achiever.planner, "policy");
+  // A route graph needs the run's replay, and this actor kept none.
+  EXPECT_THROW(loadRun(actor, 1, {"agent.route.mode=graph"}), DataError);
   EXPECT_THROW(loadRun(actor, 1, {"world_model.rssm.deter=8"}), ConfigError);
   EXPECT_THROW(loadRun(actor, 1, {"agent.achiever.planner=dijkstra"}), ConfigError);
   fs::remove_all(dir);

@@ -43,7 +43,12 @@ class Achiever {
   /// imagined deters from `now` stay nearest `goal_deter` [1, D] on average, found by the
   /// cross-entropy method (AchieverConfig::planner).
   /// planner "gradient": the same search by gradient descent on the actions through the model.
-  torch::Tensor plan(learn::RssmImpl& rssm, const learn::RssmState& now, const torch::Tensor& goal_deter);
+  torch::Tensor plan(learn::RssmImpl& rssm, const learn::RssmState& now, const torch::Tensor& goal_deter) {
+    return plan(rssm, now, goal_deter, cfg_.planner);
+  }
+  /// The same with the search `planner` ("cem" or "gradient"), for agent.route's hops.
+  torch::Tensor plan(learn::RssmImpl& rssm, const learn::RssmState& now, const torch::Tensor& goal_deter,
+                     const std::string& planner);
   bool plans() const { return cfg_.planner != "policy"; }
   /// Action [1, A] from features [1, F] towards the goal input `goal` [1, C].
   torch::Tensor act(const torch::Tensor& feat, const torch::Tensor& goal, bool sample = true) {

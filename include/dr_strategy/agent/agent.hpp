@@ -3,6 +3,7 @@
 // explorer and achiever, the strategies that drive them, learning and checkpoints.
 // Torch-free interface (pimpl), so nodes and tools that use it compile without libtorch headers.
 #include <cstdint>
+#include <iosfwd>
 #include <limits>
 #include <map>
 #include <memory>
@@ -30,6 +31,7 @@ struct ActInfo {
   int switch_step = -1;         ///< goal mode: step at which the achiever took over (-1: not yet)
   double goal_distance = 0.0;   ///< goal mode: predicted temporal distance to the goal (in horizons)
   bool highway_arrived = false; ///< the last highway phase ended by arriving (not by T_L)
+  int route_hops = -1;          ///< goal mode over a route graph: hops left to the goal's node (-1: none)
 };
 
 /// Metrics of one update of every module: "wm/loss", "highway/return", ...
@@ -68,6 +70,12 @@ class Agent {
   /// achiever (or achiever only, per config or `achiever_only`: near-start evaluation). Throws
   /// InvalidInput for an empty image.
   void beginGoal(const Image& goal, bool achiever_only = false);
+  /// agent.route.mode graph: builds the route graph from `replay` (the world model's posterior
+  /// deters of agent.route.sequences windows; its own random numbers, so training is unchanged)
+  /// and prints one line on `out`. Needed before beginGoal(); a no-op for the highway.
+  void buildRoutes(const ReplayBuffer& replay, std::ostream& out);
+  /// True if goals need buildRoutes() first.
+  bool needsRoutes() const;
   /// Feeds the observation that followed the previous action (`is_first` at a stream start)
   /// and returns the next action. `sample` = false takes the policies' means (evaluation); the
   /// latent state is sampled from the posterior either way. `yaw`: the robot's heading from

@@ -130,6 +130,19 @@ struct StrategyConfig {
   double explore_noise = 0.0;     ///< extra Gaussian action noise while exploring
 };
 
+/// Goal mode's way to the goal's room (docs/options.md; a departure from the paper, off in every
+/// preset): "highway", the learned highway policy to the G-landmark (the paper), or "graph", hop by
+/// hop over a RouteGraph of the replay's states (agent/routes.hpp), every hop driven by `planner`
+/// towards the next node's centre until the agent is in the goal's node; then the achiever.
+struct RouteConfig {
+  std::string mode = "highway";
+  std::string planner = "gradient";  ///< cem | gradient: the achiever's searches (AchieverConfig::planner)
+  int nodes = 64;                    ///< k-means centres of the replay's posterior deters
+  int sequences = 256;               ///< replay windows of world_model.length observed to build it
+  int min_edge = 2;                  ///< transitions from one node's states to another's that make an edge
+  int iters = 20;                    ///< Lloyd rounds after k-means++
+};
+
 /// The learner loop.
 struct TrainConfig {
   int seed_frames = 4000;         ///< random-action frames before learning
@@ -154,6 +167,7 @@ struct AgentConfig {
   ExplorerConfig explorer;
   AchieverConfig achiever;
   StrategyConfig strategy;
+  RouteConfig route;
   TrainConfig train;
 };
 

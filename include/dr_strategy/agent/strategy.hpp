@@ -22,6 +22,9 @@ struct StrategyInputs {
   std::function<std::vector<double>()> curiosity;
   /// LEXA-Explore: replay goals available to draw from (0: none yet).
   std::function<std::int64_t()> lexa_goals;
+  /// Goal mode over a route graph (agent.route.mode graph): true once the latent is in the goal's
+  /// node, which replaces the landmark test as the highway's arrival. Unset: the landmark test.
+  std::function<bool()> arrived;
 };
 
 /// The state machine and its ActInfo. Draws its picks from the agent's RNG.

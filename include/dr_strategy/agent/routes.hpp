@@ -1,0 +1,51 @@
+#pragma once
+// A graph of the places the replay has been, for goal mode's way to the goal (agent.route, a
+// departure from the paper): nodes are k-means centres of the replay's posterior deters, and an
+// edge i -> j says that the replay stepped from a state nearest i to one nearest j at least
+// min_edge times. A goal is then reached hop by hop: the planner drives towards the next node's
+// centre on a shortest route from the current state's node to the goal's, where a 15-step search
+// straight at the goal cannot see past a wall. Torch-free interface; the centres are found with
+// torch inside.
+#include <cstdint>
+#include <vector>
+
+namespace drs::agent {
+
+struct RouteConfig;
+
+/// The graph and its all-pairs shortest routes (breadth first: every edge one hop).
+class RouteGraph {
+ public:
+  /// Builds from `deters` [B * T * D] row-major (B sequences of T steps) and `first` [B * T] (1
+  /// where a sequence starts an episode: no edge into it): cfg.nodes centres (k-means++ then
+  /// cfg.iters Lloyd rounds, seeded), edges of cfg.min_edge or more transitions.
+  void build(const std::vector<float>& deters, const std::vector<std::uint8_t>& first, int B, int T, int D,
+             const RouteConfig& cfg, std::uint64_t seed);
+  /// True before build().
+  bool empty() const { return K_ == 0; }
+  /// Number of nodes.
+  int nodes() const { return K_; }
+  /// Number of directed edges.
+  int edges() const;
+  /// The node whose centre is nearest `deter` [D] (L2).
+  int node(const float* deter) const;
+  /// The next node on a shortest route from `from` to `to`: `to` itself if they are equal or
+  /// adjacent, -1 if `to` cannot be reached from `from`.
+  int nextHop(int from, int to) const;
+  /// Hops of a shortest route (0 if equal, -1 if unreachable).
+  int hops(int from, int to) const;
+  /// The centre of node `i` [D].
+  const float* centre(int i) const { return &centres_[static_cast<std::size_t>(i) * D_]; }
+  /// Share of ordered node pairs with a route (1: strongly connected).
+  double reachable() const;
+
+ private:
+  void routes();  // next_ and hops_ from adj_
+
+  int K_ = 0, D_ = 0;
+  std::vector<float> centres_;         // [K, D]
+  std::vector<std::vector<int>> adj_;  // out-neighbours
+  std::vector<int> next_, hops_;       // [K, K]
+};
+
+}  // namespace drs::agent

@@ -1,0 +1,118 @@
+#include "dr_strategy/agent/routes.hpp"
+
+#include <algorithm>
+#include <deque>
+#include <limits>
+#include <random>
+
+#include <torch/torch.h>
+
+#include "dr_strategy/agent/config.hpp"
+#include "dr_strategy/core/error.hpp"
+
+namespace drs::agent {
+
+void RouteGraph::build(const std::vector<float>& deters, const std::vector<std::uint8_t>& first, int B, int T, int D,
+                       const RouteConfig& cfg, std::uint64_t seed) {
+  const std::int64_t n = static_cast<std::int64_t>(B) * T;
+  if (B <= 0 || T <= 0 || D <= 0 || deters.size() != static_cast<std::size_t>(n * D) || first.size() != static_cast<std::size_t>(n))
+    throw InvalidInput("RouteGraph::build: deters must be B*T*D and first B*T values");
+  if (n < cfg.nodes) throw InvalidInput("RouteGraph::build: " + std::to_string(n) + " states for " +
+                                        std::to_string(cfg.nodes) + " nodes (agent.route.nodes): too few");
+  torch::NoGradGuard ng;
+  auto x = torch::from_blob(const_cast<float*>(deters.data()), {n, D}, torch::kFloat32);
+  std::mt19937_64 rng(seed);
+  const int K = cfg.nodes;
+  // k-means++: each next centre drawn with probability proportional to the squared distance to
+  // the nearest centre so far.
+  std::vector<std::int64_t> picked{std::uniform_int_distribution<std::int64_t>(0, n - 1)(rng)};
+  auto d2 = (x - x[picked[0]]).pow(2).sum(1);
+  for (int k = 1; k < K; ++k) {
+    auto w = d2.contiguous();
+    std::discrete_distribution<std::int64_t> pick(w.data_ptr<float>(), w.data_ptr<float>() + n);
+    picked.push_back(pick(rng));
+    d2 = torch::minimum(d2, (x - x[picked.back()]).pow(2).sum(1));
+  }
+  auto c = x.index_select(0, torch::tensor(picked, torch::kInt64)).clone();
+  torch::Tensor assign;
+  for (int i = 0; i <= cfg.iters; ++i) {
+    assign = torch::cdist(x, c).argmin(1);
+    if (i == cfg.iters) break;
+    auto sums = torch::zeros_like(c).index_add_(0, assign, x);
+    auto counts = torch::zeros({K}, x.options()).index_add_(0, assign, torch::ones({n}, x.options()));
+    auto filled = counts > 0;  // an empty cluster keeps its centre
+    c = torch::where(filled.unsqueeze(1), sums / counts.clamp_min(1).unsqueeze(1), c);
+  }
+  K_ = K;
+  D_ = D;
+  c = c.contiguous();
+  centres_.assign(c.data_ptr<float>(), c.data_ptr<float>() + static_cast<std::size_t>(K) * D);
+
+  std::vector<int> counts(static_cast<std::size_t>(K) * K, 0);
+  auto a = assign.contiguous();
+  const std::int64_t* ap = a.data_ptr<std::int64_t>();
+  for (int b = 0; b < B; ++b)
+    for (int t = 1; t < T; ++t) {
+      const std::int64_t g = static_cast<std::int64_t>(b) * T + t;
+      if (first[g] || ap[g] == ap[g - 1]) continue;
+      ++counts[ap[g - 1] * K + ap[g]];
+    }
+  adj_.assign(K, {});
+  for (int i = 0; i < K; ++i)
+    for (int j = 0; j < K; ++j)
+      if (i != j && counts[static_cast<std::size_t>(i) * K + j] >= cfg.min_edge) adj_[i].push_back(j);
+  routes();
+}
+
+void RouteGraph::routes() {
+  const int K = K_;
+  next_.assign(static_cast<std::size_t>(K) * K, -1);
+  hops_.assign(static_cast<std::size_t>(K) * K, -1);
+  for (int s = 0; s < K; ++s) {
+    int* next = &next_[static_cast<std::size_t>(s) * K];
+    int* hops = &hops_[static_cast<std::size_t>(s) * K];
+    next[s] = s;
+    hops[s] = 0;
+    std::deque<int> q{s};
+    while (!q.empty()) {
+      const int u = q.front();
+      q.pop_front();
+      for (int v : adj_[u]) {
+        if (hops[v] >= 0) continue;
+        hops[v] = hops[u] + 1;
+        next[v] = u == s ? v : next[u];
+        q.push_back(v);
+      }
+    }
+  }
+}
+
+int RouteGraph::edges() const {
+  int e = 0;
+  for (const auto& a : adj_) e += static_cast<int>(a.size());
+  return e;
+}
+
+int RouteGraph::node(const float* deter) const {
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < K_; ++k) {
+    const float* c = centre(k);
+    double d = 0;
+    for (int i = 0; i < D_; ++i) d += (deter[i] - c[i]) * static_cast<double>(deter[i] - c[i]);
+    if (d < best_d) best_d = d, best = k;
+  }
+  return best;
+}
+
+int RouteGraph::nextHop(int from, int to) const { return next_[static_cast<std::size_t>(from) * K_ + to]; }
+
+int RouteGraph::hops(int from, int to) const { return hops_[static_cast<std::size_t>(from) * K_ + to]; }
+
+double RouteGraph::reachable() const {
+  if (K_ == 0) return 0;
+  const auto n = std::count_if(hops_.begin(), hops_.end(), [](int h) { return h >= 0; });
+  return static_cast<double>(n) / hops_.size();
+}
+
+}  // namespace drs::agent

@@ -1,0 +1,144 @@
+// The route graph (src/agent/routes.cpp) on synthetic 2-D "deters": a U-shaped corridor whose two
+// arm ends are near each other but joined only through the bottom, and an island never reached.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "dr_strategy/agent/config.hpp"
+#include "dr_strategy/agent/routes.hpp"
+#include "dr_strategy/core/error.hpp"
+
+using namespace drs;
+using namespace drs::agent;
+
+namespace {
+
+// A point along the U at arc length s in [0, 24]: up the left arm (x = 0) from y = 10 to 0, across
+// the bottom to x = 4, up the right arm to y = 10.
+std::pair<float, float> onU(double s) {
+  if (s <= 10) return {0.0f, static_cast<float>(10 - s)};
+  if (s <= 14) return {static_cast<float>(s - 10), 0.0f};
+  return {4.0f, static_cast<float>(s - 14)};
+}
+
+struct Walks {
+  std::vector<float> deters;
+  std::vector<std::uint8_t> first;
+  int B = 0, T = 0;
+  void add(const std::vector<std::pair<float, float>>& seq) {
+    T = static_cast<int>(seq.size());
+    ++B;
+    for (size_t t = 0; t < seq.size(); ++t) {
+      deters.push_back(seq[t].first);
+      deters.push_back(seq[t].second);
+      first.push_back(t == 0);
+    }
+  }
+};
+
+// Walks there and back along the U in steps of 0.2 (sequences of 40 steps), and an island at
+// (20, 20) visited by sequences of its own.
+Walks uWalks() {
+  Walks w;
+  for (int k = 0; k < 24; ++k) {
+    std::vector<std::pair<float, float>> seq;
+    const double s0 = k;                    // starts along the U
+    const double dir = k % 2 ? -1.0 : 1.0;  // there and back
+    for (int t = 0; t < 40; ++t) {
+      double s = s0 + dir * 0.2 * t;
+      s = std::fmod(std::fabs(s), 48.0);
+      if (s > 24) s = 48 - s;
+      seq.push_back(onU(s));
+    }
+    w.add(seq);
+  }
+  for (int k = 0; k < 2; ++k) {
+    std::vector<std::pair<float, float>> seq;
+    for (int t = 0; t < 40; ++t) seq.push_back({20.0f + 0.05f * (t % 5), 20.0f});
+    w.add(seq);
+  }
+  return w;
+}
+
+RouteConfig cfg12() {
+  RouteConfig c;
+  c.mode = "graph";
+  c.nodes = 13;
+  c.min_edge = 2;
+  c.iters = 20;
+  return c;
+}
+
+}  // namespace
+
+TEST(RouteGraph, RoutesGoAroundTheWallNotAcrossIt) {
+  Walks w = uWalks();
+  RouteGraph g;
+  EXPECT_TRUE(g.empty());
+  g.build(w.deters, w.first, w.B, w.T, 2, cfg12(), 1);
+  ASSERT_EQ(g.nodes(), 13);
+  const float left_top[2] = {0, 10}, right_top[2] = {4, 10}, island[2] = {20, 20};
+  const int a = g.node(left_top), b = g.node(right_top), c = g.node(island);
+  ASSERT_NE(a, b);
+  // The arm ends are 4 apart, 24 along the corridor: the route walks the corridor.
+  EXPECT_GE(g.hops(a, b), 4);
+  EXPECT_EQ(g.hops(a, a), 0);
+  EXPECT_EQ(g.nextHop(a, a), a);
+  // Hop by hop from the left arm's end: down the left arm, across, up the right arm; each hop a
+  // neighbour (centres under 4 apart) and one hop nearer.
+  int at = a, steps = 0;
+  double lowest = 10;
+  while (at != b && steps++ < 20) {
+    const int next = g.nextHop(at, b);
+    ASSERT_GE(next, 0);
+    EXPECT_EQ(g.hops(next, b), g.hops(at, b) - 1);
+    const float* p = g.centre(at);
+    const float* q = g.centre(next);
+    EXPECT_LT(std::hypot(p[0] - q[0], p[1] - q[1]), 4.0);
+    lowest = std::min(lowest, static_cast<double>(q[1]));
+    at = next;
+  }
+  EXPECT_EQ(at, b);
+  EXPECT_LT(lowest, 1.5);  // it went down to the bottom
+  // The island is its own node, and nothing leads there or back.
+  EXPECT_NE(c, a);
+  EXPECT_EQ(g.nextHop(a, c), -1);
+  EXPECT_EQ(g.hops(c, a), -1);
+  EXPECT_LT(g.reachable(), 1.0);
+}
+
+TEST(RouteGraph, OneStrayTransitionMakesNoEdgeAndEpisodeStartsNone) {
+  Walks w = uWalks();
+  // One walk that jumps from the left arm's end to the right arm's once, mid-sequence.
+  std::vector<std::pair<float, float>> jump;
+  for (int t = 0; t < 20; ++t) jump.push_back({0, 10});
+  for (int t = 0; t < 20; ++t) jump.push_back({4, 10});
+  w.add(jump);
+  RouteGraph strict, loose;
+  strict.build(w.deters, w.first, w.B, w.T, 2, cfg12(), 1);
+  RouteConfig c = cfg12();
+  c.min_edge = 1;
+  loose.build(w.deters, w.first, w.B, w.T, 2, c, 1);
+  const float left_top[2] = {0, 10}, right_top[2] = {4, 10};
+  EXPECT_GE(strict.hops(strict.node(left_top), strict.node(right_top)), 4);
+  EXPECT_EQ(loose.hops(loose.node(left_top), loose.node(right_top)), 1);
+  EXPECT_GT(loose.edges(), strict.edges());
+
+  // The same jump across an episode start (a reset, not a step) makes no edge at any min_edge.
+  Walks r = uWalks();
+  r.add(jump);
+  r.first[static_cast<size_t>(r.B - 1) * r.T + 20] = 1;
+  RouteGraph reset;
+  reset.build(r.deters, r.first, r.B, r.T, 2, c, 1);
+  EXPECT_GE(reset.hops(reset.node(left_top), reset.node(right_top)), 4);
+}
+
+TEST(RouteGraph, RefusesTooFewStatesAndMisshapenInput) {
+  RouteGraph g;
+  RouteConfig c = cfg12();
+  std::vector<float> d(2 * 10, 0.0f);
+  std::vector<std::uint8_t> f(10, 0);
+  EXPECT_THROW(g.build(d, f, 1, 10, 2, c, 1), InvalidInput);  // 10 states for 13 nodes
+  EXPECT_THROW(g.build(d, f, 2, 10, 2, c, 1), InvalidInput);  // not B * T * D
+}
