@@ -98,6 +98,9 @@ agent:
     sequences: 256             # graph: replay windows observed to build it
     min_edge: 2                # graph: transitions that make an edge
     iters: 20                  # graph: Lloyd rounds
+    warmup: 5                  # graph: steps at each window's start left out (the posterior settling)
+    explore: false             # graph: exploring's highway phase over the graph too
+    rebuild_every: 5000        # graph + explore: frames between rebuilds in drs train
   train:
     seed_frames: 4000          # maze 1000, kitchen 2500
     train_every: 10

@@ -161,6 +161,7 @@ struct Agent::Impl {
   }
 
   learn::RssmImpl& rssm() { return *wm->model()->rssm; }
+  static torch::Tensor cpuRow(const torch::Tensor& x) { return x.to(torch::kCPU).contiguous(); }
 
   // Indices of `want` distinct elements of [0, total) drawn with the agent's RNG, or all of them
   // if want <= 0 or want >= total (imagination starts: replay states, landmarks).
@@ -331,13 +332,14 @@ struct Agent::Impl {
       return explorer->curiosity(rssm(), lm_deters, cfg.imagine.horizon);
     };
     in.lexa_goals = [&] { return recent_goals.defined() ? recent_goals.size(0) : std::int64_t{0}; };
-    // Over a route graph: the node the latent is in, and the hop towards the goal's node.
-    const bool routed = strategy.goalMode() && goal_node >= 0;
+    // Over a route graph: the node the latent is in, and the target's node (the goal's, or the
+    // curious landmark's while exploring with agent.route.explore).
+    const bool routed = strategy.goalMode() ? goal_node >= 0 : cfg.route.explore && !routes.empty();
     int here = -1;
+    auto targetNode = [&](int l) { return strategy.goalMode() ? goal_node : routes.node(cpuRow(lm_deters[l]).data_ptr<float>()); };
     if (routed) {
-      auto d = latent.deter[0].to(torch::kCPU).contiguous();
-      here = routes.node(d.data_ptr<float>());
-      in.arrived = [&] { return here == goal_node; };
+      here = routes.node(cpuRow(latent.deter[0]).data_ptr<float>());
+      in.arrived = [&](int l) { return here == targetNode(l); };
     }
     std::int64_t lexa_goal = -1;
     const Phase phase = strategy.next(in, rng, lexa_goal);
@@ -347,10 +349,13 @@ struct Agent::Impl {
     switch (phase) {
       case Phase::Highway:
         if (routed) {
-          strategy.info().route_hops = routes.hops(here, goal_node);
-          const int hop = routes.nextHop(here, goal_node);  // -1: no route, straight at the goal
-          auto target = hop < 0 ? goal_deter
-                                : torch::from_blob(const_cast<float*>(routes.centre(hop)), {1, D}, torch::kFloat32).to(device);
+          const int l = strategy.info().landmark, to = targetNode(l);
+          strategy.info().route_node = here;
+          strategy.info().route_hops = routes.hops(here, to);
+          const int hop = routes.nextHop(here, to);  // -1: no route, straight at the target
+          auto target = hop >= 0 ? torch::from_blob(const_cast<float*>(routes.centre(hop)), {1, D}, torch::kFloat32).to(device)
+                        : strategy.goalMode() ? goal_deter
+                                              : lm_deters[l].unsqueeze(0);
           action = achiever->plan(rssm(), latent, target, cfg.route.planner);
         } else {
           action = highway->act(feat, strategy.info().landmark, sample);
@@ -385,8 +390,7 @@ struct Agent::Impl {
     if (cfg.route.mode == "graph") {
       if (routes.empty())
         throw InvalidInput("agent.route.mode graph: no route graph yet (Agent::buildRoutes from the run's replay)");
-      auto d = s.deter[0].to(torch::kCPU).contiguous();
-      goal_node = routes.node(d.data_ptr<float>());
+      goal_node = routes.node(cpuRow(s.deter[0]).data_ptr<float>());
     }
   }
 
@@ -414,8 +418,8 @@ struct Agent::Impl {
     }
     routes.build(deters, first, B, T, D, cfg.route, run.seed * 7 + 1);
     out << "route graph: " << routes.nodes() << " nodes, " << routes.edges() << " edges, "
-        << static_cast<int>(100 * routes.reachable() + 0.5) << "% of node pairs connected, from " << B * T
-        << " replay states" << std::endl;
+        << static_cast<int>(100 * routes.reachable() + 0.5) << "% of node pairs connected, from "
+        << B * (T - cfg.route.warmup) << " replay states" << std::endl;
   }
 
   std::string configText() const {

@@ -173,6 +173,9 @@ void fields(V& v, RouteConfig& c) {
   v.pos("sequences", c.sequences);
   v.pos("min_edge", c.min_edge);
   v.nonNeg("iters", c.iters);
+  v.nonNeg("warmup", c.warmup);
+  v.any("explore", c.explore);
+  v.pos("rebuild_every", c.rebuild_every);
 }
 
 template <typename V>

@@ -14,13 +14,17 @@ namespace drs::agent {
 
 void RouteGraph::build(const std::vector<float>& deters, const std::vector<std::uint8_t>& first, int B, int T, int D,
                        const RouteConfig& cfg, std::uint64_t seed) {
-  const std::int64_t n = static_cast<std::int64_t>(B) * T;
-  if (B <= 0 || T <= 0 || D <= 0 || deters.size() != static_cast<std::size_t>(n * D) || first.size() != static_cast<std::size_t>(n))
+  const std::int64_t all = static_cast<std::int64_t>(B) * T;
+  if (B <= 0 || T <= 0 || D <= 0 || deters.size() != static_cast<std::size_t>(all * D) || first.size() != static_cast<std::size_t>(all))
     throw InvalidInput("RouteGraph::build: deters must be B*T*D and first B*T values");
+  if (cfg.warmup >= T)
+    throw InvalidInput("RouteGraph::build: agent.route.warmup " + std::to_string(cfg.warmup) + " leaves nothing of sequences of " + std::to_string(T));
+  const int W = cfg.warmup, U = T - W;  // steps kept per sequence
+  const std::int64_t n = static_cast<std::int64_t>(B) * U;
   if (n < cfg.nodes) throw InvalidInput("RouteGraph::build: " + std::to_string(n) + " states for " +
                                         std::to_string(cfg.nodes) + " nodes (agent.route.nodes): too few");
   torch::NoGradGuard ng;
-  auto x = torch::from_blob(const_cast<float*>(deters.data()), {n, D}, torch::kFloat32);
+  auto x = torch::from_blob(const_cast<float*>(deters.data()), {B, T, D}, torch::kFloat32).slice(1, W).reshape({n, D}).contiguous();
   std::mt19937_64 rng(seed);
   const int K = cfg.nodes;
   // k-means++: each next centre drawn with probability proportional to the squared distance to
@@ -52,9 +56,9 @@ void RouteGraph::build(const std::vector<float>& deters, const std::vector<std::
   auto a = assign.contiguous();
   const std::int64_t* ap = a.data_ptr<std::int64_t>();
   for (int b = 0; b < B; ++b)
-    for (int t = 1; t < T; ++t) {
-      const std::int64_t g = static_cast<std::int64_t>(b) * T + t;
-      if (first[g] || ap[g] == ap[g - 1]) continue;
+    for (int t = 1; t < U; ++t) {
+      const std::int64_t g = static_cast<std::int64_t>(b) * U + t;
+      if (first[static_cast<std::size_t>(b) * T + W + t] || ap[g] == ap[g - 1]) continue;
       ++counts[ap[g - 1] * K + ap[g]];
     }
   adj_.assign(K, {});

@@ -27,7 +27,7 @@ void Strategy::setPhase(Phase p) {
 
 bool Strategy::highwayDone(const StrategyInputs& in, int limit) {
   info_.landmark_mse = in.landmark_mse(info_.landmark);
-  const bool at = goal_mode_ && in.arrived ? in.arrived() : info_.landmark_mse < cfg_.arrive_mse;
+  const bool at = in.arrived ? in.arrived(info_.landmark) : info_.landmark_mse < cfg_.arrive_mse;
   if (!at && info_.phase_steps < limit) return false;
   info_.highway_arrived = at;
   return true;

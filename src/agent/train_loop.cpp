@@ -129,6 +129,10 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   std::uint64_t next_fidelity =
       cfg.train.fidelity_every > 0 ? (st.frames / cfg.train.fidelity_every + 1) * cfg.train.fidelity_every : ~0ull;
   std::uint64_t next_ckpt = st.frames + cfg.train.checkpoint_every;
+  // agent.route.explore: exploring drives over a route graph, rebuilt from the growing replay.
+  const std::uint64_t routes_every =
+      cfg.route.mode == "graph" && cfg.route.explore ? static_cast<std::uint64_t>(cfg.route.rebuild_every) : 0;
+  std::uint64_t next_routes = 0;
   std::uint64_t next_eval = cfg.train.eval_every > 0 ? st.frames + cfg.train.eval_every : ~0ull;
   HighwayArrivals highway;
   // Where the landmarks lie (mean pose of the states nearest each), kept beside the checkpoint
@@ -169,6 +173,11 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
     if (kept) kept->add(obs.image, stored, obs.is_first, obs.is_last, stateVector(obs.state));
     const bool updated = kept && acting && st.frames % cfg.train.train_every == 0;
     if (updated) last = agent.update(replay);
+    if (updated && routes_every > 0 && st.frames >= next_routes) {  // agent.route.explore
+      out << "frame " << st.frames << ": ";
+      agent.buildRoutes(replay, out);
+      next_routes = st.frames + routes_every;
+    }
     if (hooks.on_step) hooks.on_step(agent, TrainStep{obs, stored, st.frames, acting, updated ? &last : nullptr});
     if (st.frames == static_cast<std::uint64_t>(cfg.train.seed_frames) && st.frames > start_frames)
       out << "seed frames done (" << st.frames << "); " << (o.learn ? "learning" : "acting") << " starts" << std::endl;

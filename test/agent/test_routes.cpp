@@ -141,4 +141,7 @@ TEST(RouteGraph, RefusesTooFewStatesAndMisshapenInput) {
   std::vector<std::uint8_t> f(10, 0);
   EXPECT_THROW(g.build(d, f, 1, 10, 2, c, 1), InvalidInput);  // 10 states for 13 nodes
   EXPECT_THROW(g.build(d, f, 2, 10, 2, c, 1), InvalidInput);  // not B * T * D
+  Walks w = uWalks();
+  c.warmup = w.T;
+  EXPECT_THROW(g.build(w.deters, w.first, w.B, w.T, 2, c, 1), InvalidInput);  // nothing left after the warm-up
 }

@@ -79,7 +79,7 @@ TEST(Strategy, OverARouteGraphArrivalIsTheGoalsNodeNotTheLandmarkTest) {
   s.beginGoal(3);
   auto in = sc.inputs();
   int step = 0;
-  in.arrived = [&] { return step >= 4; };  // in the goal's node from step 4
+  in.arrived = [&](int l) { return l == 3 && step >= 4; };  // in the goal's node from step 4
   std::vector<Phase> phases;
   for (; step < 6; ++step) {
     phases.push_back(s.next(in, rng, lexa));
@@ -89,12 +89,16 @@ TEST(Strategy, OverARouteGraphArrivalIsTheGoalsNodeNotTheLandmarkTest) {
                                         Phase::Achiever, Phase::Achiever}));
   EXPECT_EQ(s.info().switch_step, 4);
   EXPECT_TRUE(s.info().highway_arrived);
-  // Exploring, the landmark test still decides (the graph is for goals only).
+  // Exploring over the graph: the picked landmark's node decides, not the landmark test.
   s.beginExplore();
   Script ex{{0.01}};
   auto in2 = ex.inputs();
-  in2.arrived = [] { return false; };
-  EXPECT_EQ(s.next(in2, rng, lexa), Phase::Explorer);  // picked landmark 2, arrived at once
+  bool there = false;
+  in2.arrived = [&](int l) { return l == 2 && there; };
+  EXPECT_EQ(s.next(in2, rng, lexa), Phase::Highway);  // picked landmark 2, not there yet
+  s.acted();
+  there = true;
+  EXPECT_EQ(s.next(in2, rng, lexa), Phase::Explorer);
 }
 
 TEST(Strategy, WithoutStrategicAchievementTheAchieverDrivesFromTheStart) {

@@ -95,3 +95,36 @@ TEST(Actor, ActsWithoutLearningAndTakesModelsOnlyAtEpisodeStarts) {
   EXPECT_THROW(loadRun(actor, 1, {"agent.achiever.planner=dijkstra"}), ConfigError);
   fs::remove_all(dir);
 }
+
+TEST(Learner, ExploresOverARouteGraphRebuiltFromItsReplay) {
+  const fs::path dir = fs::temp_directory_path() / ("drs_test_routes_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  EpisodicFake env(100);
+  TrainOptions o;
+  o.world = "fake";
+  o.preset = "tiny";
+  o.frames = 300;
+  o.threads = 1;
+  o.final_eval = false;
+  o.overrides = {"agent.train.seed_frames=100", "agent.route.mode=graph", "agent.route.explore=true",
+                 "agent.route.nodes=3", "agent.route.sequences=32", "agent.route.min_edge=1", "agent.route.rebuild_every=50",
+                 "agent.achiever.plan_candidates=8", "agent.strategy.curious_every=20",
+                 "agent.strategy.highway_steps_train=10"};
+  o.out = (dir / "run").string();
+  TrainHooks h;
+  int routed = 0, highway = 0;
+  std::ostringstream hops;
+  h.on_step = [&](Agent& a, const TrainStep& s) {
+    if (!s.acting || a.info().phase != Phase::Highway) return;
+    ++highway;
+    hops << a.info().route_hops << " ";
+    routed += a.info().route_node >= 0;  // driven over the graph towards the curious landmark's node
+  };
+  std::ostringstream log;
+  ASSERT_EQ(trainOnEnv(o, env, log, h), 0) << log.str();
+  EXPECT_GT(highway, 0);
+  EXPECT_GT(routed, 0) << "no highway step was routed over the graph: " << hops.str() << "\n" << log.str();
+  EXPECT_NE(log.str().find("frame 110: route graph: 3 nodes"), std::string::npos) << log.str();
+  EXPECT_LT(routed, highway);  // the learned highway drove before the first graph
+  fs::remove_all(dir);
+}

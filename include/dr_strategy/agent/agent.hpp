@@ -31,7 +31,8 @@ struct ActInfo {
   int switch_step = -1;         ///< goal mode: step at which the achiever took over (-1: not yet)
   double goal_distance = 0.0;   ///< goal mode: predicted temporal distance to the goal (in horizons)
   bool highway_arrived = false; ///< the last highway phase ended by arriving (not by T_L)
-  int route_hops = -1;          ///< goal mode over a route graph: hops left to the goal's node (-1: none)
+  int route_node = -1;          ///< highway over a route graph (agent.route): the node the latent is in (-1: not routed)
+  int route_hops = -1;          ///< the same: hops left to the target's node (-1: no route there)
 };
 
 /// Metrics of one update of every module: "wm/loss", "highway/return", ...

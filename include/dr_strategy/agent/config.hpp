@@ -133,7 +133,8 @@ struct StrategyConfig {
 /// Goal mode's way to the goal's room (docs/options.md; a departure from the paper, off in every
 /// preset): "highway", the learned highway policy to the G-landmark (the paper), or "graph", hop by
 /// hop over a RouteGraph of the replay's states (agent/routes.hpp), every hop driven by `planner`
-/// towards the next node's centre until the agent is in the goal's node; then the achiever.
+/// towards the next node's centre until the agent is in the goal's node; then the achiever. With
+/// `explore`, exploration's highway phase goes to its curious landmark's node the same way.
 struct RouteConfig {
   std::string mode = "highway";
   std::string planner = "gradient";  ///< cem | gradient: the achiever's searches (AchieverConfig::planner)
@@ -141,6 +142,9 @@ struct RouteConfig {
   int sequences = 256;               ///< replay windows of world_model.length observed to build it
   int min_edge = 2;                  ///< transitions from one node's states to another's that make an edge
   int iters = 20;                    ///< Lloyd rounds after k-means++
+  int warmup = 5;                    ///< steps at each window's start left out (the posterior settling)
+  bool explore = false;              ///< graph: exploring too (drs train rebuilds it every rebuild_every frames)
+  int rebuild_every = 5000;          ///< graph + explore: frames between rebuilds while training
 };
 
 /// The learner loop.

@@ -18,7 +18,9 @@ class RouteGraph {
  public:
   /// Builds from `deters` [B * T * D] row-major (B sequences of T steps) and `first` [B * T] (1
   /// where a sequence starts an episode: no edge into it): cfg.nodes centres (k-means++ then
-  /// cfg.iters Lloyd rounds, seeded), edges of cfg.min_edge or more transitions.
+  /// cfg.iters Lloyd rounds, seeded), edges of cfg.min_edge or more transitions. The first
+  /// cfg.warmup steps of every sequence are left out: the posterior, started from zeros at the
+  /// window's start, has not taken the context in yet.
   void build(const std::vector<float>& deters, const std::vector<std::uint8_t>& first, int B, int T, int D,
              const RouteConfig& cfg, std::uint64_t seed);
   /// True before build().

@@ -22,9 +22,10 @@ struct StrategyInputs {
   std::function<std::vector<double>()> curiosity;
   /// LEXA-Explore: replay goals available to draw from (0: none yet).
   std::function<std::int64_t()> lexa_goals;
-  /// Goal mode over a route graph (agent.route.mode graph): true once the latent is in the goal's
-  /// node, which replaces the landmark test as the highway's arrival. Unset: the landmark test.
-  std::function<bool()> arrived;
+  /// Over a route graph (agent.route): true once the latent is in the node of landmark `l`'s
+  /// target (in goal mode the goal's node), which replaces the landmark test as the highway's
+  /// arrival. Unset: the landmark test.
+  std::function<bool(int l)> arrived;
 };
 
 /// The state machine and its ActInfo. Draws its picks from the agent's RNG.
