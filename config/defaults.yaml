@@ -95,7 +95,7 @@ agent:
     mode: highway              # or graph: hop by hop over a graph of replay states, planned
     planner: gradient          # graph: the search that drives each hop (cem / gradient)
     nodes: 64                  # graph: k-means centres of the replay's posterior deters
-    sequences: 256             # graph: replay windows observed to build it
+    sequences: 1024            # graph: replay windows observed to build it
     min_edge: 2                # graph: transitions that make an edge
     iters: 20                  # graph: Lloyd rounds
     warmup: 5                  # graph: steps at each window's start left out (the posterior settling)

@@ -139,7 +139,7 @@ struct RouteConfig {
   std::string mode = "highway";
   std::string planner = "gradient";  ///< cem | gradient: the achiever's searches (AchieverConfig::planner)
   int nodes = 64;                    ///< k-means centres of the replay's posterior deters
-  int sequences = 256;               ///< replay windows of world_model.length observed to build it
+  int sequences = 1024;              ///< replay windows of world_model.length observed to build it
   int min_edge = 2;                  ///< transitions from one node's states to another's that make an edge
   int iters = 20;                    ///< Lloyd rounds after k-means++
   int warmup = 5;                    ///< steps at each window's start left out (the posterior settling)
