@@ -174,9 +174,10 @@ if(CATKIN_ENABLE_TESTING)
   drs_gtest(test_replay test/core/test_replay.cpp test/core/test_run_dir.cpp)
   target_link_libraries(test_replay PRIVATE drs_core)
   # The drs tool's argument parser (src/tools/args.hpp, header only).
-  drs_gtest(test_tools test/tools/test_args.cpp test/tools/test_cmd_replay.cpp src/tools/cmd_replay.cpp)
+  drs_gtest(test_tools test/tools/test_args.cpp test/tools/test_cmd_replay.cpp src/tools/cmd_replay.cpp
+    src/tools/cmd_collect.cpp)
   target_include_directories(test_tools PRIVATE src/tools)
-  target_link_libraries(test_tools PRIVATE drs_core)
+  target_link_libraries(test_tools PRIVATE drs_core drs_sim)
   drs_gtest(test_sim test/sim/test_world_spec.cpp test/sim/test_rooms.cpp test/sim/test_maze.cpp
             test/sim/test_renderer.cpp test/sim/test_kitchen.cpp)
   target_link_libraries(test_sim PRIVATE drs_sim)

@@ -16,10 +16,7 @@
 
 namespace drs {
 
-namespace {
 
-// The map with every visited position (a dot per step) and, for rooms, the share of steps in
-// each room, printed.
 void writeVisited(const WorldEnv& env, const std::vector<Pose2>& visited, const std::string& dir) {
   WorldMap map = renderMap(env.spec(), 768, true);
   const std::uint8_t ink[3] = {10, 10, 10};
@@ -44,8 +41,6 @@ void writeVisited(const WorldEnv& env, const std::vector<Pose2>& visited, const 
   }
   std::cout << "visited positions: " << path << rooms.str() << std::endl;
 }
-
-}  // namespace
 
 int cmdCollect(const std::vector<std::string>& args) {
   const std::string usage =

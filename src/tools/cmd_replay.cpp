@@ -1,6 +1,7 @@
 // drs replay: what a replay directory holds, stream by stream, and a check of sampled sequences.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <random>
 
@@ -8,11 +9,13 @@
 #include "commands.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/replay.hpp"
+#include "dr_strategy/sim/envs.hpp"
+#include "dr_strategy/sim/make_env.hpp"
 
 namespace drs {
 
 int cmdReplay(const std::vector<std::string>& argv) {
-  const tool::Args args(argv, {"data", "length", "samples", "seed"});
+  const tool::Args args(argv, {"data", "length", "samples", "seed", "world", "out"});
   const std::string dir = args.str("data");
   const long long length = args.integer("length", 16), samples = args.integer("samples", 1000);
   if (length < 1) args.fail("option --length expects >= 1, got " + std::to_string(length));
@@ -72,6 +75,20 @@ int cmdReplay(const std::vector<std::string>& argv) {
   }
   std::cout << "\nstreams=" << streams.size() << " crossing=" << crossing << " still=" << still_share
             << " max_move=" << max_move << std::endl;
+  if (args.has("world")) {  // where the steps were: the explorer's coverage
+    if (rc.state_dim < 2) throw DataError(dir + ": the replay keeps no poses (state_dim " + std::to_string(rc.state_dim) + ")");
+    auto env = makeEnv(args.str("world"), EnvOptions{});
+    auto* world = dynamic_cast<WorldEnv*>(env.get());
+    if (!world) args.fail("--world " + args.str("world") + " has no map (rooms and mazes do)");
+    std::vector<Pose2> visited;
+    for (std::uint64_t g = rb.begin(); g < rb.end(); ++g) {
+      const float* s = rb.state(g);
+      if (std::isfinite(s[0]) && std::isfinite(s[1])) visited.push_back(Pose2{s[0], s[1], 0});
+    }
+    const std::string out = args.str("out", dir);
+    std::filesystem::create_directories(out);
+    writeVisited(*world, visited, out);
+  }
   return 0;
 }
 

@@ -6,12 +6,18 @@
 
 namespace drs {
 
+class WorldEnv;
+struct Pose2;
+/// Writes DIR/visited.png, the world's map with a dot per visited position, and prints the path
+/// and, for rooms, the steps per room and the rooms reached (drs collect, drs replay --world).
+void writeVisited(const WorldEnv& env, const std::vector<Pose2>& visited, const std::string& dir);
+
 // core + sim
 /// drs render --world W --out DIR [--size 64] [--map-size 1024]
 int cmdRender(const std::vector<std::string>& args);
 /// drs bench sim --world W [--steps N] [--size 64] [--seed S]
 int cmdBenchSim(const std::vector<std::string>& args);
-/// drs replay --data DIR [--length 16] [--samples 1000] [--seed 0]
+/// drs replay --data DIR [--length 16] [--samples 1000] [--seed 0] [--world W [--out DIR]]
 int cmdReplay(const std::vector<std::string>& args);
 /// drs plot --run RUN [--run RUN2]... [--out PNG]
 int cmdPlot(const std::vector<std::string>& args);

@@ -17,9 +17,10 @@ const char* kUsage = R"(usage: drs COMMAND [options]
         save every goal image, a sheet of them, the start view and a full top-down map as PNGs
   bench sim --world W [--steps 20000] [--size 64] [--seed 0]
         random-policy steps per second with rendering, one thread; last line steps_per_s=<n>
-  replay --data DIR [--length 16] [--samples 1000] [--seed 0]
+  replay --data DIR [--length 16] [--samples 1000] [--seed 0] [--world W [--out DIR]]
         the streams a replay directory holds (one per sender of experience), and a check of
-        sampled sequences: how many cross streams and the largest move within one (poses)
+        sampled sequences: how many cross streams and the largest move within one (poses);
+        with --world, OUT/visited.png (default DIR) and the steps per room: the coverage
   plot --run RUN [--run RUN2]... [--out PNG]
         learning curves of training runs (success at 0.1 / 0.5 / 1.0, closest approach,
         highway arrival, imagined pose error) against frames and wall minutes; default
