@@ -126,5 +126,11 @@ TEST(Learner, ExploresOverARouteGraphRebuiltFromItsReplay) {
   EXPECT_GT(routed, 0) << "no highway step was routed over the graph: " << hops.str() << "\n" << log.str();
   EXPECT_NE(log.str().find("frame 110: route graph: 3 nodes"), std::string::npos) << log.str();
   EXPECT_LT(routed, highway);  // the learned highway drove before the first graph
+  // Loaded to serve or evaluate (drs eval, the node), the run builds its graph from its replay.
+  std::ostringstream load_log;
+  auto served = loadRun(o.out, 1, {}, &load_log);
+  EXPECT_NE(load_log.str().find("route graph: 3 nodes"), std::string::npos) << load_log.str();
+  served->beginGoal(env.renderState(env.goals()[0].state));
+  EXPECT_EQ(served->act(env.reset(0).image, true, false).size(), 2u);
   fs::remove_all(dir);
 }
