@@ -171,7 +171,7 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
     run_dir.commit(st, nullptr, [&](const std::string& path) { agent.save(path); });
   };
 
-  if (agent.updates() == 0) evaluateNow(false);
+  if (agent.updates() == 0 && o.updates > 0) evaluateNow(false);  // --updates 0: the final one only
   StopSignals signals;
   using Clock = std::chrono::steady_clock;
   const std::int64_t start_updates = agent.updates();
