@@ -33,8 +33,12 @@ void RouteGraph::build(const std::vector<float>& deters, const std::vector<std::
   auto d2 = (x - x[picked[0]]).pow(2).sum(1);
   for (int k = 1; k < K; ++k) {
     auto w = d2.contiguous();
-    std::discrete_distribution<std::int64_t> pick(w.data_ptr<float>(), w.data_ptr<float>() + n);
-    picked.push_back(pick(rng));
+    if (w.sum().item<double>() > 0) {
+      std::discrete_distribution<std::int64_t> pick(w.data_ptr<float>(), w.data_ptr<float>() + n);
+      picked.push_back(pick(rng));
+    } else {  // fewer distinct states than nodes: the rest are copies (their clusters stay empty)
+      picked.push_back(std::uniform_int_distribution<std::int64_t>(0, n - 1)(rng));
+    }
     d2 = torch::minimum(d2, (x - x[picked.back()]).pow(2).sum(1));
   }
   auto c = x.index_select(0, torch::tensor(picked, torch::kInt64)).clone();

@@ -134,7 +134,7 @@ TEST(RouteGraph, OneStrayTransitionMakesNoEdgeAndEpisodeStartsNone) {
   EXPECT_GE(reset.hops(reset.node(left_top), reset.node(right_top)), 4);
 }
 
-TEST(RouteGraph, RefusesTooFewStatesAndMisshapenInput) {
+TEST(RouteGraph, RefusesTooFewStatesAndMisshapenInputAndTakesAStillReplay) {
   RouteGraph g;
   RouteConfig c = cfg12();
   std::vector<float> d(2 * 10, 0.0f);
@@ -144,4 +144,13 @@ TEST(RouteGraph, RefusesTooFewStatesAndMisshapenInput) {
   Walks w = uWalks();
   c.warmup = w.T;
   EXPECT_THROW(g.build(w.deters, w.first, w.B, w.T, 2, c, 1), InvalidInput);  // nothing left after the warm-up
+  // An agent that never moved: every state the same. A graph of copies, no edges, no crash.
+  std::vector<float> still(2 * 40 * 2, 1.0f);
+  std::vector<std::uint8_t> f2(2 * 40, 0);
+  c.warmup = 5;
+  g.build(still, f2, 2, 40, 2, c, 1);
+  EXPECT_EQ(g.nodes(), 13);
+  EXPECT_EQ(g.edges(), 0);
+  const float p[2] = {1, 1};
+  EXPECT_EQ(g.nextHop(g.node(p), g.node(p)), g.node(p));
 }
