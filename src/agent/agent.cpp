@@ -8,6 +8,7 @@
 #include <numeric>
 #include <ostream>
 #include <random>
+#include <tuple>
 
 #include <ATen/record_function.h>
 #include <torch/csrc/autograd/profiler_legacy.h>
@@ -163,6 +164,13 @@ struct Agent::Impl {
   learn::RssmImpl& rssm() { return *wm->model()->rssm; }
   static torch::Tensor cpuRow(const torch::Tensor& x) { return x.to(torch::kCPU).contiguous(); }
 
+  // A replay batch's embeddings [B, T, E] and posterior states, with the frozen model.
+  std::pair<torch::Tensor, RssmState> posterior(const learn::WmInputs& in) {
+    torch::NoGradGuard ng;
+    auto embed = wm->model()->encode(in.image, in.is_first);
+    return {embed, rssm().observe(wm->model()->postInput(embed, in.compass), in.action, in.is_first).post};
+  }
+
   // Indices of `want` distinct elements of [0, total) drawn with the agent's RNG, or all of them
   // if want <= 0 or want >= total (imagination starts: replay states, landmarks).
   torch::Tensor subsetIndex(int64_t total, int want) {
@@ -197,8 +205,7 @@ struct Agent::Impl {
       feat = u.out.feat.detach();
     } else {
       torch::NoGradGuard ng;
-      embed = wm->model()->encode(in.image, in.is_first);
-      post = rssm().observe(wm->model()->postInput(embed, in.compass), in.action, in.is_first).post;
+      std::tie(embed, post) = posterior(in);
       feat = rssm().feat(post);
     }
     lap("world_model");
@@ -408,9 +415,7 @@ struct Agent::Impl {
     for (int done = 0; done < B;) {
       const int b = std::min(64, B - done);  // observe in slices of 64 windows
       learn::WmInputs in = learn::toInputs(replay.sample(b, T, r), device);
-      auto embed = wm->model()->encode(in.image, in.is_first);
-      auto post = rssm().observe(wm->model()->postInput(embed, in.compass), in.action, in.is_first).post;
-      auto d = post.deter.to(torch::kCPU).contiguous();  // [b, T, D]
+      auto d = posterior(in).second.deter.to(torch::kCPU).contiguous();  // [b, T, D]
       deters.insert(deters.end(), d.data_ptr<float>(), d.data_ptr<float>() + d.numel());
       auto f = in.is_first.to(torch::kCPU).to(torch::kUInt8).contiguous();
       first.insert(first.end(), f.data_ptr<std::uint8_t>(), f.data_ptr<std::uint8_t>() + f.numel());

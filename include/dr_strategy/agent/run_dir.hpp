@@ -73,15 +73,15 @@ std::pair<learn::RunConfig, AgentConfig> presetConfigs(const std::string& preset
 /// defaults (what they parse to when missing), so that they can be overridden too.
 std::pair<learn::RunConfig, AgentConfig> storedConfigs(const std::string& config_path,
                                                        const std::vector<std::string>& overrides = {});
+/// agent.route.mode graph: (re)builds `agent`'s route graph from the run's replay (after a load,
+/// whose new model the old graph does not fit); nothing for the highway.
+void buildRunRoutes(Agent& agent, const std::string& run_dir, std::ostream& log);
 /// Loads the agent of a run directory (its config.yaml and checkpoint.pt) to serve or evaluate
 /// it; never changes the directory (a trainer may be writing it). `overrides` ("agent.a.b=v")
 /// change how the loaded agent acts (agent.achiever.planner, strategy numbers); anything outside
 /// agent. is refused, since the checkpoint fixes the world model. With agent.route.mode graph
-/// the route graph is built from the run's replay (RUN/replay/; a DataError without it), one
-/// line on `log` if given.
-/// agent.route.mode graph: (re)builds `agent`'s route graph from the run's replay (after a load,
-/// whose new model the old graph does not fit); nothing for the highway.
-void buildRunRoutes(Agent& agent, const std::string& run_dir, std::ostream& log);
+/// the route graph is built from the run's replay (buildRunRoutes: RUN/replay/, a DataError
+/// without it), one line on `log` if given.
 std::unique_ptr<Agent> loadRun(const std::string& run_dir, int threads = 0,
                                const std::vector<std::string>& overrides = {}, std::ostream* log = nullptr);
 
