@@ -99,9 +99,6 @@ agent:
     min_edge: 2                # graph: transitions that make an edge
     iters: 20                  # graph: Lloyd rounds
     warmup: 5                  # graph: steps at each window's start left out (the posterior settling)
-    goal: latent               # graph: the goal's node from its image's latent, or replay: from the
-                               #   replay states whose images embed nearest it
-    goal_neighbours: 16        # graph + goal replay: nearest replay states that vote
     explore: false             # graph: exploring's highway phase over the graph too
     rebuild_every: 5000        # graph + explore: frames between rebuilds in drs train
   train:

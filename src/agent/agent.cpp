@@ -384,8 +384,7 @@ struct Agent::Impl {
 
   void beginGoal(const Image& goal, bool achiever_only) {
     torch::NoGradGuard ng;
-    const auto image_embed = encodeImage(goal);  // route.goal replay's key
-    goal_embed = image_embed;
+    goal_embed = encodeImage(goal);
     lm_deters = landmarks->landmarkDeters();
     // G-landmark: feed the goal image for a few zero-action steps, encode the posterior deter.
     const RssmState s = wm->model()->goalLatent(goal_embed, cfg.strategy.goal_warmup);
@@ -398,11 +397,7 @@ struct Agent::Impl {
     if (cfg.route.mode == "graph") {
       if (routes.empty())
         throw InvalidInput("agent.route.mode graph: no route graph yet (Agent::buildRoutes from the run's replay)");
-      // route.goal replay: the goal's node is where the replay's states that look like the goal
-      // image were. The image's latent alone (no heading, a posterior started from zeros) is
-      // often nearest a node of another place; as the achiever's target it is precise.
-      goal_node = cfg.route.goal == "replay" ? routes.matchNode(cpuRow(image_embed[0]).data_ptr<float>(), cfg.route.goal_neighbours)
-                                             : routes.node(cpuRow(goal_deter[0]).data_ptr<float>());
+      goal_node = routes.node(cpuRow(s.deter[0]).data_ptr<float>());
     }
   }
 
@@ -416,23 +411,17 @@ struct Agent::Impl {
     learn::GeneratorScope own(run.seed * 104729 + 5);
     std::vector<float> deters;
     std::vector<std::uint8_t> first;
-    std::vector<float> embeds;  // route.goal replay: the keys of RouteGraph::matchNode
     deters.reserve(static_cast<std::size_t>(B) * T * D);
     for (int done = 0; done < B;) {
       const int b = std::min(64, B - done);  // observe in slices of 64 windows
       learn::WmInputs in = learn::toInputs(replay.sample(b, T, r), device);
-      auto [embed, post] = posterior(in);
-      auto d = post.deter.to(torch::kCPU).contiguous();  // [b, T, D]
+      auto d = posterior(in).second.deter.to(torch::kCPU).contiguous();  // [b, T, D]
       deters.insert(deters.end(), d.data_ptr<float>(), d.data_ptr<float>() + d.numel());
-      if (cfg.route.goal == "replay") {
-        auto e = embed.to(torch::kCPU).contiguous();
-        embeds.insert(embeds.end(), e.data_ptr<float>(), e.data_ptr<float>() + e.numel());
-      }
       auto f = in.is_first.to(torch::kCPU).to(torch::kUInt8).contiguous();
       first.insert(first.end(), f.data_ptr<std::uint8_t>(), f.data_ptr<std::uint8_t>() + f.numel());
       done += b;
     }
-    routes.build(deters, first, B, T, D, cfg.route, run.seed * 7 + 1, embeds, E);
+    routes.build(deters, first, B, T, D, cfg.route, run.seed * 7 + 1);
     out << "route graph: " << routes.nodes() << " nodes, " << routes.edges() << " edges, "
         << static_cast<int>(100 * routes.reachable() + 0.5) << "% of node pairs connected, from "
         << B * (T - cfg.route.warmup) << " replay states" << std::endl;

@@ -174,8 +174,6 @@ void fields(V& v, RouteConfig& c) {
   v.pos("min_edge", c.min_edge);
   v.nonNeg("iters", c.iters);
   v.nonNeg("warmup", c.warmup);
-  v.choice("goal", c.goal, {"latent", "replay"});
-  v.pos("goal_neighbours", c.goal_neighbours);
   v.any("explore", c.explore);
   v.pos("rebuild_every", c.rebuild_every);
 }

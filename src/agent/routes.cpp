@@ -13,12 +13,10 @@
 namespace drs::agent {
 
 void RouteGraph::build(const std::vector<float>& deters, const std::vector<std::uint8_t>& first, int B, int T, int D,
-                       const RouteConfig& cfg, std::uint64_t seed, const std::vector<float>& keys, int E) {
+                       const RouteConfig& cfg, std::uint64_t seed) {
   const std::int64_t all = static_cast<std::int64_t>(B) * T;
   if (B <= 0 || T <= 0 || D <= 0 || deters.size() != static_cast<std::size_t>(all * D) || first.size() != static_cast<std::size_t>(all))
     throw InvalidInput("RouteGraph::build: deters must be B*T*D and first B*T values");
-  if (!keys.empty() && (E <= 0 || keys.size() != static_cast<std::size_t>(all * E)))
-    throw InvalidInput("RouteGraph::build: keys must be B*T*E values");
   if (cfg.warmup >= T)
     throw InvalidInput("RouteGraph::build: agent.route.warmup " + std::to_string(cfg.warmup) + " leaves nothing of sequences of " + std::to_string(T));
   const int W = cfg.warmup, U = T - W;  // steps kept per sequence
@@ -61,13 +59,6 @@ void RouteGraph::build(const std::vector<float>& deters, const std::vector<std::
   std::vector<int> counts(static_cast<std::size_t>(K) * K, 0);
   auto a = assign.contiguous();
   const std::int64_t* ap = a.data_ptr<std::int64_t>();
-  E_ = keys.empty() ? 0 : E;
-  keys_.clear(), state_node_.clear();
-  if (E_ > 0) {
-    auto k = torch::from_blob(const_cast<float*>(keys.data()), {B, T, E}, torch::kFloat32).slice(1, W).reshape({n, E}).contiguous();
-    keys_.assign(k.data_ptr<float>(), k.data_ptr<float>() + n * E);
-    state_node_.assign(ap, ap + n);
-  }
   for (int b = 0; b < B; ++b)
     for (int t = 1; t < U; ++t) {
       const std::int64_t g = static_cast<std::int64_t>(b) * U + t;
@@ -125,27 +116,6 @@ int RouteGraph::node(const float* deter) const {
 int RouteGraph::nextHop(int from, int to) const { return next_[static_cast<std::size_t>(from) * K_ + to]; }
 
 int RouteGraph::hops(int from, int to) const { return hops_[static_cast<std::size_t>(from) * K_ + to]; }
-
-int RouteGraph::matchNode(const float* key, int k) const {
-  if (E_ == 0) throw InvalidInput("RouteGraph::matchNode: the graph was built without keys");
-  const int n = static_cast<int>(state_node_.size());
-  k = std::max(1, std::min(k, n));
-  std::vector<std::pair<double, int>> d(n);
-  for (int i = 0; i < n; ++i) {
-    const float* q = &keys_[static_cast<std::size_t>(i) * E_];
-    double s = 0;
-    for (int e = 0; e < E_; ++e) s += (q[e] - key[e]) * static_cast<double>(q[e] - key[e]);
-    d[i] = {s, i};
-  }
-  std::partial_sort(d.begin(), d.begin() + k, d.end());
-  std::vector<int> votes(K_, 0);
-  int win = state_node_[d[0].second];
-  for (int i = 0; i < k; ++i) {
-    const int v = state_node_[d[i].second];
-    if (++votes[v] > votes[win]) win = v;  // ties: the node that got there first, nearest first
-  }
-  return win;
-}
 
 double RouteGraph::reachable() const {
   if (K_ == 0) return 0;

@@ -634,21 +634,6 @@ TEST(Agent, OverARouteGraphGoalsNeedTheGraphWhichLeavesLearningAsItWas) {
     }
   }
 
-  {  // route.goal replay end to end: the graph keeps the replay states' embeddings and the goal is
-     // matched to one of them (the matching itself: RouteGraph.AGoalIsTheNode...); in a graph of
-     // one node that is the node the agent is in, so it has arrived at once.
-    auto [run3, cfg3] = tiny({"agent.route.mode=graph", "agent.route.nodes=1", "agent.route.sequences=8",
-                              "agent.route.goal=replay", "agent.achiever.plan_candidates=16"});
-    Agent a(run3, cfg3);
-    a.update(replay);
-    std::ostringstream log;
-    a.buildRoutes(replay, log);
-    a.beginGoal(goal);
-    a.act(obs, true, false);
-    EXPECT_EQ(a.info().phase, Phase::Achiever);
-    EXPECT_TRUE(a.info().highway_arrived);
-  }
-
   // A loaded checkpoint is another model: its graph is built again.
   Agent a(run, cfg);
   std::ostringstream log;

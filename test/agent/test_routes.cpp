@@ -154,28 +154,3 @@ TEST(RouteGraph, RefusesTooFewStatesAndMisshapenInputAndTakesAStillReplay) {
   const float p[2] = {1, 1};
   EXPECT_EQ(g.nextHop(g.node(p), g.node(p)), g.node(p));
 }
-
-// agent.route.goal replay: a goal's node found by what it looks like. Every state carries a key
-// (here an "image" made of its position: brightness x + y and contrast x - y); a goal's key finds
-// the replay's states that looked like it, and their node is the goal's.
-TEST(RouteGraph, AGoalIsTheNodeOfTheReplayStatesThatLookedLikeIt) {
-  Walks w = uWalks();
-  std::vector<float> keys;
-  for (size_t i = 0; i < w.deters.size(); i += 2) {
-    const float x = w.deters[i], y = w.deters[i + 1];
-    keys.insert(keys.end(), {x + y, x - y, 1.0f});
-  }
-  RouteGraph g;
-  g.build(w.deters, w.first, w.B, w.T, 2, cfg12(), 1);
-  const float right_key[3] = {14, -6, 1};  // what (4, 10) looks like
-  EXPECT_THROW(g.matchNode(right_key, 5), InvalidInput);  // built without keys
-  EXPECT_THROW(g.build(w.deters, w.first, w.B, w.T, 2, cfg12(), 1, std::vector<float>(5), 3), InvalidInput);
-  g.build(w.deters, w.first, w.B, w.T, 2, cfg12(), 1, keys, 3);
-  const float left_top[2] = {0, 10}, right_top[2] = {4, 10}, island[2] = {20, 20};
-  EXPECT_EQ(g.matchNode(right_key, 5), g.node(right_top));
-  const float left_key[3] = {10, -10, 1}, island_key[3] = {40.1f, 0, 1};
-  EXPECT_EQ(g.matchNode(left_key, 5), g.node(left_top));
-  EXPECT_EQ(g.matchNode(island_key, 5), g.node(island));
-  EXPECT_EQ(g.matchNode(right_key, 1), g.node(right_top));  // one neighbour: its node
-  EXPECT_GE(g.matchNode(island_key, 1 << 20), 0);  // more neighbours than states: all vote
-}

@@ -143,9 +143,6 @@ struct RouteConfig {
   int min_edge = 2;                  ///< transitions from one node's states to another's that make an edge
   int iters = 20;                    ///< Lloyd rounds after k-means++
   int warmup = 5;                    ///< steps at each window's start left out (the posterior settling)
-  std::string goal = "latent";       ///< the goal's node: "latent", the goal image's latent's; "replay",
-                                     ///< where the replay states whose images embed nearest were
-  int goal_neighbours = 16;          ///< replay: nearest states that vote for the goal's node
   bool explore = false;              ///< graph: exploring too (drs train rebuilds it every rebuild_every frames)
   int rebuild_every = 5000;          ///< graph + explore: frames between rebuilds while training
 };

@@ -21,10 +21,8 @@ class RouteGraph {
   /// cfg.iters Lloyd rounds, seeded), edges of cfg.min_edge or more transitions. The first
   /// cfg.warmup steps of every sequence are left out: the posterior, started from zeros at the
   /// window's start, has not taken the context in yet.
-  /// With `keys` [B * T * E] (the states' image embeddings, agent.route.goal replay) the kept
-  /// states' keys and nodes are kept too, for matchNode().
   void build(const std::vector<float>& deters, const std::vector<std::uint8_t>& first, int B, int T, int D,
-             const RouteConfig& cfg, std::uint64_t seed, const std::vector<float>& keys = {}, int E = 0);
+             const RouteConfig& cfg, std::uint64_t seed);
   /// True before build().
   bool empty() const { return K_ == 0; }
   /// Number of nodes.
@@ -42,18 +40,12 @@ class RouteGraph {
   const float* centre(int i) const { return &centres_[static_cast<std::size_t>(i) * D_]; }
   /// Share of ordered node pairs with a route (1: strongly connected).
   double reachable() const;
-  /// A goal's node by what it looks like: of the `k` kept states whose keys are nearest `key` [E]
-  /// (L2), the node most of them are in (ties: the first to get there, nearest first). Needs a
-  /// build with keys.
-  int matchNode(const float* key, int k) const;
 
  private:
   void routes();  // next_ and hops_ from adj_
 
-  int K_ = 0, D_ = 0, E_ = 0;
+  int K_ = 0, D_ = 0;
   std::vector<float> centres_;         // [K, D]
-  std::vector<float> keys_;            // kept states' keys [n, E] (built with keys)
-  std::vector<int> state_node_;        // and their nodes [n]
   std::vector<std::vector<int>> adj_;  // out-neighbours
   std::vector<int> next_, hops_;       // [K, K]
 };
