@@ -152,5 +152,7 @@ TEST(RouteGraph, RefusesTooFewStatesAndMisshapenInputAndTakesAStillReplay) {
   EXPECT_EQ(g.nodes(), 13);
   EXPECT_EQ(g.edges(), 0);
   const float p[2] = {1, 1};
+  ASSERT_GE(g.node(p), 0);
+  EXPECT_NEAR(g.reachable(), 1.0 / 13, 1e-12);  // each node reaches only itself
   EXPECT_EQ(g.nextHop(g.node(p), g.node(p)), g.node(p));
 }
