@@ -103,6 +103,7 @@ agent:
     rebuild_every: 5000        # graph + explore: frames between rebuilds in drs train
   train:
     seed_frames: 4000          # maze 1000, kitchen 2500
+    seed_repeat: 1             # steps each seed frame's random action is held (1: the paper's)
     train_every: 10
     eval_every: 0
     checkpoint_every: 25000

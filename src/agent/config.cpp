@@ -181,6 +181,7 @@ void fields(V& v, RouteConfig& c) {
 template <typename V>
 void fields(V& v, TrainConfig& c) {  // replay_chunk is replay.chunk now (learn::moveRenamedFields)
   v.nonNeg("seed_frames", c.seed_frames);
+  v.pos("seed_repeat", c.seed_repeat);
   v.pos("train_every", c.train_every);
   v.nonNeg("eval_every", c.eval_every);
   v.pos("checkpoint_every", c.checkpoint_every);

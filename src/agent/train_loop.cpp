@@ -163,7 +163,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
     if (acting) {
       action = agent.act(obs.image, obs.is_first, true, obs.state.pose.yaw);
       highway.observe(agent.info());
-    } else {
+    } else if (obs.is_first || st.frames % cfg.train.seed_repeat == 0) {  // held for seed_repeat steps
       for (auto& a : action) a = uni(rng);
     }
     obs = env->step(action);

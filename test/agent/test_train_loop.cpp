@@ -134,3 +134,55 @@ TEST(Learner, ExploresOverARouteGraphRebuiltFromItsReplay) {
   EXPECT_EQ(served->act(env.reset(0).image, true, false).size(), 2u);
   fs::remove_all(dir);
 }
+
+// agent.train.seed_repeat: the seed phase's random actions are held for R steps (a new one at
+// each episode start), as drs collect --repeat R; 1 draws a new action every step.
+TEST(Learner, SeedFramesHoldEachRandomActionForSeedRepeatSteps) {
+  auto seedActions = [](int repeat, std::vector<std::uint64_t>& frames, std::vector<bool>& first) {
+    const fs::path dir = fs::temp_directory_path() / ("drs_test_seed_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    EpisodicFake env(50);
+    TrainOptions o;
+    o.world = "fake";
+    o.preset = "tiny";
+    o.frames = 90;
+    o.threads = 1;
+    o.final_eval = false;
+    o.overrides = {"agent.train.seed_frames=90", "agent.train.seed_repeat=" + std::to_string(repeat)};
+    o.out = dir.string();
+    std::vector<std::vector<float>> actions;
+    TrainHooks h;
+    h.on_step = [&](Agent&, const TrainStep& s) {
+      EXPECT_FALSE(s.acting);
+      actions.push_back(s.action);
+      frames.push_back(s.frames);
+      first.push_back(s.obs.is_first);
+    };
+    std::ostringstream log;
+    EXPECT_EQ(trainOnEnv(o, env, log, h), 0) << log.str();
+    fs::remove_all(dir);
+    return actions;
+  };
+  std::vector<std::uint64_t> f4, f1;
+  std::vector<bool> first4, first1;
+  const auto held = seedActions(4, f4, first4), fresh = seedActions(1, f1, first1);
+  ASSERT_EQ(held.size(), 91u);  // the reset's observation and 90 steps
+  int same = 0, changed = 0;
+  for (std::size_t i = 2; i < held.size(); ++i) {
+    if (first4[i] || first4[i - 1]) continue;  // an episode's first step stores no action
+    const bool drawn = (f4[i] - 1) % 4 == 0;  // the step taken at frames % 4 == 0 draws anew
+    (held[i] == held[i - 1] ? same : changed) += 1;
+    if (drawn) {
+      EXPECT_NE(held[i], held[i - 1]) << "frame " << f4[i];
+    } else {
+      EXPECT_EQ(held[i], held[i - 1]) << "frame " << f4[i];
+    }
+  }
+  EXPECT_GT(same, 3 * changed / 2);
+  EXPECT_GT(changed, 15);
+  for (std::size_t i = 2; i < fresh.size(); ++i) {
+    if (!first1[i] && !first1[i - 1]) {
+      EXPECT_NE(fresh[i], fresh[i - 1]) << "frame " << f1[i];
+    }
+  }
+}

@@ -150,6 +150,9 @@ struct RouteConfig {
 /// The learner loop.
 struct TrainConfig {
   int seed_frames = 4000;         ///< random-action frames before learning
+  /// Steps each seed frame's random action is held (1: a new uniform action every step, as the
+  /// paper's prefill; drs collect --repeat R holds them as this does, and walks further).
+  int seed_repeat = 1;
   int train_every = 10;           ///< env frames per update of every module
   int eval_every = 0;             ///< frames between evaluations (0 = only at the end)
   int checkpoint_every = 25000;   ///< frames between checkpoints
