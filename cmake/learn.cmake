@@ -41,7 +41,7 @@ function(drs_learn_tests)
     ${PROJECT_SOURCE_DIR}/test/learn/test_rssm.cpp
     ${PROJECT_SOURCE_DIR}/test/learn/test_world_model.cpp
     ${PROJECT_SOURCE_DIR}/test/learn/test_checkpoint.cpp
-    ${PROJECT_SOURCE_DIR}/test/learn/test_learning.cpp
+    ${PROJECT_SOURCE_DIR}/test/learn/test_wm_trainer.cpp
     ${PROJECT_SOURCE_DIR}/test/learn/test_fidelity.cpp
     ${PROJECT_SOURCE_DIR}/test/learn/test_actor_critic.cpp
     ${PROJECT_SOURCE_DIR}/test/learn/test_explore.cpp

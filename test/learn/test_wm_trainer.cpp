@@ -10,7 +10,7 @@ using namespace drs::learn;
 
 // The tiny world model learns the sprite world in seconds: the loss falls by a set fraction and
 // imagined 10-step rollouts beat copying the last observed frame on held-out sequences.
-TEST(Learning, TinyModelLearnsSpriteDynamics) {
+TEST(WmTrainer, TinyModelLearnsSpriteDynamics) {
   auto cfg = test::tinyConfig();
   const ReplayConfig rc = test::replayConfig(16, 100000);
   ReplayBuffer train(rc), held(rc);
