@@ -58,7 +58,9 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh, const AgentNodePar
   } else {
     ep.image_size = agent::runConfigs(trainOptions()).first.world_model.image_size;
     env_ = std::make_unique<RosEnv>(nh_, ep);
-    experience_pub_ = nh_.advertise<dr_strategy::Experience>("experience", 100);
+    // A deep queue: the seed frames come at hundreds per second, and a recorder that stalls for
+    // a moment (rosbag opening its file) must not lose them.
+    experience_pub_ = nh_.advertise<dr_strategy::Experience>("experience", 2000);
     if (params_.learn) {
       checkpoint_pub_ = nh_.advertise<std_msgs::String>("checkpoint", 1, true);
     } else {
