@@ -30,6 +30,20 @@ class EpisodicFake : public test::FakeEnv {
  private:
   int period_;
 };
+
+// A tiny-preset session over the fake world: `frames` frames into `out`, one thread, no final
+// evaluation, with `overrides`.
+TrainOptions tinySession(const fs::path& out, std::uint64_t frames, std::vector<std::string> overrides) {
+  TrainOptions o;
+  o.world = "fake";
+  o.preset = "tiny";
+  o.out = out.string();
+  o.frames = frames;
+  o.threads = 1;
+  o.final_eval = false;
+  o.overrides = std::move(overrides);
+  return o;
+}
 }  // namespace
 
 TEST(Actor, ActsWithoutLearningAndTakesModelsOnlyAtEpisodeStarts) {
@@ -48,15 +62,8 @@ TEST(Actor, ActsWithoutLearningAndTakesModelsOnlyAtEpisodeStarts) {
     a.save(learner);
   }
   EpisodicFake env(50);
-  TrainOptions o;
-  o.world = "fake";
-  o.preset = "tiny";
-  o.frames = 260;
-  o.threads = 1;
-  o.final_eval = false;
+  TrainOptions o = tinySession(dir / "actor", 260, {"agent.train.seed_frames=30"});  // the policy acts from frame 30
   o.learn = false;
-  o.overrides = {"agent.train.seed_frames=30"};  // the policy acts from frame 30
-  o.out = (dir / "actor").string();
   TrainHooks h;
   std::uint64_t frames = 0;
   bool last_first = false, updated = false, acted = false;
@@ -100,17 +107,11 @@ TEST(Learner, ExploresOverARouteGraphRebuiltFromItsReplay) {
   const fs::path dir = fs::temp_directory_path() / ("drs_test_routes_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   EpisodicFake env(100);
-  TrainOptions o;
-  o.world = "fake";
-  o.preset = "tiny";
-  o.frames = 300;
-  o.threads = 1;
-  o.final_eval = false;
-  o.overrides = {"agent.train.seed_frames=100", "agent.route.mode=graph", "agent.route.explore=true",
-                 "agent.route.nodes=3", "agent.route.sequences=32", "agent.route.min_edge=1", "agent.route.rebuild_every=50",
-                 "agent.achiever.plan_candidates=8", "agent.strategy.curious_every=20",
-                 "agent.strategy.highway_steps_train=10"};
-  o.out = (dir / "run").string();
+  TrainOptions o = tinySession(
+      dir / "run", 300,
+      {"agent.train.seed_frames=100", "agent.route.mode=graph", "agent.route.explore=true", "agent.route.nodes=3",
+       "agent.route.sequences=32", "agent.route.min_edge=1", "agent.route.rebuild_every=50",
+       "agent.achiever.plan_candidates=8", "agent.strategy.curious_every=20", "agent.strategy.highway_steps_train=10"});
   TrainHooks h;
   int routed = 0, highway = 0;
   std::ostringstream hops;
@@ -142,14 +143,8 @@ TEST(Learner, SeedFramesHoldEachRandomActionForSeedRepeatSteps) {
     const fs::path dir = fs::temp_directory_path() / ("drs_test_seed_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     EpisodicFake env(50);
-    TrainOptions o;
-    o.world = "fake";
-    o.preset = "tiny";
-    o.frames = 90;
-    o.threads = 1;
-    o.final_eval = false;
-    o.overrides = {"agent.train.seed_frames=90", "agent.train.seed_repeat=" + std::to_string(repeat)};
-    o.out = dir.string();
+    const TrainOptions o =
+        tinySession(dir, 90, {"agent.train.seed_frames=90", "agent.train.seed_repeat=" + std::to_string(repeat)});
     std::vector<std::vector<float>> actions;
     TrainHooks h;
     h.on_step = [&](Agent&, const TrainStep& s) {
