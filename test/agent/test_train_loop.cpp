@@ -139,45 +139,47 @@ TEST(Learner, ExploresOverARouteGraphRebuiltFromItsReplay) {
 // agent.train.seed_repeat: the seed phase's random actions are held for R steps (a new one at
 // each episode start), as drs collect --repeat R; 1 draws a new action every step.
 TEST(Learner, SeedFramesHoldEachRandomActionForSeedRepeatSteps) {
-  auto seedActions = [](int repeat, std::vector<std::uint64_t>& frames, std::vector<bool>& first) {
+  struct Step {
+    std::uint64_t frames;
+    bool first;
+    std::vector<float> action;
+  };
+  auto seedSteps = [](int repeat) {
     const fs::path dir = fs::temp_directory_path() / ("drs_test_seed_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     EpisodicFake env(50);
     const TrainOptions o =
         tinySession(dir, 90, {"agent.train.seed_frames=90", "agent.train.seed_repeat=" + std::to_string(repeat)});
-    std::vector<std::vector<float>> actions;
+    std::vector<Step> steps;
     TrainHooks h;
     h.on_step = [&](Agent&, const TrainStep& s) {
       EXPECT_FALSE(s.acting);
-      actions.push_back(s.action);
-      frames.push_back(s.frames);
-      first.push_back(s.obs.is_first);
+      steps.push_back({s.frames, s.obs.is_first, s.action});
     };
     std::ostringstream log;
     EXPECT_EQ(trainOnEnv(o, env, log, h), 0) << log.str();
     fs::remove_all(dir);
-    return actions;
+    return steps;
   };
-  std::vector<std::uint64_t> f4, f1;
-  std::vector<bool> first4, first1;
-  const auto held = seedActions(4, f4, first4), fresh = seedActions(1, f1, first1);
+  const auto held = seedSteps(4), fresh = seedSteps(1);
   ASSERT_EQ(held.size(), 91u);  // the reset's observation and 90 steps
   int same = 0, changed = 0;
   for (std::size_t i = 2; i < held.size(); ++i) {
-    if (first4[i] || first4[i - 1]) continue;  // an episode's first step stores no action
-    const bool drawn = (f4[i] - 1) % 4 == 0;  // the step taken at frames % 4 == 0 draws anew
-    (held[i] == held[i - 1] ? same : changed) += 1;
+    const Step &now = held[i], &before = held[i - 1];
+    if (now.first || before.first) continue;  // an episode's first step stores no action
+    const bool drawn = (now.frames - 1) % 4 == 0;  // the step taken at frames % 4 == 0 draws anew
+    (now.action == before.action ? same : changed) += 1;
     if (drawn) {
-      EXPECT_NE(held[i], held[i - 1]) << "frame " << f4[i];
+      EXPECT_NE(now.action, before.action) << "frame " << now.frames;
     } else {
-      EXPECT_EQ(held[i], held[i - 1]) << "frame " << f4[i];
+      EXPECT_EQ(now.action, before.action) << "frame " << now.frames;
     }
   }
   EXPECT_GT(same, 3 * changed / 2);
   EXPECT_GT(changed, 15);
   for (std::size_t i = 2; i < fresh.size(); ++i) {
-    if (!first1[i] && !first1[i - 1]) {
-      EXPECT_NE(fresh[i], fresh[i - 1]) << "frame " << f1[i];
+    if (!fresh[i].first && !fresh[i - 1].first) {
+      EXPECT_NE(fresh[i].action, fresh[i - 1].action) << "frame " << fresh[i].frames;
     }
   }
 }
