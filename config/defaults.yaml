@@ -91,6 +91,8 @@ agent:
     arrive_mse: 0.07
     goal_warmup: 3
     explore_noise: 0.0
+    unstick: 0                 # exploring: still-image steps before a held random action (0: off, the paper)
+    unstick_steps: 10          # steps that random action is held
   route:                       # goal mode's way to the goal's room (docs/options.md; not the paper)
     mode: highway              # or graph: hop by hop over a graph of replay states, planned
     planner: gradient          # graph: the search that drives each hop (cem / gradient)

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <future>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <numeric>
 #include <ostream>
@@ -91,6 +92,10 @@ struct Agent::Impl {
   torch::Tensor recent_goals;  // [M, C] goal inputs of the last batch's states (lexa_explore)
   RouteGraph routes;           // agent.route.mode graph: built by buildRoutes()
   int goal_node = -1;          // the goal's node of `routes`
+  std::vector<std::uint8_t> last_obs;  // agent.strategy.unstick: the previous camera image,
+  int still_steps = 0;                 // the steps in a row it did not change,
+  int recover_left = 0;                // the recovery's steps left
+  torch::Tensor recover_action;        // and its held random action [1, A]
   std::string trace_path;      // profile the next update into this chrome trace
 
   // Run the policy phases on two lanes (CPU, two or more threads). Not while torch's profiler
@@ -376,10 +381,38 @@ struct Agent::Impl {
     }
     if (!strategy.goalMode() && cfg.strategy.explore_noise > 0)
       action = (action + cfg.strategy.explore_noise * torch::randn_like(action)).clamp(-1, 1);
+    strategy.info().recovering = false;
+    if (!strategy.goalMode() && cfg.strategy.unstick > 0) action = unstick(obs, is_first, action);
     strategy.acted();
     prev_action = action;
     auto cpu = action.to(torch::kCPU).contiguous();
     return std::vector<float>(cpu.data_ptr<float>(), cpu.data_ptr<float>() + A);
+  }
+
+  // agent.strategy.unstick: after `unstick` steps in a row whose image equals the one before
+  // (mean absolute difference below one grey level), one uniform random action for unstick_steps.
+  torch::Tensor unstick(const Image& obs, bool is_first, const torch::Tensor& action) {
+    bool same = !is_first && obs.data.size() == last_obs.size();
+    if (same) {
+      std::uint64_t diff = 0;
+      for (std::size_t i = 0; i < last_obs.size(); ++i) diff += std::abs(int(obs.data[i]) - int(last_obs[i]));
+      same = diff < last_obs.size();
+    }
+    last_obs = obs.data;
+    still_steps = same ? still_steps + 1 : 0;
+    if (is_first) recover_left = 0;
+    if (recover_left == 0 && still_steps >= cfg.strategy.unstick) {
+      std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+      recover_action = torch::empty({1, A});
+      for (int i = 0; i < A; ++i) recover_action[0][i] = u(rng);
+      recover_action = recover_action.to(device);
+      recover_left = cfg.strategy.unstick_steps;
+      still_steps = 0;
+    }
+    if (recover_left == 0) return action;
+    --recover_left;
+    strategy.info().recovering = true;
+    return recover_action;
   }
 
   void beginGoal(const Image& goal, bool achiever_only) {

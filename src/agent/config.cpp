@@ -163,6 +163,8 @@ void fields(V& v, StrategyConfig& c) {
   v.num("arrive_mse", c.arrive_mse, 0, 1e6);
   v.nonNeg("goal_warmup", c.goal_warmup);
   v.num("explore_noise", c.explore_noise, 0, 2);
+  v.nonNeg("unstick", c.unstick);
+  v.pos("unstick_steps", c.unstick_steps);
 }
 
 template <typename V>

@@ -283,6 +283,54 @@ TEST(Agent, ExplorationPicksLandmarksByCuriosityThenExplores) {
   EXPECT_EQ(a.info().phase, Phase::Explorer);
 }
 
+TEST(Agent, UnstickHoldsARandomActionAfterStillImagesWhileExploringOnly) {
+  auto [run, cfg] = tiny();
+  cfg.strategy.unstick = 3;
+  cfg.strategy.unstick_steps = 5;
+  auto replay = syntheticReplay(run.world_model.image_size, 400, 3);
+  const int S = run.world_model.image_size;
+  Image still(S, S), other(S, S);
+  for (int y = 0; y < S; ++y) other.at(y, y)[1] = 200;
+  // Exploring in front of an unchanging image: three policy steps, then five of one random action,
+  // and as the image still did not change, five of another.
+  Agent a(run, cfg);
+  a.update(replay);
+  a.beginExplore();
+  std::vector<std::vector<float>> acts;
+  for (int i = 0; i < 13; ++i) {
+    acts.push_back(a.act(still, i == 0));
+    EXPECT_EQ(a.info().recovering, i >= 3) << i;
+    for (float v : acts.back()) {
+      EXPECT_GE(v, -1.0f);
+      EXPECT_LE(v, 1.0f);
+    }
+  }
+  for (int i = 4; i < 8; ++i) EXPECT_EQ(acts[i], acts[3]) << i;
+  for (int i = 9; i < 13; ++i) EXPECT_EQ(acts[i], acts[8]) << i;
+  EXPECT_NE(acts[8], acts[3]);
+  // A new episode starts the count again.
+  a.act(still, true);
+  EXPECT_FALSE(a.info().recovering);
+  // Images that change never trigger it; nor does an unchanging one in goal mode, or unstick 0.
+  for (int i = 0; i < 12; ++i) {
+    a.act(i % 2 ? still : other, false);
+    EXPECT_FALSE(a.info().recovering) << i;
+  }
+  a.beginGoal(still);
+  for (int i = 0; i < 12; ++i) {
+    a.act(still, i == 0);
+    EXPECT_FALSE(a.info().recovering) << i;
+  }
+  cfg.strategy.unstick = 0;
+  Agent b(run, cfg);
+  b.update(replay);
+  b.beginExplore();
+  for (int i = 0; i < 12; ++i) {
+    b.act(still, i == 0);
+    EXPECT_FALSE(b.info().recovering) << i;
+  }
+}
+
 TEST(Agent, CheckpointRoundTripAndArchitectureCheck) {
   auto [run, cfg] = tiny();
   auto replay = syntheticReplay(run.world_model.image_size, 400, 4);

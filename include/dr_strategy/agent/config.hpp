@@ -128,6 +128,11 @@ struct StrategyConfig {
   double arrive_mse = 0.07;       ///< highway arrival: MSE(deter, landmark deter) below this
   int goal_warmup = 3;            ///< zero-action steps fed with the goal image to encode it
   double explore_noise = 0.0;     ///< extra Gaussian action noise while exploring
+  /// Recovery while exploring (not the paper; 0: off): after this many consecutive steps whose
+  /// camera image did not change, one uniform random action is held for unstick_steps steps, as
+  /// a robot's recovery behaviour backs it off an obstacle it is pushing against.
+  int unstick = 0;
+  int unstick_steps = 10;         ///< steps the recovery's random action is held
 };
 
 /// Goal mode's way to the goal's room (docs/options.md; a departure from the paper, off in every
