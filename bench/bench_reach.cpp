@@ -117,9 +117,9 @@ int main(int argc, char** argv) {
     o.preset = preset;
     auto [run, cfg] = drs::agent::runConfigs(o);
     run.threads = threads;
-    drs::EnvOptions eo;
+    drs::sim::EnvOptions eo;
     eo.image_size = run.world_model.image_size;
-    auto env = drs::makeEnv(world, eo);
+    auto env = drs::sim::makeEnv(world, eo);
     run.world_model.action_dim = env->actionDim();
     drs::agent::Agent ag(run, cfg);
     if (!make_run.empty()) {
@@ -144,9 +144,9 @@ int main(int argc, char** argv) {
     if (use_ros) {
       ros::init(argc, argv, "bench_reach", ros::init_options::AnonymousName);
       ros::NodeHandle nh;
-      drs::RosEnvParams ep;
+      drs::node::RosEnvParams ep;
       ep.image_size = run.world_model.image_size;
-      drs::RosEnv renv(nh, ep);
+      drs::node::RosEnv renv(nh, ep);
       runGoal(ag, renv, goal, 50);
       Result q = runGoal(ag, renv, goal, steps);
       std::printf("through ROS ~step: %.1f steps/s, act median %.3f ms, ~step call median %.3f ms (in-process step %.3f ms)\n",

@@ -18,12 +18,12 @@ namespace fs = std::filesystem;
 int train(const TrainOptions& o, std::ostream& out, TrainHooks hooks) {
   if (o.out.empty()) throw InvalidInput("train: --out RUN is required");
   const auto [run, cfg] = runConfigs(o);
-  EnvOptions eo;
+  sim::EnvOptions eo;
   eo.image_size = run.world_model.image_size;
-  std::unique_ptr<Env> env = makeEnv(o.world, eo);
+  std::unique_ptr<Env> env = sim::makeEnv(o.world, eo);
   const int trials = cfg.train.eval_trials;
   if (!hooks.evaluate) hooks.evaluate = [&](Agent& agent, const std::string& dir) {
-    auto eval_env = makeEnv(o.world, eo);
+    auto eval_env = sim::makeEnv(o.world, eo);
     EvalOptions eval;
     eval.trials = trials;
     eval.seed = o.seed;
@@ -55,8 +55,8 @@ EvalReport evaluate(Agent& agent, Env& env, const EvalOptions& o, const std::str
   if (!out_dir.empty()) {
     fs::create_directories(out_dir);
     rep.writeJson(out_dir + "/eval.json");
-    if (auto* w = dynamic_cast<WorldEnv*>(&env)) {
-      WorldMap map = renderMap(w->spec(), 1024);
+    if (auto* w = dynamic_cast<sim::WorldEnv*>(&env)) {
+      sim::WorldMap map = sim::renderMap(w->spec(), 1024);
       rep.drawTrajectories(map.image, [&](const Pose2& p) { return std::make_pair(map.px(p.x), map.py(p.y)); });
       savePng(map.image, out_dir + "/map.png");
     }

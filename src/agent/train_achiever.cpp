@@ -47,7 +47,7 @@ struct NullStream : std::ostream {
 // towards the second goal; both drawn on the world's map (first orange, second cyan, goals as
 // rings of their colour) to `png`. Returns the distance between the two trials' end points.
 double goalDependence(Agent& agent, Env& env, double radius, int steps, const std::string& png, std::ostream& out) {
-  auto* world = dynamic_cast<WorldEnv*>(&env);
+  auto* world = dynamic_cast<sim::WorldEnv*>(&env);
   if (!world || env.goals().size() < 2) return NAN;
   const Goal& a = env.goals()[0];
   const Goal& b = env.goals()[1];
@@ -59,7 +59,7 @@ double goalDependence(Agent& agent, Env& env, double radius, int steps, const st
     const Observation start = env.resetNear(a, radius, 7);
     traces.push_back(reachGoal(env, agent, GoalTarget{env.renderState(g->state), *g}, start, limits));
   }
-  WorldMap map = renderMap(world->spec(), 1024);
+  sim::WorldMap map = sim::renderMap(world->spec(), 1024);
   const std::uint8_t colours[2][3] = {{255, 150, 0}, {0, 200, 230}};
   for (int i = 0; i < 2; ++i) {
     const auto& s = traces[i].states;
@@ -132,9 +132,9 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
   run_dir.writeConfig(agent.configText());
   agent.buildRoutes(replay, out);  // agent.route.mode graph: the frozen model's graph of this replay
 
-  EnvOptions eo;
+  sim::EnvOptions eo;
   eo.image_size = agent.imageSize();
-  auto env = makeEnv(o.world, eo);
+  auto env = sim::makeEnv(o.world, eo);
   EvalOptions eval;
   eval.trials = o.trials;
   eval.seed = 1000;  // the same starts at every evaluation, apart from the agent's seed

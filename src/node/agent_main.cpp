@@ -14,15 +14,15 @@ int main(int argc, char** argv) {
   ros::AsyncSpinner spinner(3);  // goals, refusals of concurrent goals, checkpoint announcements
   spinner.start();
   try {
-    drs::AgentNode node(nh, pnh, drs::AgentNodeParams::fromParams(pnh));
+    drs::node::AgentNode node(nh, pnh, drs::node::AgentNodeParams::fromParams(pnh));
     const int rc = node.run();
-    if (pnh.param("end_launch", false)) drs::endLaunch();  // train.launch: end the launch too
+    if (pnh.param("end_launch", false)) drs::node::endLaunch();  // train.launch: end the launch too
     ros::shutdown();
     return rc;
   } catch (const std::exception& e) {
     ROS_FATAL("dr_strategy: %s", e.what());
-    drs::shutdownNodes(drs::stringList(pnh, "shutdown_when_done"), std::string("dr_strategy failed: ") + e.what());
-    if (pnh.param("end_launch", false)) drs::endLaunch();
+    drs::node::shutdownNodes(drs::node::stringList(pnh, "shutdown_when_done"), std::string("dr_strategy failed: ") + e.what());
+    if (pnh.param("end_launch", false)) drs::node::endLaunch();
     ros::shutdown();
     return 1;
   }

@@ -16,7 +16,7 @@
 #include "dr_strategy/node/conversions.hpp"
 #include "dr_strategy/node/params.hpp"
 
-namespace drs {
+namespace drs::node {
 
 namespace {
 // The service response and the action result carry the same outcome fields.
@@ -357,4 +357,4 @@ int AgentNode::run() {
   return rc;
 }
 
-}  // namespace drs
+}  // namespace drs::node

@@ -3,7 +3,7 @@
 #include "dr_strategy/node/agent_node.hpp"
 #include "dr_strategy/node/params.hpp"
 
-namespace drs {
+namespace drs::node {
 
 AgentNodeParams AgentNodeParams::fromParams(const ros::NodeHandle& pnh) {
   AgentNodeParams p;
@@ -46,4 +46,4 @@ AgentNodeParams AgentNodeParams::fromParams(const ros::NodeHandle& pnh) {
   return p;
 }
 
-}  // namespace drs
+}  // namespace drs::node

@@ -7,7 +7,7 @@
 #include "dr_strategy/core/image.hpp"
 #include "dr_strategy/node/conversions.hpp"
 
-namespace drs {
+namespace drs::node {
 
 void LandmarkTracks::reset(int landmarks) {
   sx.assign(landmarks, 0.0);
@@ -238,4 +238,4 @@ void AgentVizPublishers::publishDiagnostics(const std::string& name, const std::
   diagnostics_.publish(AgentViz::diagnostics(node_name_, name, message, kv, ros::Time::now()));
 }
 
-}  // namespace drs
+}  // namespace drs::node

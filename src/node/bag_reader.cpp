@@ -11,7 +11,7 @@
 
 #include "dr_strategy/core/error.hpp"
 
-namespace drs {
+namespace drs::node {
 
 std::string BagReadReport::summary() const {
   std::string s = "read " + std::to_string(read) + (expected ? " of " + std::to_string(expected) : "") +
@@ -177,4 +177,4 @@ BagReadReport readExperienceBag(const std::string& path, const std::string& topi
   return rep;
 }
 
-}  // namespace drs
+}  // namespace drs::node

@@ -3,7 +3,7 @@
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/image.hpp"
 
-namespace drs {
+namespace drs::node {
 
 sensor_msgs::Image toImageMsg(const Image& img, const std_msgs::Header& header) {
   sensor_msgs::Image m;
@@ -88,4 +88,4 @@ dr_strategy::Experience toExperienceMsg(const Observation& o, const std::vector<
   return e;
 }
 
-}  // namespace drs
+}  // namespace drs::node

@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
     drs::EvalReport report(world_name, drs::startsText(near));
     for (size_t gi = 0; gi < R.goals.size() && ros::ok(); ++gi) {
       const auto& g = R.goals[gi];
-      const drs::Pose2 gp = drs::fromPoseMsg(g.pose);
+      const drs::Pose2 gp = drs::node::fromPoseMsg(g.pose);
       for (int t = 0; t < trials && ros::ok(); ++t) {
         dr_strategy::Reset rs;
         rs.request.seed = static_cast<std::uint64_t>(seed + t);
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
         if (!ros::service::call(reset_srv, rs) || !rs.response.success)
           throw std::runtime_error(reset_srv + " failed: " + rs.response.message);
         drs::TrialRecord tr;
-        tr.states.push_back(drs::WorldState{drs::fromPoseMsg(rs.response.observation.pose), {}});
+        tr.states.push_back(drs::WorldState{drs::node::fromPoseMsg(rs.response.observation.pose), {}});
         tr.phases.push_back(near > 0 ? drs::Phase::Achiever : drs::Phase::Highway);
         std::mutex m;
         int success_step = -1;
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
         ac.sendGoal(goal, {}, {}, [&](const dr_strategy::ReachGoalImageFeedbackConstPtr& fb) {
           std::lock_guard<std::mutex> l(m);
           if (success_step >= 0) return;
-          const drs::Pose2 p = drs::fromPoseMsg(fb->pose);
+          const drs::Pose2 p = drs::node::fromPoseMsg(fb->pose);
           tr.states.push_back(drs::WorldState{p, {}});
           tr.phases.push_back(fb->phase == "highway" ? drs::Phase::Highway : drs::Phase::Achiever);
           if (drs::poseSuccess(gp, p, R.position_l1, R.heading_deg)) {
@@ -124,28 +124,28 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out);
     report.writeJson(out + "/eval.json");
     try {
-      drs::WorldSpec spec = drs::WorldSpec::load(drs::resolveWorldPath(world));
-      drs::WorldMap map = drs::renderMap(spec, 1024);
+      drs::sim::WorldSpec spec = drs::sim::WorldSpec::load(drs::sim::resolveWorldPath(world));
+      drs::sim::WorldMap map = drs::sim::renderMap(spec, 1024);
       report.drawTrajectories(map.image, [&](const drs::Pose2& p) { return std::make_pair(map.px(p.x), map.py(p.y)); });
       drs::savePng(map.image, out + "/map.png");
     } catch (const std::exception& e) {
       ROS_WARN("eval_goals: no map.png for world '%s': %s", world.c_str(), e.what());
     }
     std::vector<drs::Image> sheet;
-    for (const auto& g : R.goals) sheet.push_back(drs::upscaleNearest(drs::fromImageMsg(g.image), 2));
+    for (const auto& g : R.goals) sheet.push_back(drs::upscaleNearest(drs::node::fromImageMsg(g.image), 2));
     if (!sheet.empty()) drs::savePng(drs::tile(sheet, 8, 2), out + "/goals.png");
     {
       std::lock_guard<std::mutex> l(lm_mutex);
-      if (lm_img) drs::savePng(drs::fromImageMsg(*lm_img), out + "/landmarks.png");
+      if (lm_img) drs::savePng(drs::node::fromImageMsg(*lm_img), out + "/landmarks.png");
     }
     std::printf("  wrote %s/{eval.json, map.png, goals.png%s}\n", out.c_str(), lm_img ? ", landmarks.png" : "");
   } catch (const std::exception& e) {
     ROS_FATAL("eval_goals: %s", e.what());
-    drs::shutdownNodes(drs::stringList(pnh, "shutdown_when_done"), std::string("eval_goals failed: ") + e.what());
-    if (pnh.param("end_launch", false)) drs::endLaunch();
+    drs::node::shutdownNodes(drs::node::stringList(pnh, "shutdown_when_done"), std::string("eval_goals failed: ") + e.what());
+    if (pnh.param("end_launch", false)) drs::node::endLaunch();
     return 1;
   }
-  drs::shutdownNodes(drs::stringList(pnh, "shutdown_when_done"), "evaluation done");
-  if (pnh.param("end_launch", false)) drs::endLaunch();
+  drs::node::shutdownNodes(drs::node::stringList(pnh, "shutdown_when_done"), "evaluation done");
+  if (pnh.param("end_launch", false)) drs::node::endLaunch();
   return 0;
 }

@@ -13,7 +13,7 @@
 #include <ros/ros.h>
 #include <xmlrpcpp/XmlRpcClient.h>
 
-namespace drs {
+namespace drs::node {
 
 std::vector<std::string> stringList(const ros::NodeHandle& pnh, const std::string& name) {
   std::vector<std::string> out;
@@ -82,4 +82,4 @@ void endLaunch() {
   kill(parent, SIGINT);
 }
 
-}  // namespace drs
+}  // namespace drs::node

@@ -10,7 +10,7 @@
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/node/conversions.hpp"
 
-namespace drs {
+namespace drs::node {
 
 struct RosEnv::Clients {
   ros::NodeHandle nh;
@@ -140,4 +140,4 @@ bool RosEnv::success(const Goal& goal, const WorldState& s) const {
   return poseSuccess(goal.state.pose, s.pose, position_l1_, heading_deg_);
 }
 
-}  // namespace drs
+}  // namespace drs::node

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     std::vector<drs::Image> sheet;
     for (size_t i = 0; i < srv.response.goals.size(); ++i) {
       const auto& g = srv.response.goals[i];
-      drs::Image img = drs::fromImageMsg(g.image);
+      drs::Image img = drs::node::fromImageMsg(g.image);
       char path[512];
       std::snprintf(path, sizeof path, "%s/goal_%02zu_%s.png", out.c_str(), i, g.name.c_str());
       drs::savePng(img, path);

@@ -7,7 +7,7 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "simulator");
   ros::NodeHandle nh, pnh("~");
   try {
-    drs::SimulatorNode node(nh, pnh, drs::SimulatorParams::fromParams(pnh));
+    drs::node::SimulatorNode node(nh, pnh, drs::node::SimulatorParams::fromParams(pnh));
     ros::spin();
   } catch (const std::exception& e) {
     ROS_FATAL("simulator: %s", e.what());

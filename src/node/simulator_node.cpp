@@ -16,7 +16,7 @@
 #include "dr_strategy/sim/kitchen_env.hpp"
 #include "dr_strategy/sim/make_env.hpp"
 
-namespace drs {
+namespace drs::node {
 
 SimulatorParams SimulatorParams::fromParams(const ros::NodeHandle& pnh) {
   SimulatorParams p;
@@ -61,18 +61,18 @@ geometry_msgs::TransformStamped toTf(const Eigen::Isometry3d& t, const std::stri
 }
 
 // Each link's pose relative to its parent link, for tf (`poses` are world poses of every link).
-std::vector<geometry_msgs::TransformStamped> linkTfs(const UrdfModel& m, const std::vector<Eigen::Isometry3d>& poses,
+std::vector<geometry_msgs::TransformStamped> linkTfs(const sim::UrdfModel& m, const std::vector<Eigen::Isometry3d>& poses,
                                                      bool fixed, const ros::Time& stamp) {
   std::vector<geometry_msgs::TransformStamped> out;
   for (size_t l = 1; l < m.links().size(); ++l) {
-    const ModelJoint& j = m.joints()[m.links()[l].parent_joint];
-    if ((j.type == JointType::Fixed) != fixed) continue;
+    const sim::ModelJoint& j = m.joints()[m.links()[l].parent_joint];
+    if ((j.type == sim::JointType::Fixed) != fixed) continue;
     out.push_back(toTf(poses[j.parent_link].inverse() * poses[l], m.links()[j.parent_link].name, m.links()[l].name, stamp));
   }
   return out;
 }
 
-std_msgs::ColorRGBA rgba(const Color& c, float a = 1.0f) {
+std_msgs::ColorRGBA rgba(const sim::Color& c, float a = 1.0f) {
   std_msgs::ColorRGBA m;
   m.r = c.r;
   m.g = c.g;
@@ -84,11 +84,11 @@ std_msgs::ColorRGBA rgba(const Color& c, float a = 1.0f) {
 
 SimulatorNode::SimulatorNode(ros::NodeHandle nh, ros::NodeHandle pnh, const SimulatorParams& params)
     : params_(params), nh_(nh), pnh_(pnh), it_(nh) {
-  EnvOptions opt;
+  sim::EnvOptions opt;
   opt.image_size = params_.image_size;
-  env_ = makeEnv(params_.world, opt);
-  if (auto* w = dynamic_cast<WorldEnv*>(env_.get())) camera_looks_down_ = w->spec().type == WorldType::Rooms;
-  if (auto* k = dynamic_cast<KitchenEnv*>(env_.get())) {
+  env_ = sim::makeEnv(params_.world, opt);
+  if (auto* w = dynamic_cast<sim::WorldEnv*>(env_.get())) camera_looks_down_ = w->spec().type == sim::WorldType::Rooms;
+  if (auto* k = dynamic_cast<sim::KitchenEnv*>(env_.get())) {
     nh_.setParam("robot_description", k->armModel().xml());
     nh_.setParam("kitchen_description", k->sceneModel().xml());
     joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
@@ -103,7 +103,7 @@ SimulatorNode::SimulatorNode(ros::NodeHandle nh, ros::NodeHandle pnh, const Simu
     st.insert(st.end(), arm.begin(), arm.end());
     st.insert(st.end(), scene.begin(), scene.end());
     // The fixed third-person camera, REP 103 optical axes (z forward, x right, y down).
-    const KitchenSpec& ks = k->spec().kitchen;
+    const sim::KitchenSpec& ks = k->spec().kitchen;
     const Eigen::Vector3d eye(ks.camera_eye[0], ks.camera_eye[1], ks.camera_eye[2]);
     const Eigen::Vector3d z = (Eigen::Vector3d(ks.camera_target[0], ks.camera_target[1], ks.camera_target[2]) - eye).normalized();
     const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
@@ -158,8 +158,8 @@ dr_strategy::Observation SimulatorNode::publish(const Observation& obs) {
   info.width = obs.image.width;
   info.height = obs.image.height;
   double f = obs.image.height / 2.0;  // rooms: orthographic; see README (pixels per half window)
-  if (auto* w = dynamic_cast<WorldEnv*>(env_.get()); w && !camera_looks_down_) {
-    const double fov = w->spec().type == WorldType::Kitchen ? w->spec().kitchen.camera_fov_deg : w->spec().maze.fov_deg;
+  if (auto* w = dynamic_cast<sim::WorldEnv*>(env_.get()); w && !camera_looks_down_) {
+    const double fov = w->spec().type == sim::WorldType::Kitchen ? w->spec().kitchen.camera_fov_deg : w->spec().maze.fov_deg;
     f = (obs.image.height / 2.0) / std::tan(fov * M_PI / 360.0);
   }
   info.distortion_model = "plumb_bob";
@@ -206,7 +206,7 @@ dr_strategy::Observation SimulatorNode::publish(const Observation& obs) {
     tfs[2].child_frame_id = params_.camera_frame;
     // REP 103 optical frame: z forward, x right, y down.
     qcam.setRPY(-M_PI / 2, 0, -M_PI / 2);
-    if (auto* w = dynamic_cast<WorldEnv*>(env_.get())) tfs[2].transform.translation.z = w->spec().maze.camera_height;
+    if (auto* w = dynamic_cast<sim::WorldEnv*>(env_.get())) tfs[2].transform.translation.z = w->spec().maze.camera_height;
     tfs[2].transform.rotation = toQuat(qcam);
   }
   tf_.sendTransform(tfs);
@@ -288,7 +288,7 @@ bool SimulatorNode::onRenderGoal(dr_strategy::RenderGoal::Request& req,
     } else {
       throw InvalidInput("goal_index must be >= 0, or -1 to render at pose");
     }
-    if (auto* w = dynamic_cast<WorldEnv*>(env_.get())) w->checkState(s);
+    if (auto* w = dynamic_cast<sim::WorldEnv*>(env_.get())) w->checkState(s);
     std_msgs::Header h;
     h.stamp = ros::Time(1.0 + ticks_ * env_->stepSeconds());
     h.frame_id = params_.camera_frame;
@@ -314,7 +314,7 @@ bool SimulatorNode::onEvalGoals(dr_strategy::EvalGoals::Request&, dr_strategy::E
   }
   res.step_limit = env_->goalStepLimit();
   res.trials = env_->goalTrials();
-  if (auto* w = dynamic_cast<WorldEnv*>(env_.get())) {
+  if (auto* w = dynamic_cast<sim::WorldEnv*>(env_.get())) {
     res.position_l1 = w->spec().success.position_l1;
     res.heading_deg = w->spec().success.heading_deg;
   }
@@ -322,15 +322,15 @@ bool SimulatorNode::onEvalGoals(dr_strategy::EvalGoals::Request&, dr_strategy::E
 }
 
 void SimulatorNode::publishKitchen(const Observation& obs, const ros::Time& stamp) {
-  auto* k = dynamic_cast<KitchenEnv*>(env_.get());
+  auto* k = dynamic_cast<sim::KitchenEnv*>(env_.get());
   if (!k) return;
   sensor_msgs::JointState js;
   js.header.stamp = stamp;
   const auto& names = k->jointNames();
   const auto& objects = k->spec().kitchen.objects;
   // Object joints by their URDF joint names (free objects go to tf only), then the arm's.
-  for (const KitchenObject& o : objects) {
-    if (o.rule == KitchenRule::XyDistance) continue;
+  for (const sim::KitchenObject& o : objects) {
+    if (o.rule == sim::KitchenRule::XyDistance) continue;
     js.name.push_back(o.joint);
     js.position.push_back(obs.state.joints[k->objectOffset(o.name)]);
   }
@@ -346,14 +346,14 @@ void SimulatorNode::publishKitchen(const Observation& obs, const ros::Time& stam
 }
 
 void SimulatorNode::publishMarkers() {
-  auto* w = dynamic_cast<WorldEnv*>(env_.get());
+  auto* w = dynamic_cast<sim::WorldEnv*>(env_.get());
   if (!w) return;
   visualization_msgs::MarkerArray arr;
   int id = 0;
-  for (const SceneBox& b : sceneBoxes(w->spec())) {
+  for (const sim::SceneBox& b : sim::sceneBoxes(w->spec())) {
     visualization_msgs::Marker m;
     m.header.frame_id = params_.map_frame;
-    m.ns = b.kind == BoxKind::Wall ? "walls" : b.kind == BoxKind::Floor ? "floors" : "boxes";
+    m.ns = b.kind == sim::BoxKind::Wall ? "walls" : b.kind == sim::BoxKind::Floor ? "floors" : "boxes";
     m.id = id++;
     m.type = visualization_msgs::Marker::CUBE;
     m.action = visualization_msgs::Marker::ADD;
@@ -382,7 +382,7 @@ void SimulatorNode::publishMarkers() {
     m.scale.x = 0.8;
     m.scale.y = 0.2;
     m.scale.z = 0.2;
-    m.color = rgba(Color{1, 0, 0});
+    m.color = rgba(sim::Color{1, 0, 0});
     arr.markers.push_back(m);
     visualization_msgs::Marker t = m;
     t.ns = "goal_labels";
@@ -393,10 +393,10 @@ void SimulatorNode::publishMarkers() {
     t.pose.orientation = geometry_msgs::Quaternion();
     t.pose.orientation.w = 1.0;
     t.scale.z = 0.5;
-    t.color = rgba(Color{1, 1, 1});
+    t.color = rgba(sim::Color{1, 1, 1});
     arr.markers.push_back(t);
   }
   markers_pub_.publish(arr);
 }
 
-}  // namespace drs
+}  // namespace drs::node

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   ros::AsyncSpinner spinner(1);
   spinner.start();
   try {
-    drs::TrainerNode node(nh, pnh, drs::TrainerParams::fromParams(pnh));
+    drs::node::TrainerNode node(nh, pnh, drs::node::TrainerParams::fromParams(pnh));
     const int rc = node.run();
     ros::shutdown();
     return rc;

@@ -19,7 +19,7 @@
 #include "dr_strategy/node/conversions.hpp"
 #include "dr_strategy/node/params.hpp"
 
-namespace drs {
+namespace drs::node {
 
 namespace fs = std::filesystem;
 
@@ -281,4 +281,4 @@ int TrainerNode::run() {
   return 0;
 }
 
-}  // namespace drs
+}  // namespace drs::node

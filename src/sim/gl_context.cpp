@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace drs {
+namespace drs::sim {
 
 namespace {
 thread_local void* g_current = nullptr;
@@ -41,4 +41,4 @@ void GlContext::makeCurrent() {
   g_current = ctx_;
 }
 
-}  // namespace drs
+}  // namespace drs::sim

@@ -8,7 +8,7 @@
 #include "dr_strategy/sim/primitive_renderer.hpp"
 #include "kitchen_physics.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 namespace {
 
@@ -430,4 +430,4 @@ Image KitchenEnv::renderState(const WorldState& s) {
   return view_->render(items);
 }
 
-}  // namespace drs
+}  // namespace drs::sim

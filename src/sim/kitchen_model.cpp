@@ -14,7 +14,7 @@
 
 #include "dr_strategy/core/error.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 namespace {
 
@@ -379,4 +379,4 @@ IkResult ArmKinematics::solve(const Eigen::Isometry3d& target, const Eigen::Vect
   return r;
 }
 
-}  // namespace drs
+}  // namespace drs::sim

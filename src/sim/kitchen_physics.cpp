@@ -5,7 +5,7 @@
 #include "dr_strategy/core/error.hpp"
 #include "physics.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 namespace {
 
@@ -340,4 +340,4 @@ bool UrdfPhysics::finite() const {
   return true;
 }
 
-}  // namespace drs
+}  // namespace drs::sim

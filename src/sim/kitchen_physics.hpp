@@ -11,7 +11,7 @@
 
 #include "dr_strategy/sim/kitchen_model.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 /// Physical parameters of the whole scene.
 struct PhysicsOptions {
@@ -94,4 +94,4 @@ class UrdfPhysics {
   unsigned long rng_ = 0;
 };
 
-}  // namespace drs
+}  // namespace drs::sim

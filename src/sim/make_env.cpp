@@ -8,7 +8,7 @@
 #include "dr_strategy/sim/envs.hpp"
 #include "dr_strategy/sim/kitchen_env.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 namespace fs = std::filesystem;
 
@@ -45,4 +45,4 @@ std::unique_ptr<Env> makeEnv(const std::string& name_or_path, const EnvOptions& 
   }
 }
 
-}  // namespace drs
+}  // namespace drs::sim

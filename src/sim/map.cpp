@@ -5,7 +5,7 @@
 
 #include "dr_strategy/sim/renderer.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 namespace {
 SceneBox marker(double x, double y, double r, Color c) {
@@ -42,4 +42,4 @@ WorldMap renderMap(const WorldSpec& spec, int long_side, bool markers) {
   return m;
 }
 
-}  // namespace drs
+}  // namespace drs::sim

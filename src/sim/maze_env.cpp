@@ -6,7 +6,7 @@
 #include "dr_strategy/sim/renderer.hpp"
 #include "physics.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 MazeEnv::MazeEnv(WorldSpec spec, int image_size) : WorldEnv(std::move(spec), image_size) {
   if (spec_.type != WorldType::Maze) throw InvalidInput(spec_.file + ": not a maze world");
@@ -56,4 +56,4 @@ Image MazeEnv::renderState(const WorldState& s) {
                                 spec_.maze.fov_deg);
 }
 
-}  // namespace drs
+}  // namespace drs::sim

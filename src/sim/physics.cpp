@@ -2,7 +2,7 @@
 
 #include <mutex>
 
-namespace drs {
+namespace drs::sim {
 
 void ensureOdeInit() {
   static std::once_flag once;
@@ -114,4 +114,4 @@ void OdeBall::velocity(double& vx, double& vy) const {
   vy = v[1];
 }
 
-}  // namespace drs
+}  // namespace drs::sim

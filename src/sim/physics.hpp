@@ -6,7 +6,7 @@
 
 #include "dr_strategy/sim/world_spec.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 /// Initialises ODE once per process (thread-safe, idempotent).
 void ensureOdeInit();
@@ -60,4 +60,4 @@ class OdeBall {
   dJointGroupID contacts_ = nullptr;
 };
 
-}  // namespace drs
+}  // namespace drs::sim

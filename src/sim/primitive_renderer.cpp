@@ -7,7 +7,7 @@
 
 #include "dr_strategy/sim/gl_context.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 namespace {
 
@@ -180,4 +180,4 @@ Image PrimitiveRenderer::render(const std::vector<Item>& items) {
   return img;
 }
 
-}  // namespace drs
+}  // namespace drs::sim

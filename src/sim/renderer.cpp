@@ -9,7 +9,7 @@
 
 #include "dr_strategy/sim/gl_context.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 namespace {
 
@@ -176,4 +176,4 @@ Image Renderer::readImage() {
   return img;
 }
 
-}  // namespace drs
+}  // namespace drs::sim

@@ -6,7 +6,7 @@
 #include "dr_strategy/sim/renderer.hpp"
 #include "physics.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 RoomsEnv::RoomsEnv(WorldSpec spec, int image_size) : WorldEnv(std::move(spec), image_size) {
   if (spec_.type != WorldType::Rooms) throw InvalidInput(spec_.file + ": not a rooms world");
@@ -49,4 +49,4 @@ Image RoomsEnv::renderState(const WorldState& s) {
   return renderer_->topDown(s.pose.x, s.pose.y, h, h, &m, up);
 }
 
-}  // namespace drs
+}  // namespace drs::sim

@@ -7,7 +7,7 @@
 #include "dr_strategy/sim/renderer.hpp"  // the destructor of WorldEnv's renderer
 #include "physics.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 WorldEnv::WorldEnv(WorldSpec spec, int image_size) : spec_(std::move(spec)), image_size_(image_size) {
   if (image_size < 8 || image_size > 1024)
@@ -93,4 +93,4 @@ Observation WorldEnv::step(const std::vector<float>& action) {
   return observe(first, last);
 }
 
-}  // namespace drs
+}  // namespace drs::sim

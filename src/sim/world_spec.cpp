@@ -8,7 +8,7 @@
 #include "dr_strategy/core/yaml_checks.hpp"
 #include "dr_strategy/core/yaml_util.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 namespace {
 
@@ -522,4 +522,4 @@ bool isFree(const WorldSpec& w, double x, double y, double radius) {
   return true;
 }
 
-}  // namespace drs
+}  // namespace drs::sim

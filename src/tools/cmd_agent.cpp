@@ -61,9 +61,9 @@ int cmdEval(const std::vector<std::string>& argv) {
     YamlField st = YamlField::loadFile(run + "/state.yaml");
     world = st["world"].as<std::string>();
   }
-  EnvOptions eo;
+  sim::EnvOptions eo;
   eo.image_size = ag->imageSize();
-  auto env = makeEnv(world, eo);
+  auto env = sim::makeEnv(world, eo);
   std::string starts = startsText(eval.near_radius);  // eval/ or eval_near_3/
   std::replace(starts.begin(), starts.end(), ':', '_');
   const std::string dflt = run + (eval.near_radius > 0 ? "/eval_" + starts : "/eval");

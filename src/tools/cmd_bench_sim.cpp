@@ -11,10 +11,10 @@ namespace drs {
 
 int cmdBenchSim(const std::vector<std::string>& argv) {
   const tool::Args args(argv, {"world", "steps", "size", "seed"});
-  EnvOptions opt;
+  sim::EnvOptions opt;
   opt.image_size = static_cast<int>(args.integer("size", 64));
   const long long steps = args.integer("steps", 20000);
-  auto env = makeEnv(args.str("world"), opt);
+  auto env = sim::makeEnv(args.str("world"), opt);
   std::mt19937 rng(static_cast<unsigned>(args.integer("seed", 0)));
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   std::vector<float> a(env->actionDim());

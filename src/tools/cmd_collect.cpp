@@ -17,14 +17,14 @@
 namespace drs {
 
 
-void writeVisited(const WorldEnv& env, const std::vector<Pose2>& visited, const std::string& dir) {
-  WorldMap map = renderMap(env.spec(), 768, true);
+void writeVisited(const sim::WorldEnv& env, const std::vector<Pose2>& visited, const std::string& dir) {
+  sim::WorldMap map = sim::renderMap(env.spec(), 768, true);
   const std::uint8_t ink[3] = {10, 10, 10};
   for (const auto& p : visited) drawDisc(map.image, map.px(p.x), map.py(p.y), 1.0, ink);
   const std::string path = (std::filesystem::path(dir) / "visited.png").string();
   savePng(map.image, path);
   std::ostringstream rooms;
-  if (env.spec().type == WorldType::Rooms) {
+  if (env.spec().type == sim::WorldType::Rooms) {
     const auto& r = env.spec().rooms;
     std::vector<std::uint64_t> count(static_cast<std::size_t>(r.rows * r.cols), 0);
     for (const auto& p : visited) {
@@ -55,12 +55,12 @@ int cmdCollect(const std::vector<std::string>& args) {
   const long long steps = a.integer("steps", -1);
   if (steps < 1) a.fail("--steps: expected a positive integer");
   const std::string out_dir = a.str("out");
-  EnvOptions eo;
+  sim::EnvOptions eo;
   eo.image_size = static_cast<int>(a.integer("image-size", 64));
   const auto seed = static_cast<std::uint64_t>(a.integer("seed", 0));
   const int repeat = static_cast<int>(a.integer("repeat", 1));
   if (repeat < 1) a.fail("--repeat: expected >= 1");
-  auto env = makeEnv(world, eo);
+  auto env = sim::makeEnv(world, eo);
 
   ReplayConfig rc;
   rc.image_size = env->imageSize();
@@ -97,7 +97,7 @@ int cmdCollect(const std::vector<std::string>& args) {
   rb.flush();
   progress.update(static_cast<std::uint64_t>(steps), "", true);
   std::cout << "wrote " << steps << " steps of " << env->name() << " to " << out_dir << std::endl;
-  if (auto* w = dynamic_cast<WorldEnv*>(env.get()); w && w->spec().type != WorldType::Kitchen)
+  if (auto* w = dynamic_cast<sim::WorldEnv*>(env.get()); w && w->spec().type != sim::WorldType::Kitchen)
     writeVisited(*w, visited, out_dir);
   return 0;
 }

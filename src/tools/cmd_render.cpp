@@ -17,10 +17,10 @@ namespace drs {
 int cmdRender(const std::vector<std::string>& argv) {
   const tool::Args args(argv, {"world", "out", "size", "map-size"});
   const std::string out = args.str("out");
-  EnvOptions opt;
+  sim::EnvOptions opt;
   opt.image_size = static_cast<int>(args.integer("size", 64));
-  auto env = makeEnv(args.str("world"), opt);
-  auto* wenv = dynamic_cast<WorldEnv*>(env.get());
+  auto env = sim::makeEnv(args.str("world"), opt);
+  auto* wenv = dynamic_cast<sim::WorldEnv*>(env.get());
   std::filesystem::create_directories(out);
 
   std::vector<Image> sheet;
@@ -39,12 +39,12 @@ int cmdRender(const std::vector<std::string>& argv) {
   // Full top-down map with the start (green) and goals (red) marked; the kitchen has no map:
   // its third-person view at map size stands in.
   Image map_image;
-  if (wenv->spec().type == WorldType::Kitchen) {
-    EnvOptions big;
+  if (wenv->spec().type == sim::WorldType::Kitchen) {
+    sim::EnvOptions big;
     big.image_size = static_cast<int>(std::min<long long>(1024, args.integer("map-size", 1024)));
-    map_image = makeEnv(args.str("world"), big)->reset(0).image;
+    map_image = sim::makeEnv(args.str("world"), big)->reset(0).image;
   } else {
-    map_image = renderMap(wenv->spec(), static_cast<int>(args.integer("map-size", 1024))).image;
+    map_image = sim::renderMap(wenv->spec(), static_cast<int>(args.integer("map-size", 1024))).image;
   }
   savePng(map_image, out + "/map.png");
   const int pw = map_image.width, ph = map_image.height;

@@ -77,8 +77,8 @@ int cmdReplay(const std::vector<std::string>& argv) {
             << " max_move=" << max_move << std::endl;
   if (args.has("world")) {  // where the steps were: the explorer's coverage
     if (rc.state_dim < 2) throw DataError(dir + ": the replay keeps no poses (state_dim " + std::to_string(rc.state_dim) + ")");
-    auto env = makeEnv(args.str("world"), EnvOptions{});
-    auto* world = dynamic_cast<WorldEnv*>(env.get());
+    auto env = sim::makeEnv(args.str("world"), sim::EnvOptions{});
+    auto* world = dynamic_cast<sim::WorldEnv*>(env.get());
     if (!world) args.fail("--world " + args.str("world") + " has no map (rooms and mazes do)");
     std::vector<Pose2> visited;
     for (std::uint64_t g = rb.begin(); g < rb.end(); ++g) {

@@ -6,11 +6,13 @@
 
 namespace drs {
 
+namespace sim {
 class WorldEnv;
+}
 struct Pose2;
 /// Writes DIR/visited.png, the world's map with a dot per visited position, and prints the path
 /// and, for rooms, the steps per room and the rooms reached (drs collect, drs replay --world).
-void writeVisited(const WorldEnv& env, const std::vector<Pose2>& visited, const std::string& dir);
+void writeVisited(const sim::WorldEnv& env, const std::vector<Pose2>& visited, const std::string& dir);
 
 // core + sim
 /// drs render --world W --out DIR [--size 64] [--map-size 1024]

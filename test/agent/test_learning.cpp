@@ -23,6 +23,7 @@
 #include "dr_strategy/sim/make_env.hpp"
 
 using namespace drs;
+using namespace drs::sim;
 using namespace drs::agent;
 namespace fs = std::filesystem;
 

@@ -13,6 +13,7 @@
 #include "dr_strategy/node/conversions.hpp"
 
 using namespace drs;
+using namespace drs::node;
 
 namespace {
 

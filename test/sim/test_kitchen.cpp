@@ -12,6 +12,7 @@
 #include "dr_strategy/sim/make_env.hpp"
 
 using namespace drs;
+using namespace drs::sim;
 
 namespace {
 

@@ -8,6 +8,7 @@
 #include "dr_strategy/sim/make_env.hpp"
 
 using namespace drs;
+using namespace drs::sim;
 
 namespace {
 std::unique_ptr<MazeEnv> maze(const std::string& name = "maze_7x7", int size = 64) {

@@ -5,6 +5,7 @@
 #include "dr_strategy/sim/renderer.hpp"
 
 using namespace drs;
+using namespace drs::sim;
 
 namespace {
 SceneBox box(double x0, double y0, double z0, double x1, double y1, double z1, Color c, BoxKind k) {

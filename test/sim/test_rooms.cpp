@@ -10,6 +10,7 @@
 #include "../../src/sim/physics.hpp"
 
 using namespace drs;
+using namespace drs::sim;
 
 namespace {
 std::unique_ptr<RoomsEnv> rooms(const std::string& name = "four_rooms", int size = 64) {

@@ -9,6 +9,7 @@
 #include "dr_strategy/sim/world_spec.hpp"
 
 using namespace drs;
+using namespace drs::sim;
 
 namespace {
 std::string readWorld(const std::string& name) {

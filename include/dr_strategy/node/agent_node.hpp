@@ -21,7 +21,7 @@
 #include "dr_strategy/node/agent_viz.hpp"
 #include "dr_strategy/node/ros_env.hpp"
 
-namespace drs {
+namespace drs::node {
 
 /// The node's parameters as a plain struct (read from ~ params by fromParams).
 struct AgentNodeParams {
@@ -115,4 +115,4 @@ class AgentNode {
 };
 
 
-}  // namespace drs
+}  // namespace drs::node

@@ -18,7 +18,7 @@
 
 #include "dr_strategy/core/types.hpp"
 
-namespace drs {
+namespace drs::node {
 
 /// Where the agent has been: the poses assigned to each landmark (the markers sit at their mean)
 /// and the last poses of the trajectory.
@@ -104,4 +104,4 @@ class AgentVizPublishers {
   std::string frame_, node_name_;
 };
 
-}  // namespace drs
+}  // namespace drs::node

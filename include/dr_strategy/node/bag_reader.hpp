@@ -7,7 +7,7 @@
 
 #include "dr_strategy/Experience.h"
 
-namespace drs {
+namespace drs::node {
 
 /// What reading one bag found.
 struct BagReadReport {
@@ -30,4 +30,4 @@ using ExperienceFn = std::function<void(const dr_strategy::Experience&, const st
 /// reported, not thrown.
 BagReadReport readExperienceBag(const std::string& path, const std::string& topic, const ExperienceFn& fn);
 
-}  // namespace drs
+}  // namespace drs::node

@@ -10,7 +10,7 @@
 #include "dr_strategy/Observation.h"
 #include "dr_strategy/core/types.hpp"
 
-namespace drs {
+namespace drs::node {
 
 /// Largest image (width x height) fromImageMsg accepts: 4096 x 4096. Larger ones are refused
 /// before anything is allocated.
@@ -35,4 +35,4 @@ dr_strategy::Observation toObservationMsg(const Observation& o, const std_msgs::
 dr_strategy::Experience toExperienceMsg(const Observation& o, const std::vector<float>& action, std::uint64_t frame,
                                         const std::string& world, const std_msgs::Header& header);
 
-}  // namespace drs
+}  // namespace drs::node

@@ -5,7 +5,7 @@
 
 #include <ros/node_handle.h>
 
-namespace drs {
+namespace drs::node {
 
 /// The list param `name` of `pnh`: a YAML list of strings, or one string of whitespace-separated
 /// words (convenient from launch files); empty if unset.
@@ -21,4 +21,4 @@ void shutdownNodes(const std::vector<std::string>& names, const std::string& rea
 /// ends by itself, and this does nothing. For ~end_launch.
 void endLaunch();
 
-}  // namespace drs
+}  // namespace drs::node

@@ -9,7 +9,7 @@
 
 #include "dr_strategy/core/env.hpp"
 
-namespace drs {
+namespace drs::node {
 
 /// Where the simulator is and how to talk to it.
 struct RosEnvParams {
@@ -67,4 +67,4 @@ class RosEnv : public Env {
   WorldState state_;
 };
 
-}  // namespace drs
+}  // namespace drs::node

@@ -15,7 +15,7 @@
 #include "dr_strategy/Step.h"
 #include "dr_strategy/core/env.hpp"
 
-namespace drs {
+namespace drs::node {
 
 /// The node's parameters as a plain struct (read from ~ params by fromParams).
 struct SimulatorParams {
@@ -73,4 +73,4 @@ class SimulatorNode {
   bool camera_looks_down_ = false;
 };
 
-}  // namespace drs
+}  // namespace drs::node

@@ -18,7 +18,7 @@
 #include "dr_strategy/agent/run_dir.hpp"
 #include "dr_strategy/core/replay.hpp"
 
-namespace drs {
+namespace drs::node {
 
 /// The node's parameters as a plain struct (read from ~ params by fromParams).
 struct TrainerParams {
@@ -96,4 +96,4 @@ class TrainerNode {
   std::int64_t updates_at_diag_ = 0;
 };
 
-}  // namespace drs
+}  // namespace drs::node

@@ -7,7 +7,7 @@
 #include "dr_strategy/core/env.hpp"
 #include "dr_strategy/sim/world_spec.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 class Renderer;
 class OdeWalls;
@@ -103,4 +103,4 @@ class MazeEnv : public WorldEnv {
   std::unique_ptr<OdeBall> ball_;
 };
 
-}  // namespace drs
+}  // namespace drs::sim

@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace drs {
+namespace drs::sim {
 
 /// An offscreen OpenGL (compatibility profile) context rendering into its own RGBA buffer,
 /// rows top first. Not copyable. Throws std::runtime_error if OSMesa cannot make a context.
@@ -28,4 +28,4 @@ class GlContext {
   std::vector<std::uint8_t> buffer_;
 };
 
-}  // namespace drs
+}  // namespace drs::sim

@@ -11,7 +11,7 @@
 #include "dr_strategy/sim/envs.hpp"
 #include "dr_strategy/sim/kitchen_model.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 class UrdfPhysics;
 class PrimitiveRenderer;
@@ -100,4 +100,4 @@ class KitchenEnv : public WorldEnv {
   Eigen::Isometry3d command_ = Eigen::Isometry3d::Identity();
 };
 
-}  // namespace drs
+}  // namespace drs::sim

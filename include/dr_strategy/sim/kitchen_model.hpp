@@ -10,7 +10,7 @@
 
 #include "dr_strategy/sim/world_spec.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 /// Primitive shapes (meshes are refused).
 enum class ShapeType { Box, Cylinder, Sphere };
@@ -149,4 +149,4 @@ class ArmKinematics {
 /// Pose error (position, rotation vector) of `target` relative to `current`, in the world frame.
 Eigen::Matrix<double, 6, 1> poseError(const Eigen::Isometry3d& current, const Eigen::Isometry3d& target);
 
-}  // namespace drs
+}  // namespace drs::sim

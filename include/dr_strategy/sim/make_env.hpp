@@ -5,7 +5,7 @@
 
 #include "dr_strategy/core/env.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 /// Options that are not part of the world file.
 struct EnvOptions {
@@ -19,4 +19,4 @@ std::string resolveWorldPath(const std::string& name_or_path);
 /// Loads the world and makes its Env (rooms, maze or kitchen by the file's `type`).
 std::unique_ptr<Env> makeEnv(const std::string& name_or_path, const EnvOptions& options = {});
 
-}  // namespace drs
+}  // namespace drs::sim

@@ -3,7 +3,7 @@
 #include "dr_strategy/core/types.hpp"
 #include "dr_strategy/sim/world_spec.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 /// A rendered map and the transform from world coordinates to its pixels.
 struct WorldMap {
@@ -20,4 +20,4 @@ struct WorldMap {
 /// (green) and the goals (red) marked if `markers`.
 WorldMap renderMap(const WorldSpec& spec, int long_side, bool markers = true);
 
-}  // namespace drs
+}  // namespace drs::sim

@@ -10,7 +10,7 @@
 #include "dr_strategy/core/types.hpp"
 #include "dr_strategy/sim/kitchen_model.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 class GlContext;
 
@@ -49,4 +49,4 @@ class PrimitiveRenderer {
   double fov_deg_ = 45.0;
 };
 
-}  // namespace drs
+}  // namespace drs::sim

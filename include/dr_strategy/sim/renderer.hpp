@@ -7,7 +7,7 @@
 #include "dr_strategy/core/types.hpp"
 #include "dr_strategy/sim/world_spec.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 class GlContext;
 
@@ -55,4 +55,4 @@ class Renderer {
   unsigned top_list_ = 0, persp_list_ = 0, texture_ = 0;
 };
 
-}  // namespace drs
+}  // namespace drs::sim

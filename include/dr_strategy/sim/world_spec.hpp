@@ -9,7 +9,7 @@
 
 #include "dr_strategy/core/types.hpp"
 
-namespace drs {
+namespace drs::sim {
 
 /// An RGB colour with components in [0, 1].
 struct Color {
@@ -189,4 +189,4 @@ bool isFree(const WorldSpec& spec, double x, double y, double radius);
 /// Axis-aligned bounds of the world: {xmin, ymin, xmax, ymax}.
 std::array<double, 4> worldBounds(const WorldSpec& spec);
 
-}  // namespace drs
+}  // namespace drs::sim
