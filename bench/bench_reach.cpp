@@ -42,8 +42,8 @@ struct Result {
 
 // `steps` steps of goal reaching in windows of 500 (each a reachGoal, so that the highway/achiever
 // switch happens in each); the trace times the agent's acts and the env's steps.
-Result runGoal(drs::agent::Agent& ag, drs::Env& env, const drs::Image& goal, int steps) {
-  drs::Observation obs = env.reset(0);
+Result runGoal(drs::agent::Agent& ag, drs::core::Env& env, const drs::core::Image& goal, int steps) {
+  drs::core::Observation obs = env.reset(0);
   std::vector<double> act, stp;
   auto t0 = Clock::now();
   for (int done = 0; done < steps;) {
@@ -67,7 +67,7 @@ Result runGoal(drs::agent::Agent& ag, drs::Env& env, const drs::Image& goal, int
 }  // namespace
 
 int main(int argc, char** argv) {
-  drs::preferPassiveOpenMp(argv);
+  drs::core::preferPassiveOpenMp(argv);
   std::string preset = "cpu", world = "four_rooms", make_run, trace;
   int steps = 2000, threads = 1;
   bool use_ros = false, service = false;
@@ -124,12 +124,12 @@ int main(int argc, char** argv) {
     drs::agent::Agent ag(run, cfg);
     if (!make_run.empty()) {
       std::filesystem::create_directories(make_run);
-      drs::atomicWriteText(make_run + "/config.yaml", ag.configText());
+      drs::core::atomicWriteText(make_run + "/config.yaml", ag.configText());
       ag.save(make_run + "/checkpoint.pt");
       std::printf("wrote an untrained %s agent for %s to %s\n", preset.c_str(), world.c_str(), make_run.c_str());
       return 0;
     }
-    const drs::Image goal = env->renderState(env->goals().back().state);
+    const drs::core::Image goal = env->renderState(env->goals().back().state);
     runGoal(ag, *env, goal, 50);  // warm-up
     if (!trace.empty()) {
       torch::autograd::profiler::RecordProfile guard(trace);

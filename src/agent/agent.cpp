@@ -125,7 +125,7 @@ struct Agent::Impl {
 
   Impl(const learn::RunConfig& r, const AgentConfig& c) : run(r), cfg(c), strategy(c) {
     if (run.world_model.encoder.frames != 1)
-      throw ConfigError(run.name + ": world_model.encoder.frames",
+      throw core::ConfigError(run.name + ": world_model.encoder.frames",
                         "the agent encodes one frame at a time (goal images, acting); frames " +
                             std::to_string(run.world_model.encoder.frames) +
                             " is a world-model experiment for drs train-wm and drs fidelity");
@@ -187,7 +187,7 @@ struct Agent::Impl {
     return torch::tensor(all, torch::kInt64).to(device);
   }
 
-  Metrics update(const ReplayBuffer& replay, UpdateScope scope) {
+  Metrics update(const core::ReplayBuffer& replay, UpdateScope scope) {
     Metrics m;
     auto clock = std::chrono::steady_clock::now();
     auto lap = [&](const char* name) {  // wall time per phase, reported as time/<phase>
@@ -314,14 +314,14 @@ struct Agent::Impl {
 
   // --- acting ---
 
-  torch::Tensor encodeImage(const Image& img) {
-    if (img.empty()) throw InvalidInput("image is empty");
-    Image x = resize(img, S, S);
+  torch::Tensor encodeImage(const core::Image& img) {
+    if (img.empty()) throw core::InvalidInput("image is empty");
+    core::Image x = core::resize(img, S, S);
     auto t = torch::from_blob(const_cast<std::uint8_t*>(x.data.data()), {1, 1, S, S, 3}, torch::kUInt8).clone().to(device);
     return wm->model()->encode(t).reshape({1, E});
   }
 
-  std::vector<float> act(const Image& obs, bool is_first, bool sample, double yaw) {
+  std::vector<float> act(const core::Image& obs, bool is_first, bool sample, double yaw) {
     torch::NoGradGuard ng;
     auto embed = encodeImage(obs);
     if (!has_latent) {
@@ -354,12 +354,12 @@ struct Agent::Impl {
       in.arrived = [&](int l) { return here == targetNode(l); };
     }
     std::int64_t lexa_goal = -1;
-    const Phase phase = strategy.next(in, rng, lexa_goal);
+    const core::Phase phase = strategy.next(in, rng, lexa_goal);
     if (lexa_goal >= 0) goal_cond = recent_goals[lexa_goal].unsqueeze(0);
     if (strategy.goalMode()) strategy.info().goal_distance = achiever->goalDistance(*wm->model(), feat, goal_embed);
     torch::Tensor action;
     switch (phase) {
-      case Phase::Highway:
+      case core::Phase::Highway:
         if (routed) {
           const int l = strategy.info().landmark, to = targetNode(l);
           strategy.info().route_node = here;
@@ -373,11 +373,11 @@ struct Agent::Impl {
           action = highway->act(feat, strategy.info().landmark, sample);
         }
         break;
-      case Phase::Achiever:
+      case core::Phase::Achiever:
         action = achiever->plans() && strategy.goalMode() ? achiever->plan(rssm(), latent, goal_deter)
                                                           : achiever->act(feat, goal_cond, sample);
         break;
-      case Phase::Explorer: action = explorer->act(feat, sample); break;
+      case core::Phase::Explorer: action = explorer->act(feat, sample); break;
     }
     if (!strategy.goalMode() && cfg.strategy.explore_noise > 0)
       action = (action + cfg.strategy.explore_noise * torch::randn_like(action)).clamp(-1, 1);
@@ -391,7 +391,7 @@ struct Agent::Impl {
 
   // agent.strategy.unstick: after `unstick` steps in a row whose image equals the one before
   // (mean absolute difference below one grey level), one uniform random action for unstick_steps.
-  torch::Tensor unstick(const Image& obs, bool is_first, const torch::Tensor& action) {
+  torch::Tensor unstick(const core::Image& obs, bool is_first, const torch::Tensor& action) {
     bool same = !is_first && obs.data.size() == last_obs.size();
     if (same) {
       std::uint64_t diff = 0;
@@ -415,7 +415,7 @@ struct Agent::Impl {
     return recover_action;
   }
 
-  void beginGoal(const Image& goal, bool achiever_only) {
+  void beginGoal(const core::Image& goal, bool achiever_only) {
     torch::NoGradGuard ng;
     goal_embed = encodeImage(goal);
     lm_deters = landmarks->landmarkDeters();
@@ -429,16 +429,16 @@ struct Agent::Impl {
     goal_node = -1;
     if (cfg.route.mode == "graph") {
       if (routes.empty())
-        throw InvalidInput("agent.route.mode graph: no route graph yet (Agent::buildRoutes from the run's replay)");
+        throw core::InvalidInput("agent.route.mode graph: no route graph yet (Agent::buildRoutes from the run's replay)");
       goal_node = routes.node(cpuRow(s.deter[0]).data_ptr<float>());
     }
   }
 
-  void buildRoutes(const ReplayBuffer& replay, std::ostream& out) {
+  void buildRoutes(const core::ReplayBuffer& replay, std::ostream& out) {
     if (cfg.route.mode != "graph") return;
     torch::NoGradGuard ng;
     const int T = run.world_model.length, B = cfg.route.sequences;
-    if (replay.windows(T) == 0) throw DataError("agent.route: the replay holds no window of " + std::to_string(T) + " steps");
+    if (replay.windows(T) == 0) throw core::DataError("agent.route: the replay holds no window of " + std::to_string(T) + " steps");
     // Not the training streams (the replay draw's nor torch's): routes leave learning as it was.
     std::mt19937_64 r(run.seed * 104729 + 3);
     learn::GeneratorScope own(run.seed * 104729 + 5);
@@ -489,7 +489,7 @@ struct Agent::Impl {
     if (!diff.empty()) {
       std::string msg = "world model was made with another architecture (checkpoint vs agent):";
       for (const auto& d : diff) msg += "\n  " + d;
-      throw ConfigError(path, msg);
+      throw core::ConfigError(path, msg);
     }
     learn::CheckpointReader r(path);
     r.module("world_model", *wm->model());
@@ -500,8 +500,8 @@ struct Agent::Impl {
   void load(const std::string& path, bool keep_random) {
     const std::mt19937_64 own_rng = rng, own_wm_rng = wm->rng();
     learn::CheckpointReader r(path);
-    if (r.text("format") != kFormat) throw DataError(path + ": not a dr_strategy agent checkpoint");
-    YamlField stored = YamlField::parse(r.text("config"), path + " (stored config)");
+    if (r.text("format") != kFormat) throw core::DataError(path + ": not a dr_strategy agent checkpoint");
+    core::YamlField stored = core::YamlField::parse(r.text("config"), path + " (stored config)");
     learn::moveRenamedFields(stored.node(), path + " (stored config)", nullptr);  // older checkpoints
     auto diff = learn::architectureDiff(learn::parseWorldModel(stored["world_model"]), run.world_model);
     auto adiff = agentArchitectureDiff(parseAgent(stored["agent"]), cfg);
@@ -509,7 +509,7 @@ struct Agent::Impl {
     if (!diff.empty()) {
       std::string msg = "checkpoint was made with another architecture (checkpoint vs current):";
       for (const auto& d : diff) msg += "\n  " + d;
-      throw ConfigError(path, msg);
+      throw core::ConfigError(path, msg);
     }
     r.module("world_model", *wm->model());
     r.optimizer("world_model", wm->optimizer());
@@ -535,7 +535,7 @@ struct Agent::Impl {
 Agent::Agent(const learn::RunConfig& run, const AgentConfig& cfg) : impl_(std::make_unique<Impl>(run, cfg)) {}
 Agent::~Agent() = default;
 
-Metrics Agent::update(const ReplayBuffer& replay, UpdateScope scope) {
+Metrics Agent::update(const core::ReplayBuffer& replay, UpdateScope scope) {
   if (impl_->trace_path.empty()) return impl_->update(replay, scope);
   std::string path;
   std::swap(path, impl_->trace_path);
@@ -548,26 +548,26 @@ std::int64_t Agent::updates() const { return impl_->updates; }
 
 void Agent::beginExplore() { impl_->strategy.beginExplore(); }
 
-void Agent::beginGoal(const Image& goal, bool achiever_only) { impl_->beginGoal(goal, achiever_only); }
-void Agent::buildRoutes(const ReplayBuffer& replay, std::ostream& out) { impl_->buildRoutes(replay, out); }
+void Agent::beginGoal(const core::Image& goal, bool achiever_only) { impl_->beginGoal(goal, achiever_only); }
+void Agent::buildRoutes(const core::ReplayBuffer& replay, std::ostream& out) { impl_->buildRoutes(replay, out); }
 bool Agent::needsRoutes() const { return impl_->cfg.route.mode == "graph"; }
 
-std::vector<float> Agent::act(const Image& obs, bool is_first, bool sample, double yaw) {
+std::vector<float> Agent::act(const core::Image& obs, bool is_first, bool sample, double yaw) {
   return impl_->act(obs, is_first, sample, yaw);
 }
 
 const ActInfo& Agent::info() const { return impl_->strategy.info(); }
 std::vector<double> Agent::curiosity() const { return impl_->strategy.curiosity(); }
 
-std::vector<Image> Agent::landmarkImages() {
+std::vector<core::Image> Agent::landmarkImages() {
   torch::NoGradGuard ng;
   auto& I = *impl_;
   RssmState st = I.rssm().priorFromDeter(I.landmarks->landmarkDeters(), false);
   auto img = I.wm->model()->decode(I.rssm().feat(st));  // [N, 3, S, S] in [-0.5, 0.5]
   auto u8 = ((img + 0.5).clamp(0, 1) * 255).round().to(torch::kUInt8).permute({0, 2, 3, 1}).contiguous().to(torch::kCPU);
-  std::vector<Image> out;
+  std::vector<core::Image> out;
   for (int i = 0; i < I.N; ++i) {
-    Image x(I.S, I.S);
+    core::Image x(I.S, I.S);
     std::memcpy(x.data.data(), u8[i].data_ptr<std::uint8_t>(), x.data.size());
     out.push_back(std::move(x));
   }

@@ -28,13 +28,13 @@ struct Keys {
 };
 
 struct Reader {
-  const YamlField& f;
+  const core::YamlField& f;
   template <typename T>
   void any(const char* k, T& v) {
     if (f.has(k)) v = f[k].as<T>();
   }
   void pos(const char* k, int& v) {
-    if (f.has(k)) v = positiveInt(f[k]);
+    if (f.has(k)) v = core::positiveInt(f[k]);
   }
   void nonNeg(const char* k, int& v) {
     if (!f.has(k)) return;
@@ -209,7 +209,7 @@ void fields(V& v, AgentConfig& c) {
 template <typename S>
 void Reader::section(const char* k, S& s) {
   if (!f.has(k)) return;
-  YamlField g = f[k];
+  core::YamlField g = f[k];
   Keys keys;
   fields(keys, s);
   g.onlyKeys(keys.names);
@@ -226,7 +226,7 @@ void Writer::section(const char* k, S& s) {
 
 }  // namespace
 
-AgentConfig parseAgent(const YamlField& f) {
+AgentConfig parseAgent(const core::YamlField& f) {
   AgentConfig c;
   Keys keys;
   fields(keys, c);
@@ -261,7 +261,7 @@ void applyKind(AgentConfig& c, const std::string& kind) {
   } else if (kind == "no_focused") {
     c.achiever.focused = false;
   } else {
-    throw ConfigError("agent.kind", "unknown agent '" + kind +
+    throw core::ConfigError("agent.kind", "unknown agent '" + kind +
                                         "' (known: drstrategy, lexa, lexa_explore, no_strategic_explore, "
                                         "no_strategic_achieve, no_focused)");
   }

@@ -16,12 +16,12 @@ std::string num(double v) {
 }
 }  // namespace
 
-GoalTrace reachGoal(Env& env, Agent& agent, const GoalTarget& goal, const Observation& start,
+GoalTrace reachGoal(core::Env& env, Agent& agent, const GoalTarget& goal, const core::Observation& start,
                     const GoalLimits& limits, const GoalObserver& observer) {
   const int max_steps = limits.max_steps > 0 ? limits.max_steps : env.goalStepLimit();
   GoalTrace tr;
   agent.beginGoal(goal.image, limits.achiever_only);
-  Observation obs = start;
+  core::Observation obs = start;
   tr.states.push_back(obs.state);
   tr.phases.push_back(agent.info().phase);
   bool first = true;
@@ -70,7 +70,7 @@ GoalTrace reachGoal(Env& env, Agent& agent, const GoalTarget& goal, const Observ
 }
 
 void HighwayArrivals::observe(const ActInfo& info) {
-  if (prev_ == Phase::Highway && info.phase != Phase::Highway) {
+  if (prev_ == core::Phase::Highway && info.phase != core::Phase::Highway) {
     ++picks;
     arrivals += info.highway_arrived;
   }

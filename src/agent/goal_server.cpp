@@ -6,7 +6,7 @@ namespace {
 constexpr const char* kBusy = "busy: another goal is running (a second service goal is refused; the action preempts)";
 }  // namespace
 
-GoalServer::GoalServer(Env& env, Agent& agent, Observe observe, Loader load)
+GoalServer::GoalServer(core::Env& env, Agent& agent, Observe observe, Loader load)
     : env_(env), agent_(agent), observe_(std::move(observe)), load_(std::move(load)) {}
 
 ServeResult GoalServer::serve(GoalCaller caller, const GoalTarget& goal, const GoalLimits& limits,

@@ -15,7 +15,7 @@ void LandmarkPoses::reset(int n) {
   count_.assign(std::max(0, n), 0);
 }
 
-void LandmarkPoses::add(int landmark, const Pose2& p) {
+void LandmarkPoses::add(int landmark, const core::Pose2& p) {
   if (landmark < 0 || landmark >= size()) return;
   sx_[landmark] += p.x;
   sy_[landmark] += p.y;
@@ -32,9 +32,9 @@ int LandmarkPoses::inUse() const {
   return static_cast<int>(std::count_if(count_.begin(), count_.end(), [](auto c) { return c > 0; }));
 }
 
-Pose2 LandmarkPoses::mean(int l) const {
+core::Pose2 LandmarkPoses::mean(int l) const {
   const double n = static_cast<double>(std::max<std::uint64_t>(1, count_[l]));
-  return Pose2{sx_[l] / n, sy_[l] / n, 0.0};
+  return core::Pose2{sx_[l] / n, sy_[l] / n, 0.0};
 }
 
 void LandmarkPoses::save(const std::string& path) const {
@@ -42,11 +42,11 @@ void LandmarkPoses::save(const std::string& path) const {
   std::vector<double> c(count_.begin(), count_.end());
   e << YAML::BeginMap << YAML::Key << "sum_x" << YAML::Value << YAML::Flow << sx_ << YAML::Key << "sum_y"
     << YAML::Value << YAML::Flow << sy_ << YAML::Key << "count" << YAML::Value << YAML::Flow << c << YAML::EndMap;
-  atomicWriteText(path, std::string(e.c_str()) + "\n");
+  core::atomicWriteText(path, std::string(e.c_str()) + "\n");
 }
 
 LandmarkPoses LandmarkPoses::load(const std::string& path) {
-  YamlField f = YamlField::loadFile(path);
+  core::YamlField f = core::YamlField::loadFile(path);
   const auto x = f["sum_x"].as<std::vector<double>>(), y = f["sum_y"].as<std::vector<double>>();
   const auto c = f["count"].as<std::vector<double>>();
   if (y.size() != x.size()) f["sum_y"].fail("expected " + std::to_string(x.size()) + " values (as sum_x)");

@@ -16,11 +16,11 @@ namespace drs::agent {
 namespace fs = std::filesystem;
 
 int train(const TrainOptions& o, std::ostream& out, TrainHooks hooks) {
-  if (o.out.empty()) throw InvalidInput("train: --out RUN is required");
+  if (o.out.empty()) throw core::InvalidInput("train: --out RUN is required");
   const auto [run, cfg] = runConfigs(o);
   sim::EnvOptions eo;
   eo.image_size = run.world_model.image_size;
-  std::unique_ptr<Env> env = sim::makeEnv(o.world, eo);
+  std::unique_ptr<core::Env> env = sim::makeEnv(o.world, eo);
   const int trials = cfg.train.eval_trials;
   if (!hooks.evaluate) hooks.evaluate = [&](Agent& agent, const std::string& dir) {
     auto eval_env = sim::makeEnv(o.world, eo);
@@ -32,20 +32,20 @@ int train(const TrainOptions& o, std::ostream& out, TrainHooks hooks) {
   return trainOnEnv(o, *env, out, hooks);
 }
 
-EvalReport evaluate(Agent& agent, Env& env, const EvalOptions& o, const std::string& out_dir, std::ostream& out) {
+core::EvalReport evaluate(Agent& agent, core::Env& env, const EvalOptions& o, const std::string& out_dir, std::ostream& out) {
   const int trials = o.trials > 0 ? o.trials : env.goalTrials();
   const bool near = o.near_radius > 0;
   GoalLimits limits;
   limits.max_steps = o.max_steps;
   limits.achiever_only = near;
-  EvalReport rep(env.name(), startsText(o.near_radius));
+  core::EvalReport rep(env.name(), core::startsText(o.near_radius));
   out << "evaluating " << env.goals().size() << " goals x " << trials << " trials, "
       << (o.max_steps > 0 ? o.max_steps : env.goalStepLimit()) << " steps each, from "
-      << (near ? startsText(o.near_radius) + " starts (achiever only)" : "the world's start") << std::endl;
-  for (const Goal& g : env.goals()) {
+      << (near ? core::startsText(o.near_radius) + " starts (achiever only)" : "the world's start") << std::endl;
+  for (const core::Goal& g : env.goals()) {
     GoalTarget target{env.renderState(g.state), g};
     for (int t = 0; t < trials; ++t) {
-      const Observation start = near ? env.resetNear(g, o.near_radius, o.seed + t) : env.reset(o.seed + t);
+      const core::Observation start = near ? env.resetNear(g, o.near_radius, o.seed + t) : env.reset(o.seed + t);
       rep.add(g.name, g.state.pose, reachGoal(env, agent, target, start, limits));
     }
     out << rep.goalLine(rep.goals().size() - 1) << std::flush;
@@ -57,12 +57,12 @@ EvalReport evaluate(Agent& agent, Env& env, const EvalOptions& o, const std::str
     rep.writeJson(out_dir + "/eval.json");
     if (auto* w = dynamic_cast<sim::WorldEnv*>(&env)) {
       sim::WorldMap map = sim::renderMap(w->spec(), 1024);
-      rep.drawTrajectories(map.image, [&](const Pose2& p) { return std::make_pair(map.px(p.x), map.py(p.y)); });
-      savePng(map.image, out_dir + "/map.png");
+      rep.drawTrajectories(map.image, [&](const core::Pose2& p) { return std::make_pair(map.px(p.x), map.py(p.y)); });
+      core::savePng(map.image, out_dir + "/map.png");
     }
-    std::vector<Image> lm = agent.landmarkImages();
-    for (auto& im : lm) im = upscaleNearest(im, std::max(1, 64 / im.width));
-    savePng(tile(lm, 16, 2), out_dir + "/landmarks.png");
+    std::vector<core::Image> lm = agent.landmarkImages();
+    for (auto& im : lm) im = core::upscaleNearest(im, std::max(1, 64 / im.width));
+    core::savePng(core::tile(lm, 16, 2), out_dir + "/landmarks.png");
     out << "  wrote " << out_dir << "/{eval.json, map.png, landmarks.png}\n";
   }
   return rep;

@@ -16,12 +16,12 @@ void RouteGraph::build(const std::vector<float>& deters, const std::vector<std::
                        const RouteConfig& cfg, std::uint64_t seed) {
   const std::int64_t all = static_cast<std::int64_t>(B) * T;
   if (B <= 0 || T <= 0 || D <= 0 || deters.size() != static_cast<std::size_t>(all * D) || first.size() != static_cast<std::size_t>(all))
-    throw InvalidInput("RouteGraph::build: deters must be B*T*D and first B*T values");
+    throw core::InvalidInput("RouteGraph::build: deters must be B*T*D and first B*T values");
   if (cfg.warmup >= T)
-    throw InvalidInput("RouteGraph::build: agent.route.warmup " + std::to_string(cfg.warmup) + " leaves nothing of sequences of " + std::to_string(T));
+    throw core::InvalidInput("RouteGraph::build: agent.route.warmup " + std::to_string(cfg.warmup) + " leaves nothing of sequences of " + std::to_string(T));
   const int W = cfg.warmup, U = T - W;  // steps kept per sequence
   const std::int64_t n = static_cast<std::int64_t>(B) * U;
-  if (n < cfg.nodes) throw InvalidInput("RouteGraph::build: " + std::to_string(n) + " states for " +
+  if (n < cfg.nodes) throw core::InvalidInput("RouteGraph::build: " + std::to_string(n) + " states for " +
                                         std::to_string(cfg.nodes) + " nodes (agent.route.nodes): too few");
   torch::NoGradGuard ng;
   auto x = torch::from_blob(const_cast<float*>(deters.data()), {B, T, D}, torch::kFloat32).slice(1, W).reshape({n, D}).contiguous();

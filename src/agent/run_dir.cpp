@@ -19,7 +19,7 @@ std::pair<learn::RunConfig, AgentConfig> loadConfigs(const std::string& preset,
                                                      const YAML::Node& defaults) {
   learn::RunConfig run = learn::loadRunConfig(preset, overrides, defaults);
   AgentConfig cfg;
-  if (run.root["agent"]) cfg = parseAgent(YamlField(run.root["agent"], run.name, "agent"));
+  if (run.root["agent"]) cfg = parseAgent(core::YamlField(run.root["agent"], run.name, "agent"));
   return {run, cfg};
 }
 
@@ -40,7 +40,7 @@ std::pair<learn::RunConfig, AgentConfig> storedConfigs(const std::string& config
 }
 
 std::pair<learn::RunConfig, AgentConfig> runDirConfigs(const std::string& dir, const RunSpec& spec) {
-  RunDirectory files(dir);
+  core::RunDirectory files(dir);
   if (!dir.empty() && files.resumable()) return storedConfigs(files.configPath(), spec.overrides);
   auto rc = presetConfigs(spec.preset, spec.overrides);
   applyKind(rc.second, spec.kind);
@@ -50,12 +50,12 @@ std::pair<learn::RunConfig, AgentConfig> runDirConfigs(const std::string& dir, c
 
 void buildRunRoutes(Agent& agent, const std::string& run_dir, std::ostream& log) {
   if (!agent.needsRoutes()) return;
-  RunDirectory files(run_dir);
+  core::RunDirectory files(run_dir);
   if (!fs::is_directory(files.replayDir()))
-    throw DataError(run_dir + ": agent.route.mode graph builds its routes from the run's replay, and " +
+    throw core::DataError(run_dir + ": agent.route.mode graph builds its routes from the run's replay, and " +
                     files.replayDir() + " is missing");
   learn::RunConfig run = storedConfigs(files.configPath()).first;
-  ReplayBuffer replay = learn::loadReplayData(run, files.replayDir(), log);
+  core::ReplayBuffer replay = learn::loadReplayData(run, files.replayDir(), log);
   agent.buildRoutes(replay, log);
 }
 
@@ -63,10 +63,10 @@ std::unique_ptr<Agent> loadRun(const std::string& run_dir, int threads, const st
                                std::ostream* log) {
   for (const auto& o : overrides)
     if (o.rfind("agent.", 0) != 0)
-      throw ConfigError(o, "a trained run takes overrides of agent.* fields only (its checkpoint fixes the rest)");
-  RunDirectory files(run_dir);
-  if (!fs::exists(files.configPath())) throw DataError(run_dir + ": no config.yaml (not a run directory?)");
-  if (!fs::exists(files.checkpointPath())) throw DataError(run_dir + ": no checkpoint.pt yet");
+      throw core::ConfigError(o, "a trained run takes overrides of agent.* fields only (its checkpoint fixes the rest)");
+  core::RunDirectory files(run_dir);
+  if (!fs::exists(files.configPath())) throw core::DataError(run_dir + ": no config.yaml (not a run directory?)");
+  if (!fs::exists(files.checkpointPath())) throw core::DataError(run_dir + ": no checkpoint.pt yet");
   auto [run, cfg] = storedConfigs(files.configPath(), overrides);
   if (threads > 0) run.threads = threads;
   auto agent = std::make_unique<Agent>(run, cfg);
@@ -86,8 +86,8 @@ std::pair<learn::RunConfig, AgentConfig> RunDir::configs(const RunSpec& spec) co
   return runDirConfigs(files_.dir(), spec);
 }
 
-RunState RunDir::start(const RunState* identity, Agent& agent, ReplayBuffer* replay, std::ostream& out) {
-  RunState st;
+core::RunState RunDir::start(const core::RunState* identity, Agent& agent, core::ReplayBuffer* replay, std::ostream& out) {
+  core::RunState st;
   if (resuming()) {
     st = identity ? files_.resumeCheck(*identity) : files_.readState();
     agent.load(files_.checkpointPath());
@@ -95,7 +95,7 @@ RunState RunDir::start(const RunState* identity, Agent& agent, ReplayBuffer* rep
     if (st.updates >= 0 && st.updates != agent.updates())
       out << "; state.yaml was written for " << st.updates << " updates: killed between the two writes";
     if (replay) {
-      ReplayLoadReport rep = files_.resumeReplay(*replay, st);
+      core::ReplayLoadReport rep = files_.resumeReplay(*replay, st);
       out << ", " << rep.steps << " replay steps from " << rep.chunks_loaded << " chunks";
       if (rep.chunks_skipped) out << ", " << rep.chunks_skipped << " damaged chunks skipped";
       if (rep.steps_dropped) out << ", " << rep.steps_dropped << " steps written after the checkpoint dropped";
@@ -113,7 +113,7 @@ RunState RunDir::start(const RunState* identity, Agent& agent, ReplayBuffer* rep
   return st;
 }
 
-void RunDir::checkpoint(const Agent& agent, ReplayBuffer* replay, RunState& state) {
+void RunDir::checkpoint(const Agent& agent, core::ReplayBuffer* replay, core::RunState& state) {
   state.updates = agent.updates();
   files_.commit(state, replay, [&](const std::string& path) { agent.save(path); });
   last_checkpoint_ = std::chrono::steady_clock::now();

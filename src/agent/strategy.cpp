@@ -8,7 +8,7 @@ void Strategy::beginExplore() {
   goal_mode_ = false;
   info_ = ActInfo{};
   steps_since_pick_ = -1;
-  info_.phase = Phase::Explorer;
+  info_.phase = core::Phase::Explorer;
 }
 
 void Strategy::beginGoal(int goal_landmark, bool achiever_only) {
@@ -16,11 +16,11 @@ void Strategy::beginGoal(int goal_landmark, bool achiever_only) {
   info_.landmark = goal_landmark;
   goal_mode_ = true;
   const bool highway = cfg_.strategic_achieve && !achiever_only;
-  setPhase(highway ? Phase::Highway : Phase::Achiever);
+  setPhase(highway ? core::Phase::Highway : core::Phase::Achiever);
   if (!highway) info_.switch_step = 0;
 }
 
-void Strategy::setPhase(Phase p) {
+void Strategy::setPhase(core::Phase p) {
   info_.phase = p;
   info_.phase_steps = 0;
 }
@@ -33,12 +33,12 @@ bool Strategy::highwayDone(const StrategyInputs& in, int limit) {
   return true;
 }
 
-Phase Strategy::next(const StrategyInputs& in, std::mt19937_64& rng, std::int64_t& lexa_goal) {
+core::Phase Strategy::next(const StrategyInputs& in, std::mt19937_64& rng, std::int64_t& lexa_goal) {
   lexa_goal = -1;
   if (goal_mode_) {
-    if (info_.phase == Phase::Highway && highwayDone(in, cfg_.highway_steps_eval)) {
+    if (info_.phase == core::Phase::Highway && highwayDone(in, cfg_.highway_steps_eval)) {
       info_.switch_step = info_.phase_steps;
-      setPhase(Phase::Achiever);
+      setPhase(core::Phase::Achiever);
     }
     return info_.phase;
   }
@@ -49,16 +49,16 @@ Phase Strategy::next(const StrategyInputs& in, std::mt19937_64& rng, std::int64_
       curiosity_ = in.curiosity();
       std::discrete_distribution<int> d(curiosity_.begin(), curiosity_.end());
       info_.landmark = d(rng);
-      setPhase(Phase::Highway);
+      setPhase(core::Phase::Highway);
     } else {
       std::uniform_int_distribution<std::int64_t> u(0, goals - 1);
       lexa_goal = u(rng);
-      setPhase(Phase::Achiever);
+      setPhase(core::Phase::Achiever);
     }
   }
   if (steps_since_pick_ >= 0) ++steps_since_pick_;
-  if (info_.phase == Phase::Highway && highwayDone(in, cfg_.highway_steps_train)) setPhase(Phase::Explorer);
-  if (info_.phase == Phase::Achiever && info_.phase_steps >= cfg_.highway_steps_train) setPhase(Phase::Explorer);
+  if (info_.phase == core::Phase::Highway && highwayDone(in, cfg_.highway_steps_train)) setPhase(core::Phase::Explorer);
+  if (info_.phase == core::Phase::Achiever && info_.phase_steps >= cfg_.highway_steps_train) setPhase(core::Phase::Explorer);
   return info_.phase;
 }
 

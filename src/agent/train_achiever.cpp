@@ -46,17 +46,17 @@ struct NullStream : std::ostream {
 // Goal dependence: from one near start of the world's first goal, a trial towards it and one
 // towards the second goal; both drawn on the world's map (first orange, second cyan, goals as
 // rings of their colour) to `png`. Returns the distance between the two trials' end points.
-double goalDependence(Agent& agent, Env& env, double radius, int steps, const std::string& png, std::ostream& out) {
+double goalDependence(Agent& agent, core::Env& env, double radius, int steps, const std::string& png, std::ostream& out) {
   auto* world = dynamic_cast<sim::WorldEnv*>(&env);
   if (!world || env.goals().size() < 2) return NAN;
-  const Goal& a = env.goals()[0];
-  const Goal& b = env.goals()[1];
+  const core::Goal& a = env.goals()[0];
+  const core::Goal& b = env.goals()[1];
   GoalLimits limits;
   limits.max_steps = steps;
   limits.achiever_only = true;
   std::vector<GoalTrace> traces;
-  for (const Goal* g : {&a, &b}) {
-    const Observation start = env.resetNear(a, radius, 7);
+  for (const core::Goal* g : {&a, &b}) {
+    const core::Observation start = env.resetNear(a, radius, 7);
     traces.push_back(reachGoal(env, agent, GoalTarget{env.renderState(g->state), *g}, start, limits));
   }
   sim::WorldMap map = sim::renderMap(world->spec(), 1024);
@@ -64,16 +64,16 @@ double goalDependence(Agent& agent, Env& env, double radius, int steps, const st
   for (int i = 0; i < 2; ++i) {
     const auto& s = traces[i].states;
     for (size_t k = 1; k < s.size(); ++k)
-      drawLine(map.image, map.px(s[k - 1].pose.x), map.py(s[k - 1].pose.y), map.px(s[k].pose.x), map.py(s[k].pose.y),
+      core::drawLine(map.image, map.px(s[k - 1].pose.x), map.py(s[k - 1].pose.y), map.px(s[k].pose.x), map.py(s[k].pose.y),
                colours[i], 2);
-    const Pose2& g = (i == 0 ? a : b).state.pose;
-    drawDisc(map.image, map.px(g.x), map.py(g.y), 7, colours[i]);
-    drawDisc(map.image, map.px(g.x), map.py(g.y), 4, colours[1 - i]);
+    const core::Pose2& g = (i == 0 ? a : b).state.pose;
+    core::drawDisc(map.image, map.px(g.x), map.py(g.y), 7, colours[i]);
+    core::drawDisc(map.image, map.px(g.x), map.py(g.y), 4, colours[1 - i]);
   }
-  const Pose2 s0 = traces[0].states.front().pose;
-  drawDisc(map.image, map.px(s0.x), map.py(s0.y), 5, colours[0]);
-  savePng(map.image, png);
-  const Pose2 ea = traces[0].states.back().pose, eb = traces[1].states.back().pose;
+  const core::Pose2 s0 = traces[0].states.front().pose;
+  core::drawDisc(map.image, map.px(s0.x), map.py(s0.y), 5, colours[0]);
+  core::savePng(map.image, png);
+  const core::Pose2 ea = traces[0].states.back().pose, eb = traces[1].states.back().pose;
   const double apart = std::hypot(ea.x - eb.x, ea.y - eb.y);
   out << "goal dependence: from (" << fmt(s0.x) << ", " << fmt(s0.y) << ") towards " << a.name << " the achiever ends at ("
       << fmt(ea.x) << ", " << fmt(ea.y) << "), towards " << b.name << " at (" << fmt(eb.x) << ", " << fmt(eb.y)
@@ -84,24 +84,24 @@ double goalDependence(Agent& agent, Env& env, double radius, int steps, const st
 }  // namespace
 
 int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
-  if (o.wm_run.empty() || o.out.empty()) throw InvalidInput("train-achiever: --wm WM_RUN and --out RUN are required");
+  if (o.wm_run.empty() || o.out.empty()) throw core::InvalidInput("train-achiever: --wm WM_RUN and --out RUN are required");
   if (o.updates < 0 || o.eval_every <= 0 || o.steps <= 0 || o.trials <= 0 || o.near_radius < 0)
-    throw InvalidInput("train-achiever: --updates >= 0, --eval-every, --steps and --trials > 0, the near radius >= 0 (0: the world's start)");
+    throw core::InvalidInput("train-achiever: --updates >= 0, --eval-every, --steps and --trials > 0, the near radius >= 0 (0: the world's start)");
   for (const std::string& s : o.overrides)
     if (s.rfind("agent.", 0) != 0)
-      throw InvalidInput("train-achiever: --set " + s + ": only agent.* fields (the world model is the wm run's, frozen)");
-  const RunDirectory wm(o.wm_run);
+      throw core::InvalidInput("train-achiever: --set " + s + ": only agent.* fields (the world model is the wm run's, frozen)");
+  const core::RunDirectory wm(o.wm_run);
   if (!fs::exists(wm.checkpointPath()) || !fs::exists(wm.configPath()))
-    throw DataError(o.wm_run + ": no checkpoint.pt and config.yaml (a drs train-wm run directory?)");
+    throw core::DataError(o.wm_run + ": no checkpoint.pt and config.yaml (a drs train-wm run directory?)");
   std::string data = o.data;
   if (data.empty()) {
     learn::TrainWmData d;
     if (!learn::readTrainWmData(o.wm_run, &d))
-      throw DataError(o.wm_run + "/train_wm.yaml missing: give the replay with --data DIR");
+      throw core::DataError(o.wm_run + "/train_wm.yaml missing: give the replay with --data DIR");
     data = d.data_dir;
   }
 
-  const RunDirectory run_dir(o.out);
+  const core::RunDirectory run_dir(o.out);
   run_dir.create();
   run_dir.removeTemps(out);
   const bool resume = run_dir.resumable();
@@ -114,10 +114,10 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
   if (o.near_radius == 0 && cfg.route.mode != "graph") cfg.strategy.strategic_achieve = false;
   if (o.threads > 0) run.threads = o.threads;
   if (!resume) run.seed = o.seed;
-  ReplayBuffer replay = learn::loadReplayData(run, data, out);
+  core::ReplayBuffer replay = learn::loadReplayData(run, data, out);
 
   Agent agent(run, cfg);
-  RunState st;
+  core::RunState st;
   st.world = o.world;
   st.kind = "achiever";
   st.seed = o.seed;
@@ -140,14 +140,14 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
   eval.seed = 1000;  // the same starts at every evaluation, apart from the agent's seed
   eval.near_radius = o.near_radius;
   eval.max_steps = o.steps;
-  std::string starts = startsText(o.near_radius);
+  std::string starts = core::startsText(o.near_radius);
   std::replace(starts.begin(), starts.end(), ':', '_');
 
   std::ofstream log(o.out + "/achiever.jsonl", std::ios::app);
   NullStream quiet;
   Metrics last;
   auto evaluateNow = [&](bool final) {
-    EvalReport r = evaluate(agent, *env, eval, final ? o.out + "/eval_" + starts : "", final ? out : quiet);
+    core::EvalReport r = evaluate(agent, *env, eval, final ? o.out + "/eval_" + starts : "", final ? out : quiet);
     nlohmann::ordered_json j;
     j["updates"] = agent.updates();
     j["wall_s"] = st.seconds;
@@ -172,16 +172,16 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
   };
 
   if (agent.updates() == 0 && o.updates > 0) evaluateNow(false);  // --updates 0: the final one only
-  StopSignals signals;
+  core::StopSignals signals;
   using Clock = std::chrono::steady_clock;
   const std::int64_t start_updates = agent.updates();
-  Progress progress("train-achiever", static_cast<std::uint64_t>(std::max<std::int64_t>(0, o.updates - start_updates)),
+  core::Progress progress("train-achiever", static_cast<std::uint64_t>(std::max<std::int64_t>(0, o.updates - start_updates)),
                     out, 10.0);
   while (agent.updates() < o.updates) {
-    if (StopSignals::requested()) {
+    if (core::StopSignals::requested()) {
       checkpoint();
-      out << StopSignals::name() << ": checkpoint at update " << agent.updates() << std::endl;
-      return StopSignals::exitCode();
+      out << core::StopSignals::name() << ": checkpoint at update " << agent.updates() << std::endl;
+      return core::StopSignals::exitCode();
     }
     const auto t0 = Clock::now();
     last = agent.update(replay, UpdateScope::Achiever);

@@ -37,7 +37,7 @@ RunSpec specOf(const TrainOptions& o) { return RunSpec{o.preset, o.kind, o.seed,
 // run: it is reported and training goes on.
 void drawRunCurves(const std::string& run, std::ostream& out) {
   try {
-    writeCurves({loadCurves(run)}, RunDirectory(run).curvesPath());
+    core::writeCurves({core::loadCurves(run)}, core::RunDirectory(run).curvesPath());
   } catch (const std::exception& e) {
     out << "warning: curves.png not written: " << e.what() << std::endl;
   }
@@ -45,14 +45,14 @@ void drawRunCurves(const std::string& run, std::ostream& out) {
 
 // An evaluation joins RUN/evals.jsonl (frames, wall time, success at every radius, closest
 // approach, highway arrival) and the curves.
-void recordEval(const std::string& run, std::uint64_t frames, double wall_s, const EvalReport& r, std::ostream& out) {
-  appendEvalPoint(run, static_cast<double>(frames), wall_s, r);
+void recordEval(const std::string& run, std::uint64_t frames, double wall_s, const core::EvalReport& r, std::ostream& out) {
+  core::appendEvalPoint(run, static_cast<double>(frames), wall_s, r);
   drawRunCurves(run, out);
 }
 
 }  // namespace
 
-Metrics replayFidelity(Agent& agent, const ReplayBuffer& replay) {
+Metrics replayFidelity(Agent& agent, const core::ReplayBuffer& replay) {
   if (replay.size() < 1000) return {};
   const std::uint64_t held_n = std::min<std::uint64_t>(2000, replay.size() / 10);
   learn::FidelitySpec spec;
@@ -65,7 +65,7 @@ Metrics replayFidelity(Agent& agent, const ReplayBuffer& replay) {
   try {
     r = agent.fidelity({&replay, replay.begin(), replay.end() - held_n}, {&replay, replay.end() - held_n, replay.end()},
                        spec);
-  } catch (const InvalidInput&) {
+  } catch (const core::InvalidInput&) {
     return {};  // no window without an episode start among the newest steps
   }
   Metrics m;
@@ -77,34 +77,34 @@ std::pair<learn::RunConfig, AgentConfig> runConfigs(const TrainOptions& o) {
   return runDirConfigs(o.out, specOf(o));
 }
 
-int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const TrainHooks& hooks) {
-  if (o.out.empty()) throw InvalidInput("train: --out RUN is required");
+int trainOnEnv(const TrainOptions& o, core::Env& env_ref, std::ostream& out, const TrainHooks& hooks) {
+  if (o.out.empty()) throw core::InvalidInput("train: --out RUN is required");
   RunDir dir(o.out, out);
   auto [run, cfg] = dir.configs(specOf(o));
   if (o.threads > 0) run.threads = o.threads;
 
-  Env* env = &env_ref;
+  core::Env* env = &env_ref;
   if (env->imageSize() != run.world_model.image_size)
-    throw ConfigError(o.out, "the env serves " + std::to_string(env->imageSize()) + "px images but the model expects " +
+    throw core::ConfigError(o.out, "the env serves " + std::to_string(env->imageSize()) + "px images but the model expects " +
                                  std::to_string(run.world_model.image_size) + "px (world_model.image_size)");
   run.world_model.action_dim = env->actionDim();
 
   Agent agent(run, cfg);
-  ReplayConfig rc;
+  core::ReplayConfig rc;
   rc.capacity = run.replay.capacity;
   rc.image_size = run.world_model.image_size;
   rc.action_dim = env->actionDim();
   rc.chunk = run.replay.chunk;
-  rc.state_dim = static_cast<int>(stateVector(env->state()).size());
-  ReplayBuffer replay(rc);
-  RunState identity;
+  rc.state_dim = static_cast<int>(core::stateVector(env->state()).size());
+  core::ReplayBuffer replay(rc);
+  core::RunState identity;
   identity.world = o.world;
   identity.kind = o.kind;
   identity.seed = o.seed;
   const bool resumed = dir.resuming();
   // An actor keeps no replay (its learner does) and never updates.
-  ReplayBuffer* kept = o.learn ? &replay : nullptr;
-  RunState st = dir.start(&identity, agent, kept, out);
+  core::ReplayBuffer* kept = o.learn ? &replay : nullptr;
+  core::RunState st = dir.start(&identity, agent, kept, out);
 
   out << (o.learn ? "training " : "acting (learning off) as ") << o.kind << " on " << env->name() << " for "
       << o.frames << " frames (preset " << run.name << ", " << run.world_model.image_size << "px, " << run.threads << " threads, seed " << o.seed
@@ -112,13 +112,13 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   std::mt19937_64 rng(o.seed * 104729 + 3);
   std::uniform_real_distribution<float> uni(-1.0f, 1.0f);
   std::vector<float> action(env->actionDim()), zeros(env->actionDim(), 0.0f);
-  Observation obs = env->reset(o.seed);
-  if (kept) kept->add(obs.image, zeros, true, false, stateVector(obs.state));
+  core::Observation obs = env->reset(o.seed);
+  if (kept) kept->add(obs.image, zeros, true, false, core::stateVector(obs.state));
   if (hooks.on_step) hooks.on_step(agent, TrainStep{obs, zeros, st.frames, false, nullptr});
   agent.beginExplore();
   std::ofstream metrics(dir.files().metricsPath(), std::ios::app);
   const std::uint64_t start_frames = st.frames;
-  Progress progress("train", o.frames, out, 10.0, start_frames);
+  core::Progress progress("train", o.frames, out, 10.0, start_frames);
   Metrics last;
   // Wall time of the run: this process's time in the loop on top of what earlier ones spent.
   const auto t_start = std::chrono::steady_clock::now();
@@ -170,7 +170,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
     ++st.frames;
     if (acting) places.add(agent.currentLandmark(), obs.state.pose);
     const std::vector<float>& stored = obs.is_first ? zeros : action;
-    if (kept) kept->add(obs.image, stored, obs.is_first, obs.is_last, stateVector(obs.state));
+    if (kept) kept->add(obs.image, stored, obs.is_first, obs.is_last, core::stateVector(obs.state));
     const bool updated = kept && acting && st.frames % cfg.train.train_every == 0;
     if (updated) last = agent.update(replay);
     if (updated && routes_every > 0 && st.frames >= next_routes) {  // agent.route.explore
@@ -185,14 +185,14 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
     if (!o.learn && st.frames % 100 == 0)
       progress.update(st.frames, "acting, model of " + std::to_string(agent.updates()) + " updates | arrive " +
                                      std::to_string(highway.arrivals) + "/" + std::to_string(highway.picks) +
-                                     " phase " + (acting ? phaseName(agent.info().phase) : "seed (random)"));
+                                     " phase " + (acting ? core::phaseName(agent.info().phase) : "seed (random)"));
     if (st.frames % 100 == 0 && !last.empty()) {
       std::ostringstream x;
       x << "upd " << agent.updates() << " wm " << fmt(last["wm/loss"]) << " img " << fmt(last["wm/image"])
         << " kl " << fmt(last["wm/kl"]) << " | hw ret " << fmt(last["highway/return"]) << " ex ret "
         << fmt(last["explorer/return"]) << " ach ret " << fmt(last["achiever/return"]) << " | lm "
         << static_cast<int>(last["landmarks/in_use"]) << " arrive " << highway.arrivals << "/" << highway.picks
-        << " phase " << phaseName(agent.info().phase);
+        << " phase " << core::phaseName(agent.info().phase);
       progress.update(st.frames, x.str());
     }
     if (!last.empty() && agent.updates() % 50 == 0 && st.frames % cfg.train.train_every == 0) {
@@ -227,7 +227,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
       if (hooks.evaluate) {
         std::string dir = o.out + "/eval_" + std::to_string(st.frames);
         agent.buildRoutes(replay, out);  // agent.route.mode graph: from the replay as it is now
-        EvalReport r = hooks.evaluate(agent, dir);
+        core::EvalReport r = hooks.evaluate(agent, dir);
         recordEval(o.out, st.frames, wallSeconds(), r, out);
         out << "eval at frame " << st.frames << ": success " << std::fixed << std::setprecision(1)
             << 100 * r.successRate() << "%\n" << std::defaultfloat;
@@ -245,7 +245,7 @@ int trainOnEnv(const TrainOptions& o, Env& env_ref, std::ostream& out, const Tra
   progress.update(st.frames, "done", true);
   if (o.final_eval && hooks.evaluate) {
     agent.buildRoutes(replay, out);
-    EvalReport r = hooks.evaluate(agent, o.out + "/eval");
+    core::EvalReport r = hooks.evaluate(agent, o.out + "/eval");
     recordEval(o.out, st.frames, st.seconds, r, out);
     out << "final success rate " << std::fixed << std::setprecision(1) << 100 * r.successRate() << "% ("
         << o.kind << ", " << env->name() << ", " << st.frames << " frames); details in " << o.out << "/eval\n"

@@ -10,7 +10,7 @@
 
 #include "dr_strategy/core/error.hpp"
 
-namespace drs {
+namespace drs::core {
 
 void atomicWriteFile(const std::string& path, const void* data, std::size_t size) {
   const std::string tmp = path + ".tmp";
@@ -48,4 +48,4 @@ void atomicWriteFile(const std::string& path, const void* data, std::size_t size
   }
 }
 
-}  // namespace drs
+}  // namespace drs::core

@@ -13,7 +13,7 @@
 #include "dr_strategy/core/plot.hpp"
 #include "dr_strategy/core/run_dir.hpp"
 
-namespace drs {
+namespace drs::core {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
@@ -158,4 +158,4 @@ void writeCurves(const std::vector<RunCurves>& runs, const std::string& path) {
   fs::rename(tmp, path);
 }
 
-}  // namespace drs
+}  // namespace drs::core

@@ -4,7 +4,7 @@
 
 #include "dr_strategy/core/error.hpp"
 
-namespace drs {
+namespace drs::core {
 
 void checkAction(const std::vector<float>& action, int dim) {
   if (static_cast<int>(action.size()) != dim)
@@ -36,4 +36,4 @@ bool poseSuccess(const Pose2& g, const Pose2& p, double position_l1, double head
   return true;
 }
 
-}  // namespace drs
+}  // namespace drs::core

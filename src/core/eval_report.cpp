@@ -10,7 +10,7 @@
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/image.hpp"
 
-namespace drs {
+namespace drs::core {
 
 double parseStarts(const std::string& s) {
   if (s == "world") return 0;
@@ -226,4 +226,4 @@ void EvalReport::drawTrajectories(Image& map,
   }
 }
 
-}  // namespace drs
+}  // namespace drs::core

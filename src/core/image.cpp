@@ -9,7 +9,7 @@
 
 #include "dr_strategy/core/error.hpp"
 
-namespace drs {
+namespace drs::core {
 
 namespace {
 cv::Mat wrap(const Image& img) {
@@ -93,9 +93,9 @@ double meanSquaredError(const Image& a, const Image& b) {
   return a.data.empty() ? 0.0 : s / a.data.size();
 }
 
-}  // namespace drs
+}  // namespace drs::core
 
-namespace drs {
+namespace drs::core {
 
 void drawDisc(Image& img, double cx, double cy, double r, const std::uint8_t rgb[3]) {
   const int x0 = std::max(0, static_cast<int>(std::floor(cx - r))), x1 = std::min(img.width - 1, static_cast<int>(std::ceil(cx + r)));
@@ -119,4 +119,4 @@ void drawLine(Image& img, double x0, double y0, double x1, double y1, const std:
   }
 }
 
-}  // namespace drs
+}  // namespace drs::core

@@ -8,7 +8,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-namespace drs {
+namespace drs::core {
 
 namespace {
 
@@ -162,4 +162,4 @@ Image concat(const std::vector<Image>& images, int gap, bool horizontal) {
 Image hconcat(const std::vector<Image>& images, int gap) { return concat(images, gap, true); }
 Image vconcat(const std::vector<Image>& images, int gap) { return concat(images, gap, false); }
 
-}  // namespace drs
+}  // namespace drs::core

@@ -5,7 +5,7 @@
 
 #include <cstdlib>
 
-namespace drs {
+namespace drs::core {
 
 void preferPassiveOpenMp(char** argv) {
   if (std::getenv("OMP_WAIT_POLICY")) return;
@@ -18,4 +18,4 @@ void keepFreedHeapMemory() {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 }
 
-}  // namespace drs
+}  // namespace drs::core

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
-namespace drs {
+namespace drs::core {
 
 Progress::Progress(std::string label, std::uint64_t total, std::ostream& out, double interval_s,
                    std::uint64_t start)
@@ -44,4 +44,4 @@ void Progress::update(std::uint64_t done, const std::string& extra, bool force) 
   out_ << std::endl;
 }
 
-}  // namespace drs
+}  // namespace drs::core

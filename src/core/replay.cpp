@@ -13,7 +13,7 @@
 #include "dr_strategy/core/atomic_file.hpp"
 #include "dr_strategy/core/error.hpp"
 
-namespace drs {
+namespace drs::core {
 
 namespace fs = std::filesystem;
 
@@ -502,4 +502,4 @@ ReplayLoadReport ReplayBuffer::load(const std::string& dir, const ReplayMark* up
   return rep;
 }
 
-}  // namespace drs
+}  // namespace drs::core

@@ -7,7 +7,7 @@
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/yaml_util.hpp"
 
-namespace drs {
+namespace drs::core {
 
 namespace fs = std::filesystem;
 
@@ -142,4 +142,4 @@ void RunDirectory::commit(RunState& state, ReplayBuffer* replay,
   atomicWriteText(statePath(), stateText(state));
 }
 
-}  // namespace drs
+}  // namespace drs::core

@@ -6,7 +6,7 @@
 
 #include "dr_strategy/core/error.hpp"
 
-namespace drs {
+namespace drs::core {
 
 namespace {
 
@@ -61,4 +61,4 @@ const char* StopSignals::name() {
   }
 }
 
-}  // namespace drs
+}  // namespace drs::core

@@ -6,7 +6,7 @@
 
 #include <sstream>
 
-namespace drs {
+namespace drs::core {
 
 namespace {
 std::string valueText(const YAML::Node& n) {
@@ -160,4 +160,4 @@ YAML::Node findPath(const YAML::Node& node, const std::vector<std::string>& keys
   return n;
 }
 
-}  // namespace drs
+}  // namespace drs::core

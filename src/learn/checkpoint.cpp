@@ -61,15 +61,15 @@ void CheckpointWriter::write(const std::string& path) {
   const std::string bytes = out.str();
   auto dir = std::filesystem::path(path).parent_path();
   if (!dir.empty()) std::filesystem::create_directories(dir);
-  atomicWriteFile(path, bytes.data(), bytes.size());
+  core::atomicWriteFile(path, bytes.data(), bytes.size());
 }
 
 CheckpointReader::CheckpointReader(const std::string& path) : path_(path) {
-  if (!std::filesystem::is_regular_file(path)) throw DataError(path + ": no such checkpoint file");
+  if (!std::filesystem::is_regular_file(path)) throw core::DataError(path + ": no such checkpoint file");
   try {
     ar_.load_from(path);
   } catch (const c10::Error& e) {
-    throw DataError(path + ": not a readable checkpoint (" + std::string(e.what_without_backtrace()) + ")");
+    throw core::DataError(path + ": not a readable checkpoint (" + std::string(e.what_without_backtrace()) + ")");
   }
 }
 
@@ -79,7 +79,7 @@ void CheckpointReader::module(const std::string& name, torch::nn::Module& m) {
     ar_.read("module." + name, sub);
     m.load(sub);
   } catch (const c10::Error& e) {
-    throw DataError(path_ + ": module '" + name + "' cannot be loaded: " + e.what_without_backtrace());
+    throw core::DataError(path_ + ": module '" + name + "' cannot be loaded: " + e.what_without_backtrace());
   }
 }
 
@@ -89,32 +89,32 @@ void CheckpointReader::optimizer(const std::string& name, ModelOptimizer& o) {
     ar_.read("optim." + name, sub);
     o.load(sub);
   } catch (const c10::Error& e) {
-    throw DataError(path_ + ": optimizer '" + name + "' cannot be loaded: " + e.what_without_backtrace());
+    throw core::DataError(path_ + ": optimizer '" + name + "' cannot be loaded: " + e.what_without_backtrace());
   }
 }
 
 torch::Tensor CheckpointReader::tensor(const std::string& name) {
   torch::Tensor t;
-  if (!ar_.try_read("tensor." + name, t)) throw DataError(path_ + ": has no tensor '" + name + "'");
+  if (!ar_.try_read("tensor." + name, t)) throw core::DataError(path_ + ": has no tensor '" + name + "'");
   return t;
 }
 
 std::int64_t CheckpointReader::integer(const std::string& name) {
   torch::Tensor t;
-  if (!ar_.try_read("int." + name, t)) throw DataError(path_ + ": has no counter '" + name + "'");
+  if (!ar_.try_read("int." + name, t)) throw core::DataError(path_ + ": has no counter '" + name + "'");
   return t.item<std::int64_t>();
 }
 
 std::string CheckpointReader::text(const std::string& name) {
   torch::Tensor t;
-  if (!ar_.try_read("text." + name, t)) throw DataError(path_ + ": has no text '" + name + "'");
+  if (!ar_.try_read("text." + name, t)) throw core::DataError(path_ + ": has no text '" + name + "'");
   return tensorString(t);
 }
 
 void CheckpointReader::rng(const std::string& name, std::mt19937_64& r) {
   std::istringstream ss(text(name + ".mt19937_64"));
   ss >> r;
-  if (!ss) throw DataError(path_ + ": bad random state '" + name + "'");
+  if (!ss) throw core::DataError(path_ + ": bad random state '" + name + "'");
   auto state = tensor(name + ".torch_cpu");
   auto gen = at::detail::getDefaultCPUGenerator();
   std::lock_guard<std::mutex> lock(gen.mutex());

@@ -21,13 +21,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-double nonNegative(const YamlField& f) {
+double nonNegative(const core::YamlField& f) {
   double v = f.as<double>();
   if (!(v >= 0)) f.fail("expected a number >= 0");
   return v;
 }
 
-std::vector<int> kernelList(const YamlField& f) {
+std::vector<int> kernelList(const core::YamlField& f) {
   auto v = f.as<std::vector<int>>();
   if (v.empty()) f.fail("expected a non-empty list of kernel sizes");
   for (int k : v)
@@ -44,7 +44,7 @@ std::string text(const YAML::Node& n) {
 void setPath(YAML::Node node, const std::vector<std::string>& keys, std::size_t i,
              const YAML::Node& value, const std::string& where) {
   if (!node.IsMap() || !node[keys[i]].IsDefined())
-    throw ConfigError(where, "no field '" + keys[i] + "' to override");
+    throw core::ConfigError(where, "no field '" + keys[i] + "' to override");
   if (i + 1 == keys.size())
     node[keys[i]] = value;
   else
@@ -77,19 +77,19 @@ const std::vector<Rename>& renames() {
 void moveRenamedFields(YAML::Node root, const std::string& where, std::ostream* log) {
   if (!root.IsMap()) return;
   for (const auto& r : renames()) {
-    const YAML::Node old_value = findPath(root, r.from);
+    const YAML::Node old_value = core::findPath(root, r.from);
     if (!old_value.IsDefined()) continue;
-    const YAML::Node new_value = findPath(root, r.to);
+    const YAML::Node new_value = core::findPath(root, r.to);
     if (new_value.IsDefined() && text(new_value) != text(old_value))
-      throw ConfigError(where, joinDotted(r.from) + " (" + text(old_value) + ") and " + joinDotted(r.to) + " (" +
-                                   text(new_value) + ") disagree; " + joinDotted(r.to) +
-                                   " is the one field now: delete " + joinDotted(r.from) +
-                                   " and keep the value the run should use in " + joinDotted(r.to));
+      throw core::ConfigError(where, core::joinDotted(r.from) + " (" + text(old_value) + ") and " + core::joinDotted(r.to) + " (" +
+                                   text(new_value) + ") disagree; " + core::joinDotted(r.to) +
+                                   " is the one field now: delete " + core::joinDotted(r.from) +
+                                   " and keep the value the run should use in " + core::joinDotted(r.to));
     static std::mutex told_mutex;
     static std::set<std::string> told;  // once per file and field in a process (configs load more than once)
     std::lock_guard<std::mutex> lock(told_mutex);
-    if (log && told.insert(where + " " + joinDotted(r.from)).second)
-      *log << "warning: " << where << ": " << joinDotted(r.from) << " is deprecated, read as " << joinDotted(r.to) << " ("
+    if (log && told.insert(where + " " + core::joinDotted(r.from)).second)
+      *log << "warning: " << where << ": " << core::joinDotted(r.from) << " is deprecated, read as " << core::joinDotted(r.to) << " ("
            << text(old_value) << ")" << std::endl;
     YAML::Node parent = root;
     for (std::size_t i = 0; i + 1 < r.to.size(); ++i) {
@@ -97,7 +97,7 @@ void moveRenamedFields(YAML::Node root, const std::string& where, std::ostream* 
       parent.reset(parent[r.to[i]]);
     }
     parent[r.to.back()] = YAML::Clone(old_value);
-    YAML::Node old_parent = findPath(root, std::vector<std::string>(r.from.begin(), r.from.end() - 1));
+    YAML::Node old_parent = core::findPath(root, std::vector<std::string>(r.from.begin(), r.from.end() - 1));
     old_parent.remove(r.from.back());
   }
 }
@@ -124,39 +124,39 @@ void WorldModelConfig::validate(const std::string& where) const {
   for (std::size_t i = 0; i < encoder.kernels.size(); ++i) {
     s = (s - encoder.kernels[i]) / 2 + 1;
     if (s < 1)
-      throw ConfigError(where + ": world_model.encoder.kernels",
+      throw core::ConfigError(where + ": world_model.encoder.kernels",
                         "image_size " + std::to_string(image_size) + " is too small for " +
                             std::to_string(encoder.kernels.size()) + " stride-2 convs");
   }
   if (decoderOutSide() != image_size)
-    throw ConfigError(where + ": world_model.decoder.kernels",
+    throw core::ConfigError(where + ": world_model.decoder.kernels",
                       "decoder output is " + std::to_string(decoderOutSide()) + "x" +
                           std::to_string(decoderOutSide()) + ", image_size is " +
                           std::to_string(image_size));
   if (decoder.kind != "conv_transpose" && decoder.kind != "subpixel")
-    throw ConfigError(where + ": world_model.decoder.kind",
+    throw core::ConfigError(where + ": world_model.decoder.kind",
                       "expected conv_transpose or subpixel, got '" + decoder.kind + "'");
   if (decoder.kind == "subpixel")
     for (int k : decoder.kernels)
       if (k > 6)
-        throw ConfigError(where + ": world_model.decoder.kernels",
+        throw core::ConfigError(where + ": world_model.decoder.kernels",
                           "subpixel layers cover kernels up to 6, got " + std::to_string(k));
   if (kl.balance < 0 || kl.balance > 1)
-    throw ConfigError(where + ": world_model.kl.balance",
+    throw core::ConfigError(where + ": world_model.kl.balance",
                       "expected a number in [0, 1], got " + std::to_string(kl.balance));
 }
 
-WorldModelConfig parseWorldModel(const YamlField& f) {
+WorldModelConfig parseWorldModel(const core::YamlField& f) {
   f.onlyKeys({"image_size", "action_dim", "encoder", "decoder", "rssm", "embed_head", "kl",
                "loss_scales", "opt", "batch", "length", "compass"});
   WorldModelConfig c;
-  c.image_size = positiveInt(f["image_size"]);
+  c.image_size = core::positiveInt(f["image_size"]);
   if (f.has("action_dim")) c.action_dim = f["action_dim"].as<int>();
   if (f.has("compass")) c.compass = f["compass"].as<bool>();
   {
     auto e = f["encoder"];
     e.onlyKeys({"depth", "kernels", "frames"});
-    c.encoder.depth = positiveInt(e["depth"]);
+    c.encoder.depth = core::positiveInt(e["depth"]);
     c.encoder.kernels = kernelList(e["kernels"]);
     if (e.has("frames")) {
       c.encoder.frames = e["frames"].as<int>();
@@ -167,7 +167,7 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
   {
     auto d = f["decoder"];
     d.onlyKeys({"depth", "kernels", "kind", "linear_start", "channels"});
-    c.decoder.depth = positiveInt(d["depth"]);
+    c.decoder.depth = core::positiveInt(d["depth"]);
     c.decoder.kernels = kernelList(d["kernels"]);
     c.decoder.kind = d["kind"].as<std::string>();
     if (d.has("linear_start")) c.decoder.linear_start = d["linear_start"].as<bool>();
@@ -183,10 +183,10 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
   {
     auto r = f["rssm"];
     r.onlyKeys({"deter", "hidden", "stoch", "classes", "update_bias", "discrete"});
-    c.rssm.deter = positiveInt(r["deter"]);
-    c.rssm.hidden = positiveInt(r["hidden"]);
-    c.rssm.stoch = positiveInt(r["stoch"]);
-    c.rssm.classes = positiveInt(r["classes"]);
+    c.rssm.deter = core::positiveInt(r["deter"]);
+    c.rssm.hidden = core::positiveInt(r["hidden"]);
+    c.rssm.stoch = core::positiveInt(r["stoch"]);
+    c.rssm.classes = core::positiveInt(r["classes"]);
     c.rssm.update_bias = r["update_bias"].as<double>();
     if (r.has("discrete")) c.rssm.discrete = r["discrete"].as<bool>();
   }
@@ -195,7 +195,7 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
     h.onlyKeys({"layers", "units", "grad"});
     c.embed_head.layers = h["layers"].as<int>();
     if (c.embed_head.layers < 0) h["layers"].fail("expected an integer >= 0");
-    c.embed_head.units = positiveInt(h["units"]);
+    c.embed_head.units = core::positiveInt(h["units"]);
     c.embed_head_grad = h["grad"].as<bool>();
   }
   {
@@ -206,7 +206,7 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
     if (c.kl.balance < 0 || c.kl.balance > 1) k["balance"].fail("expected a number in [0, 1]");
     c.kl.scale = nonNegative(k["scale"]);
     c.kl.free_avg = k["free_avg"].as<bool>();
-    if (k.has("overshoot")) c.kl.overshoot = positiveInt(k["overshoot"]);
+    if (k.has("overshoot")) c.kl.overshoot = core::positiveInt(k["overshoot"]);
     if (k.has("overshoot_scale")) c.kl.overshoot_scale = nonNegative(k["overshoot_scale"]);
   }
   {
@@ -229,8 +229,8 @@ WorldModelConfig parseWorldModel(const YamlField& f) {
     c.opt.wd = nonNegative(o["wd"]);
     if (c.opt.wd >= 1) o["wd"].fail("expected a number in [0, 1)");
   }
-  c.batch = positiveInt(f["batch"]);
-  c.length = positiveInt(f["length"]);
+  c.batch = core::positiveInt(f["batch"]);
+  c.length = core::positiveInt(f["length"]);
   if (c.length < 2) f["length"].fail("expected at least 2 steps");
   if (c.kl.overshoot >= c.length)
     f["kl"]["overshoot"].fail("expected fewer steps than a sequence's length (" + std::to_string(c.length) + ")");
@@ -290,42 +290,42 @@ std::string resolvePresetPath(const std::string& name_or_path) {
   if (fs::is_directory(DRS_CONFIG_DIR))
     for (const auto& e : fs::directory_iterator(DRS_CONFIG_DIR))
       if (e.path().extension() == ".yaml") known += (known.empty() ? "" : ", ") + e.path().stem().string();
-  throw ConfigError(name_or_path, "no such preset file or preset name (known in " +
+  throw core::ConfigError(name_or_path, "no such preset file or preset name (known in " +
                                       std::string(DRS_CONFIG_DIR) + ": " + known + ")");
 }
 
 RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::string>& overrides,
                         const YAML::Node& defaults) {
   const std::string path = resolvePresetPath(name_or_path);
-  YamlField file = YamlField::loadFile(path);
+  core::YamlField file = core::YamlField::loadFile(path);
   YAML::Node root = YAML::Clone(file.node());
   // The package's presets hold only their differences from defaults.yaml beside them.
   const fs::path dir = fs::path(DRS_CONFIG_DIR), base = dir / "defaults.yaml";
   std::error_code ec;  // equivalent() is false (not a throw) for a path that does not exist
   if (fs::equivalent(fs::absolute(path).parent_path(), dir, ec) && !fs::equivalent(path, base, ec)) {
     if (!root.IsMap()) file.fail("expected a map of fields (an empty preset is {})");
-    fillMissing(root, YamlField::loadFile(base.string()).node());
+    fillMissing(root, core::YamlField::loadFile(base.string()).node());
   }
   moveRenamedFields(root, path, &std::cerr);  // a run stored before a rename
   fillMissing(root, defaults);
   for (const auto& o : overrides) {
     auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw ConfigError(path, "override '" + o + "' is not of the form a.b.c=value");
+      throw core::ConfigError(path, "override '" + o + "' is not of the form a.b.c=value");
     for (const auto& r : renames())
-      if (o.substr(0, eq) == joinDotted(r.from))
-        throw ConfigError(path, "override " + joinDotted(r.from) + " is now " + joinDotted(r.to) + " (--set " +
-                                    joinDotted(r.to) + "=" + o.substr(eq + 1) + ")");
-    const std::vector<std::string> keys = splitDotted(o.substr(0, eq));
+      if (o.substr(0, eq) == core::joinDotted(r.from))
+        throw core::ConfigError(path, "override " + core::joinDotted(r.from) + " is now " + core::joinDotted(r.to) + " (--set " +
+                                    core::joinDotted(r.to) + "=" + o.substr(eq + 1) + ")");
+    const std::vector<std::string> keys = core::splitDotted(o.substr(0, eq));
     YAML::Node value;
     try {
       value = YAML::Load(o.substr(eq + 1));
     } catch (const YAML::Exception& e) {
-      throw ConfigError(path, "override '" + o + "': value is not valid YAML");
+      throw core::ConfigError(path, "override '" + o + "': value is not valid YAML");
     }
     setPath(root, keys, 0, value, path + ": override " + o.substr(0, eq));
   }
-  YamlField f(root, path, "");
+  core::YamlField f(root, path, "");
   RunConfig c;
   c.name = name_or_path;
   c.root = root;
@@ -335,7 +335,7 @@ RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::
   c.device = f["device"].as<std::string>();
   if (c.device.rfind("cpu", 0) != 0 && c.device.rfind("cuda", 0) != 0)
     f["device"].fail("expected cpu or cuda[:index]");
-  c.threads = positiveInt(f["threads"]);
+  c.threads = core::positiveInt(f["threads"]);
   c.seed = static_cast<std::uint64_t>(f["seed"].as<int>());
   c.world_model = parseWorldModel(f["world_model"]);
   {
@@ -343,18 +343,18 @@ RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::
     r.onlyKeys({"capacity", "chunk"});
     c.replay.capacity = static_cast<std::uint64_t>(r["capacity"].as<double>());
     if (c.replay.capacity < 1) r["capacity"].fail("expected a positive number");
-    c.replay.chunk = static_cast<std::uint64_t>(positiveInt(r["chunk"]));
+    c.replay.chunk = static_cast<std::uint64_t>(core::positiveInt(r["chunk"]));
     if (c.replay.chunk > c.replay.capacity) r["chunk"].fail("must not exceed replay.capacity");
   }
   {
     auto t = f["train_wm"];
     t.onlyKeys({"log_every", "checkpoint_every", "eval_sequences", "eval_context", "eval_horizon", "holdout",
                 "fidelity_every"});
-    c.train_wm.log_every = positiveInt(t["log_every"]);
-    c.train_wm.checkpoint_every = positiveInt(t["checkpoint_every"]);
-    c.train_wm.eval_sequences = positiveInt(t["eval_sequences"]);
-    c.train_wm.eval_context = positiveInt(t["eval_context"]);
-    c.train_wm.eval_horizon = positiveInt(t["eval_horizon"]);
+    c.train_wm.log_every = core::positiveInt(t["log_every"]);
+    c.train_wm.checkpoint_every = core::positiveInt(t["checkpoint_every"]);
+    c.train_wm.eval_sequences = core::positiveInt(t["eval_sequences"]);
+    c.train_wm.eval_context = core::positiveInt(t["eval_context"]);
+    c.train_wm.eval_horizon = core::positiveInt(t["eval_horizon"]);
     c.train_wm.holdout = t["holdout"].as<double>();
     if (!(c.train_wm.holdout > 0 && c.train_wm.holdout < 1)) t["holdout"].fail("expected a number in (0, 1)");
     if (t.has("fidelity_every")) {

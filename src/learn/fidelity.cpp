@@ -85,7 +85,7 @@ std::string fidelityJson(const FidelityResult& r, const std::map<std::string, st
   return o.str();
 }
 
-Image fidelityPlot(const FidelityResult& r, const std::string& title) {
+core::Image fidelityPlot(const FidelityResult& r, const std::string& title) {
   std::vector<double> ks;
   for (const auto& x : r.rows) ks.push_back(x.k);
   auto column = [&](double FidelityRow::*f) {
@@ -94,25 +94,25 @@ Image fidelityPlot(const FidelityResult& r, const std::string& title) {
     return v;
   };
   auto series = [&](const std::string& label, std::vector<double> x, std::vector<double> y, int colour, bool dashed) {
-    PlotSeries s;
+    core::PlotSeries s;
     s.label = label;
     s.x = std::move(x);
     s.y = std::move(y);
-    paletteColour(colour, s.rgb);
+    core::paletteColour(colour, s.rgb);
     s.dashed = dashed;
     return s;
   };
-  std::vector<Image> charts;
+  std::vector<core::Image> charts;
   {
-    PlotSpec p;
+    core::PlotSpec p;
     p.title = title + ": image MSE";
     p.xlabel = "imagined steps k";
     p.series = {series("model", ks, column(&FidelityRow::mse_model), 0, false),
                 series("copy last frame", ks, column(&FidelityRow::mse_copy), 7, true)};
-    charts.push_back(linePlot(p));
+    charts.push_back(core::linePlot(p));
   }
   if (r.has_pose) {
-    PlotSpec p;
+    core::PlotSpec p;
     p.title = "pose error (world units)";
     p.xlabel = "imagined steps k";
     std::vector<double> k0 = ks, e0 = column(&FidelityRow::pos_error), m0 = column(&FidelityRow::true_move);
@@ -120,30 +120,30 @@ Image fidelityPlot(const FidelityResult& r, const std::string& title) {
     e0.insert(e0.begin(), r.floor_pos);
     m0.insert(m0.begin(), 0.0);
     p.series = {series("imagined (k=0: probe floor)", k0, e0, 0, false), series("true move", k0, m0, 7, true)};
-    charts.push_back(linePlot(p));
-    PlotSpec q;
+    charts.push_back(core::linePlot(p));
+    core::PlotSpec q;
     q.title = "share of the true move reproduced";
     q.xlabel = "imagined steps k";
     std::vector<double> share = column(&FidelityRow::share);
     for (auto& v : share) v *= 100;
     q.series = {series("share %", ks, share, 2, false)};
-    charts.push_back(linePlot(q));
-    PlotSpec h;
+    charts.push_back(core::linePlot(q));
+    core::PlotSpec h;
     h.title = "heading error (degrees)";
     h.xlabel = "imagined steps k";
     std::vector<double> y0 = column(&FidelityRow::yaw_error_deg);
     y0.insert(y0.begin(), r.floor_yaw_deg);
     h.series = {series("imagined (k=0: probe floor)", k0, y0, 3, false)};
-    charts.push_back(linePlot(h));
+    charts.push_back(core::linePlot(h));
   }
-  std::vector<Image> parts{hconcat(charts)};
+  std::vector<core::Image> parts{core::hconcat(charts)};
   if (!r.strip.empty()) {
     const int up = std::max(1, 96 / std::max(1, r.strip.front().width));
-    std::vector<Image> tiles;
-    for (const auto& im : r.strip) tiles.push_back(upscaleNearest(im, up));
-    parts.push_back(tile(tiles, r.strip_cols));
+    std::vector<core::Image> tiles;
+    for (const auto& im : r.strip) tiles.push_back(core::upscaleNearest(im, up));
+    parts.push_back(core::tile(tiles, r.strip_cols));
   }
-  return vconcat(parts);
+  return core::vconcat(parts);
 }
 
 void addFidelityMetrics(const FidelityResult& r, const std::vector<int>& ks, std::map<std::string, double>& m) {

@@ -16,15 +16,15 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // [3, S, S] float in [0, 1] -> rgb8 image.
-Image toImage(const torch::Tensor& chw) {
+core::Image toImage(const torch::Tensor& chw) {
   auto t = chw.detach().cpu().clamp(0, 1).mul(255).round().to(torch::kUInt8).permute({1, 2, 0}).contiguous();
-  Image im(static_cast<int>(t.size(1)), static_cast<int>(t.size(0)));
+  core::Image im(static_cast<int>(t.size(1)), static_cast<int>(t.size(0)));
   std::memcpy(im.data.data(), t.data_ptr(), im.data.size());
   return im;
 }
 
 // Ground truth of a batch, [B, T, 3] (x, y, yaw); NaN where unknown.
-torch::Tensor poses(const ReplayBatch& b) {
+torch::Tensor poses(const core::ReplayBatch& b) {
   auto st = torch::from_blob(const_cast<float*>(b.state.data()), {b.batch, b.length, b.state_dim}, torch::kFloat32);
   return st.narrow(2, 0, 3).clone();
 }
@@ -120,15 +120,15 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
   const bool was_training = model.is_training();
   model.eval();
   if (spec.horizons.empty() || spec.context < 1)
-    throw InvalidInput("fidelity: need a context >= 1 and at least one horizon");
+    throw core::InvalidInput("fidelity: need a context >= 1 and at least one horizon");
   const int K = *std::max_element(spec.horizons.begin(), spec.horizons.end());
   if (*std::min_element(spec.horizons.begin(), spec.horizons.end()) < 1)
-    throw InvalidInput("fidelity: horizons must be >= 1");
+    throw core::InvalidInput("fidelity: horizons must be >= 1");
   if (spec.probe != "mlp" && spec.probe != "knn")
-    throw InvalidInput("fidelity: probe must be mlp or knn, got '" + spec.probe + "'");
+    throw core::InvalidInput("fidelity: probe must be mlp or knn, got '" + spec.probe + "'");
   const bool by_embed = spec.probe_input == "embed", by_pixels = spec.probe_input == "pixels";
   if (spec.probe_input != "deter" && spec.probe_input != "feat" && !by_embed && !by_pixels)
-    throw InvalidInput("fidelity: probe input must be deter, feat, embed or pixels, got '" + spec.probe_input + "'");
+    throw core::InvalidInput("fidelity: probe input must be deter, feat, embed or pixels, got '" + spec.probe_input + "'");
   // Frames [B, T, S, S, 3] (0..255) as the probe reads them when it reads frames, not latents.
   auto frameKeys = [&](const torch::Tensor& frames) {
     if (by_embed) return model.encode(frames, torch::zeros({frames.size(0), frames.size(1)}, frames.options().dtype(torch::kFloat32)));
@@ -137,7 +137,7 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
   const int C = spec.context, L = C + K;
   auto starts = fidelityStarts(held, L, spec.sequences);
   if (starts.empty())
-    throw InvalidInput("fidelity: the held-out data (" + std::to_string(held.end - held.begin) +
+    throw core::InvalidInput("fidelity: the held-out data (" + std::to_string(held.end - held.begin) +
                        " steps) has no window of " + std::to_string(L) + " steps without an episode start");
   const torch::Device dev = model.parameters().front().device();
   auto& rssm = *model.rssm;
@@ -146,7 +146,7 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
   r.strip_cols = L;
 
   // Held-out windows: observe the context, then imagine K steps under the recorded actions.
-  ReplayBatch hb = held.buffer->gather(starts, L);
+  core::ReplayBatch hb = held.buffer->gather(starts, L);
   auto in = toInputs(hb, dev);
   const int64_t B = hb.batch;
   auto embed = model.encode(in.image.narrow(1, 0, C), in.is_first.narrow(1, 0, C));
@@ -194,7 +194,7 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
     while (have < spec.probe_states && tries++ < 4 * spec.probe_states / std::max(1, PL - warm) + 8) {
       std::vector<std::uint64_t> ps(32);
       for (auto& s : ps) s = pick(rng);
-      ReplayBatch pb = probe.buffer->gather(ps, PL);
+      core::ReplayBatch pb = probe.buffer->gather(ps, PL);
       auto pin = toInputs(pb, dev);
       auto z = (by_embed || by_pixels
                     ? frameKeys(pin.image)

@@ -53,7 +53,7 @@ void ModelOptimizer::load(torch::serialize::InputArchive& ar) {
   torch::Tensor n, s, a;
   ar.read("num_params", n);
   if (n.item<std::int64_t>() != static_cast<std::int64_t>(params_.size()))
-    throw DataError("optimizer '" + name_ + "': checkpoint has " + std::to_string(n.item<std::int64_t>()) +
+    throw core::DataError("optimizer '" + name_ + "': checkpoint has " + std::to_string(n.item<std::int64_t>()) +
                     " parameter tensors, the model has " + std::to_string(params_.size()));
   torch::serialize::InputArchive adam;
   ar.read("adam", adam);

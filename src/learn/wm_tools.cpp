@@ -31,9 +31,9 @@ using Clock = std::chrono::steady_clock;
 double seconds(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
 
 // [3, S, S] float in [0, 1] -> rgb8 image.
-Image toImage(const torch::Tensor& chw) {
+core::Image toImage(const torch::Tensor& chw) {
   auto t = chw.detach().cpu().clamp(0, 1).mul(255).round().to(torch::kUInt8).permute({1, 2, 0}).contiguous();
-  Image im(static_cast<int>(t.size(1)), static_cast<int>(t.size(0)));
+  core::Image im(static_cast<int>(t.size(1)), static_cast<int>(t.size(0)));
   std::memcpy(im.data.data(), t.data_ptr(), im.data.size());
   return im;
 }
@@ -45,11 +45,11 @@ std::string fmt(double v, int prec = 4) {
 }
 
 // Copies steps [from, to) of `src` into a new buffer.
-ReplayBuffer slice(const ReplayBuffer& src, std::uint64_t from, std::uint64_t to) {
-  ReplayConfig c = src.config();
+core::ReplayBuffer slice(const core::ReplayBuffer& src, std::uint64_t from, std::uint64_t to) {
+  core::ReplayConfig c = src.config();
   c.capacity = std::max<std::uint64_t>(1, to - from);
   c.chunk = c.capacity;
-  ReplayBuffer out(c);
+  core::ReplayBuffer out(c);
   for (std::uint64_t g = from; g < to; ++g)
     out.add(src.frame(g), src.action(g), src.isFirst(g) || g == from, src.isLast(g),
             c.state_dim > 0 ? src.state(g) : nullptr, src.stream(g));
@@ -58,25 +58,25 @@ ReplayBuffer slice(const ReplayBuffer& src, std::uint64_t from, std::uint64_t to
 
 }  // namespace
 
-ReplayBuffer loadReplayData(RunConfig& run, const std::string& dir, std::ostream& out) {
+core::ReplayBuffer loadReplayData(RunConfig& run, const std::string& dir, std::ostream& out) {
   int image_size = 0, action_dim = 0, state_dim = 0;
-  if (!ReplayBuffer::probe(dir, &image_size, &action_dim, &state_dim))
-    throw DataError(dir + ": no replay chunks (make some with drs collect)");
+  if (!core::ReplayBuffer::probe(dir, &image_size, &action_dim, &state_dim))
+    throw core::DataError(dir + ": no replay chunks (make some with drs collect)");
   if (image_size != run.world_model.image_size)
-    throw ConfigError(run.name + ": world_model.image_size",
+    throw core::ConfigError(run.name + ": world_model.image_size",
                       "preset expects " + std::to_string(run.world_model.image_size) + "x" +
                           std::to_string(run.world_model.image_size) + " frames, " + dir + " holds " +
                           std::to_string(image_size) + "x" + std::to_string(image_size) +
                           " (collect with --image-size " + std::to_string(run.world_model.image_size) + ")");
   run.world_model.action_dim = action_dim;
-  ReplayConfig rc;
+  core::ReplayConfig rc;
   rc.capacity = run.replay.capacity;
   rc.chunk = std::min<std::uint64_t>(run.replay.chunk, rc.capacity);
   rc.image_size = image_size;
   rc.action_dim = action_dim;
   rc.state_dim = state_dim;
-  ReplayBuffer replay(rc);
-  const ReplayLoadReport rep = replay.load(dir);
+  core::ReplayBuffer replay(rc);
+  const core::ReplayLoadReport rep = replay.load(dir);
   out << "data: " << dir << ": " << replay.size() << " steps from " << rep.chunks_loaded << " chunks ("
       << rep.chunks_skipped << " skipped), " << image_size << "x" << image_size << ", action_dim " << action_dim
       << std::endl;
@@ -85,24 +85,24 @@ ReplayBuffer loadReplayData(RunConfig& run, const std::string& dir, std::ostream
 
 int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
   if (o.data_dir.empty() || o.out_dir.empty())
-    throw InvalidInput("train-wm: --data DIR and --out RUN are required");
-  const RunDirectory run_dir(o.out_dir);
+    throw core::InvalidInput("train-wm: --data DIR and --out RUN are required");
+  const core::RunDirectory run_dir(o.out_dir);
   run_dir.create();
   run_dir.removeTemps(out);
   const bool resume = std::filesystem::exists(run_dir.checkpointPath()) && std::filesystem::exists(run_dir.configPath());
   RunConfig cfg = loadRunConfig(resume ? run_dir.configPath() : o.preset, o.overrides);
   if (o.threads > 0) cfg.threads = o.threads;
-  ReplayBuffer all = loadReplayData(cfg, o.data_dir, out);
+  core::ReplayBuffer all = loadReplayData(cfg, o.data_dir, out);
   const auto& tw = cfg.train_wm;
   const int eval_len = tw.eval_context + tw.eval_horizon;
   const std::uint64_t cut = all.begin() + static_cast<std::uint64_t>((1.0 - tw.holdout) * all.size());
   if (cut - all.begin() < static_cast<std::uint64_t>(cfg.world_model.length) ||
       all.end() - cut < static_cast<std::uint64_t>(eval_len))
-    throw DataError(o.data_dir + ": " + std::to_string(all.size()) + " steps are too few for sequences of " +
+    throw core::DataError(o.data_dir + ": " + std::to_string(all.size()) + " steps are too few for sequences of " +
                     std::to_string(cfg.world_model.length) + " and a held-out " + fmt(tw.holdout, 2) +
                     " share with sequences of " + std::to_string(eval_len));
-  ReplayBuffer train = slice(all, all.begin(), cut);
-  ReplayBuffer held = slice(all, cut, all.end());
+  core::ReplayBuffer train = slice(all, all.begin(), cut);
+  core::ReplayBuffer held = slice(all, cut, all.end());
   out << "train: " << train.size() << " steps, held out: " << held.size() << " (newest)" << std::endl;
 
   const std::string ckpt = run_dir.checkpointPath();
@@ -114,7 +114,7 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
   {
     std::ostringstream d;
     d << "data: " << fs::absolute(o.data_dir).string() << "\nholdout_begin: " << cut << "\n";
-    atomicWriteText((fs::path(o.out_dir) / "train_wm.yaml").string(), d.str());
+    core::atomicWriteText((fs::path(o.out_dir) / "train_wm.yaml").string(), d.str());
   }
   run_dir.writeConfig(dumpRunConfig(trainer.config()));
   out << "model: " << countParameters(*trainer.model()) << " parameters, preset " << cfg.name << ", "
@@ -158,7 +158,7 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
   };
   const std::int64_t start_updates = trainer.updates();
   // Progress counts this session's updates (rate and ETA stay right for a resumed run).
-  Progress progress("train-wm", static_cast<std::uint64_t>(std::max<std::int64_t>(0, o.updates - start_updates)),
+  core::Progress progress("train-wm", static_cast<std::uint64_t>(std::max<std::int64_t>(0, o.updates - start_updates)),
                     out, 5.0);
   int consecutive_skips = 0;
   WmUpdate last;
@@ -175,7 +175,7 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
     if (!last.applied) {
       out << "warning: non-finite loss or gradient, update skipped (" << trainer.skipped()
           << " skipped so far)" << std::endl;
-      if (++consecutive_skips >= 20) throw DataError("train-wm: 20 consecutive non-finite updates, stopping");
+      if (++consecutive_skips >= 20) throw core::DataError("train-wm: 20 consecutive non-finite updates, stopping");
       continue;
     }
     consecutive_skips = 0;
@@ -215,7 +215,7 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
   for (int k = 0; k < tw.eval_horizon; ++k) ev << (k ? ", " : "") << fmt(mc[k].item<double>());
   ev << "]\nmean_mse_model: " << fmt(mm.mean().item<double>()) << "\nmean_mse_copy_last: "
      << fmt(mc.mean().item<double>()) << "\n";
-  atomicWriteText((fs::path(o.out_dir) / "eval.yaml").string(), ev.str());
+  core::atomicWriteText((fs::path(o.out_dir) / "eval.yaml").string(), ev.str());
   out << "open-loop " << tw.eval_horizon << "-step image MSE on " << tw.eval_sequences
       << " held-out sequences: model " << fmt(mm.mean().item<double>()) << ", copy-last-frame "
       << fmt(mc.mean().item<double>()) << std::endl;
@@ -225,17 +225,17 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out) {
   const int rows = std::min(4, tw.eval_sequences);
   const int cols = eval_len;
   const int up = std::max(1, 128 / cfg.world_model.image_size);
-  std::vector<Image> tiles;
+  std::vector<core::Image> tiles;
   for (int b = 0; b < rows; ++b) {
     for (int t = 0; t < cols; ++t)
-      tiles.push_back(upscaleNearest(
+      tiles.push_back(core::upscaleNearest(
           toImage(t < tw.eval_context ? ol.context[b][t] : ol.truth[b][t - tw.eval_context]), up));
     for (int t = 0; t < cols; ++t)
-      tiles.push_back(upscaleNearest(
+      tiles.push_back(core::upscaleNearest(
           toImage(t < tw.eval_context ? ol.recon[b][t] : ol.pred[b][t - tw.eval_context]), up));
   }
   const std::string png = (fs::path(o.out_dir) / "openloop.png").string();
-  savePng(tile(tiles, cols, 2), png);
+  core::savePng(core::tile(tiles, cols, 2), png);
   out << "strip: " << png << " (pairs of rows: real / model; the first " << tw.eval_context
       << " model frames are reconstructions, the rest imagined)" << std::endl;
   return 0;
@@ -249,7 +249,7 @@ bool readTrainWmData(const std::string& run_dir, TrainWmData* d) {
     d->data_dir = n["data"].as<std::string>();
     d->holdout_begin = n["holdout_begin"].as<std::uint64_t>();
   } catch (const YAML::Exception& e) {
-    throw DataError(path + ": " + e.what());
+    throw core::DataError(path + ": " + e.what());
   }
   return true;
 }
@@ -257,7 +257,7 @@ bool readTrainWmData(const std::string& run_dir, TrainWmData* d) {
 FidelityResult wmRunFidelity(const std::string& run_dir, const ReplayRange& probe, const ReplayRange& held,
                              const FidelitySpec& spec, int threads) {
   const std::string ckpt = (fs::path(run_dir) / "checkpoint.pt").string();
-  if (!fs::exists(ckpt)) throw DataError(run_dir + ": no checkpoint.pt (train one with drs train-wm)");
+  if (!fs::exists(ckpt)) throw core::DataError(run_dir + ": no checkpoint.pt (train one with drs train-wm)");
   RunConfig cfg = checkpointConfig(ckpt);
   if (threads > 0) cfg.threads = threads;
   WorldModelTrainer trainer(cfg);

@@ -42,7 +42,7 @@ WmUpdate WorldModelTrainer::update(const WmInputs& in) {
   return u;
 }
 
-WmUpdate WorldModelTrainer::update(const ReplayBuffer& replay) {
+WmUpdate WorldModelTrainer::update(const core::ReplayBuffer& replay) {
   const auto& wm = config_.world_model;
   return update(toInputs(replay.sample(wm.batch, wm.length, rng_), device_));
 }
@@ -60,8 +60,8 @@ void WorldModelTrainer::save(const std::string& path) const {
 
 RunConfig checkpointConfig(const std::string& path) {
   CheckpointReader r(path);
-  if (r.text("format") != kFormat) throw DataError(path + ": not a world-model checkpoint");
-  YamlField f = YamlField::parse(r.text("config"), path + " (stored config)");
+  if (r.text("format") != kFormat) throw core::DataError(path + ": not a world-model checkpoint");
+  core::YamlField f = core::YamlField::parse(r.text("config"), path + " (stored config)");
   RunConfig c;
   c.root = f.node();
   c.name = path;
@@ -78,7 +78,7 @@ void WorldModelTrainer::load(const std::string& path) {
   if (!diff.empty()) {
     std::string msg = "checkpoint was made with another architecture (checkpoint vs current):";
     for (const auto& d : diff) msg += "\n  " + d;
-    throw ConfigError(path, msg);
+    throw core::ConfigError(path, msg);
   }
   CheckpointReader r(path);
   r.module("world_model", *model_);

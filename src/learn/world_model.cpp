@@ -7,7 +7,7 @@
 
 namespace drs::learn {
 
-WmInputs toInputs(const ReplayBatch& b, const torch::Device& device) {
+WmInputs toInputs(const core::ReplayBatch& b, const torch::Device& device) {
   const int64_t B = b.batch, T = b.length, S = b.image_size, A = b.action_dim;
   WmInputs in;
   // from_blob does not copy; clone() owns the memory before the batch goes away.
@@ -40,16 +40,16 @@ torch::Device parseDevice(const std::string& s) {
   try {
     torch::Device d(s);
     if (d.is_cuda() && !torch::cuda::is_available())
-      throw ConfigError("device", "'" + s + "' requested but this libtorch has no usable CUDA");
+      throw core::ConfigError("device", "'" + s + "' requested but this libtorch has no usable CUDA");
     return d;
   } catch (const c10::Error&) {
-    throw ConfigError("device", "not a torch device: '" + s + "'");
+    throw core::ConfigError("device", "not a torch device: '" + s + "'");
   }
 }
 
 WorldModelImpl::WorldModelImpl(const WorldModelConfig& c) : c_(c) {
   if (c.action_dim < 1)
-    throw ConfigError("world_model.action_dim", "must be >= 1 (set from the data), got " +
+    throw core::ConfigError("world_model.action_dim", "must be >= 1 (set from the data), got " +
                                                     std::to_string(c.action_dim));
   c.validate("world_model");
   encoder = register_module("encoder", ConvEncoder(c));
@@ -211,7 +211,7 @@ torch::Tensor WorldModelImpl::overshootLoss(const WmInputs& in, const RssmObserv
 OpenLoop WorldModelImpl::openLoop(const WmInputs& in, int context, int horizon) {
   torch::NoGradGuard ng;
   if (context < 1 || in.image.size(1) < context + horizon)
-    throw InvalidInput("openLoop: sequences of " + std::to_string(in.image.size(1)) +
+    throw core::InvalidInput("openLoop: sequences of " + std::to_string(in.image.size(1)) +
                        " steps are shorter than context " + std::to_string(context) + " + horizon " +
                        std::to_string(horizon));
   const int64_t B = in.image.size(0), S = c_.image_size;

@@ -7,8 +7,8 @@
 #include "dr_strategy/node/params.hpp"
 
 int main(int argc, char** argv) {
-  drs::preferPassiveOpenMp(argv);  // spinning OpenMP workers starve the simulator and other nodes
-  drs::keepFreedHeapMemory();  // no page faults from libtorch's per-update allocations
+  drs::core::preferPassiveOpenMp(argv);  // spinning OpenMP workers starve the simulator and other nodes
+  drs::core::keepFreedHeapMemory();  // no page faults from libtorch's per-update allocations
   ros::init(argc, argv, "dr_strategy");
   ros::NodeHandle nh, pnh("~");
   ros::AsyncSpinner spinner(3);  // goals, refusals of concurrent goals, checkpoint announcements

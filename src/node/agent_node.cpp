@@ -44,7 +44,7 @@ AgentNode::AgentNode(ros::NodeHandle nh, ros::NodeHandle pnh, const AgentNodePar
     ep.image_size = agent_->imageSize();
     env_ = std::make_unique<RosEnv>(nh_, ep);
     if (env_->actionDim() != agent_->actionDim())
-      throw ConfigError(params_.run, "the run's agent acts in " + std::to_string(agent_->actionDim()) +
+      throw core::ConfigError(params_.run, "the run's agent acts in " + std::to_string(agent_->actionDim()) +
                                          " dimensions but simulator world '" + env_->name() + "' takes " +
                                          std::to_string(env_->actionDim()));
     showRun();
@@ -82,11 +82,11 @@ AgentNode::~AgentNode() {
   if (action_) action_->shutdown();
 }
 
-Image AgentNode::goalImage(const sensor_msgs::Image& msg) const {
+core::Image AgentNode::goalImage(const sensor_msgs::Image& msg) const {
   try {
     return fromImageMsg(msg, agent_->imageSize());
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(std::string("goal image refused: ") + e.what());
+  } catch (const core::InvalidInput& e) {
+    throw core::InvalidInput(std::string("goal image refused: ") + e.what());
   }
 }
 
@@ -100,8 +100,8 @@ agent::GoalLimits AgentNode::limits(int max_steps, double reach_distance, bool a
 
 agent::ServeResult AgentNode::serveGoal(agent::GoalCaller caller, const sensor_msgs::Image& msg,
                                         const agent::GoalLimits& limits, const std::function<bool()>& stop,
-                                        const std::function<void(const agent::ActInfo&, int, const Pose2&)>& feedback) {
-  const Image goal = goalImage(msg);
+                                        const std::function<void(const agent::ActInfo&, int, const core::Pose2&)>& feedback) {
+  const core::Image goal = goalImage(msg);
   agent::ServeResult r = server_->serve(caller, agent::GoalTarget{goal, std::nullopt}, limits, stop,
                                         [&](const agent::GoalStep& s) {
                                           std::lock_guard<std::mutex> l(viz_mutex_);
@@ -175,7 +175,7 @@ void AgentNode::onAction(const dr_strategy::ReachGoalImageGoalConstPtr& goal) {
     agent::ServeResult r = serveGoal(
         agent::GoalCaller::Action, goal->goal, limits(goal->max_steps, goal->reach_distance, goal->achiever_only),
         [this] { return action_->isPreemptRequested() || !ros::ok(); },
-        [this](const agent::ActInfo& inf, int step, const Pose2& pose) {
+        [this](const agent::ActInfo& inf, int step, const core::Pose2& pose) {
           dr_strategy::ReachGoalImageFeedback fb;
           fb.phase = agent::phaseName(inf.phase);
           fb.step = step;
@@ -269,8 +269,8 @@ int AgentNode::trainLoop() {
   const agent::TrainOptions o = trainOptions();
   agent::TrainHooks hooks;
   // SIGINT ends ros::ok(); SIGTERM stops here too: both end with a checkpoint.
-  StopSignals sigterm({SIGTERM});
-  hooks.stop = [] { return !ros::ok() || StopSignals::requested(); };
+  core::StopSignals sigterm({SIGTERM});
+  hooks.stop = [] { return !ros::ok() || core::StopSignals::requested(); };
   if (params_.learn) {
     hooks.on_checkpoint = [this](const std::string& path) {
       std_msgs::String m;

@@ -30,7 +30,7 @@ AgentNodeParams AgentNodeParams::fromParams(const ros::NodeHandle& pnh) {
   pnh.param("wait_for_subscribers", p.wait_for_subscribers, p.wait_for_subscribers);
   p.shutdown_when_done = stringList(pnh, "shutdown_when_done");
   auto bad = [&](const char* n, const std::string& v, const char* want) {
-    throw ConfigError(pnh.resolveName(n), std::string("expected ") + want + ", got " + v);
+    throw core::ConfigError(pnh.resolveName(n), std::string("expected ") + want + ", got " + v);
   };
   if (p.mode != "serve" && p.mode != "train") bad("mode", "'" + p.mode + "'", "serve or train");
   if (p.run.empty()) bad("run", "''", "a run directory");

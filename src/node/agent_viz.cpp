@@ -15,7 +15,7 @@ void LandmarkTracks::reset(int landmarks) {
   count.assign(landmarks, 0);
 }
 
-void LandmarkTracks::track(int landmark, const Pose2& p) {
+void LandmarkTracks::track(int landmark, const core::Pose2& p) {
   if (landmark >= 0 && landmark < static_cast<int>(count.size())) {
     sx[landmark] += p.x;
     sy[landmark] += p.y;
@@ -32,7 +32,7 @@ int LandmarkTracks::inUse() const {
 nav_msgs::Path AgentViz::path(const LandmarkTracks& t, const std_msgs::Header& h) {
   nav_msgs::Path m;
   m.header = h;
-  for (const Pose2& p : t.path) {
+  for (const core::Pose2& p : t.path) {
     geometry_msgs::PoseStamped ps;
     ps.header.frame_id = h.frame_id;
     ps.pose.position.x = p.x;
@@ -143,13 +143,13 @@ visualization_msgs::MarkerArray AgentViz::goal(const LandmarkTracks& t, int land
   return arr;
 }
 
-sensor_msgs::Image AgentViz::landmarkImages(std::vector<Image> images, const std_msgs::Header& h) {
-  for (auto& im : images) im = upscaleNearest(im, std::max(1, 64 / std::max(1, im.width)));
-  return toImageMsg(tile(images, 8, 2), h);
+sensor_msgs::Image AgentViz::landmarkImages(std::vector<core::Image> images, const std_msgs::Header& h) {
+  for (auto& im : images) im = core::upscaleNearest(im, std::max(1, 64 / std::max(1, im.width)));
+  return toImageMsg(core::tile(images, 8, 2), h);
 }
 
-sensor_msgs::Image AgentViz::goalImage(const Image& image, const std_msgs::Header& h) {
-  return toImageMsg(upscaleNearest(image, std::max(1, 128 / std::max(1, image.width))), h);
+sensor_msgs::Image AgentViz::goalImage(const core::Image& image, const std_msgs::Header& h) {
+  return toImageMsg(core::upscaleNearest(image, std::max(1, 128 / std::max(1, image.width))), h);
 }
 
 diagnostic_msgs::DiagnosticArray AgentViz::diagnostics(const std::string& node, const std::string& name,
@@ -225,11 +225,11 @@ void AgentVizPublishers::publishGoal(int landmark, bool active) {
   goal_.publish(AgentViz::goal(tracks, landmark, active, header()));
 }
 
-void AgentVizPublishers::publishLandmarkImages(std::vector<Image> images) {
+void AgentVizPublishers::publishLandmarkImages(std::vector<core::Image> images) {
   if (!images.empty()) lm_images_.publish(AgentViz::landmarkImages(std::move(images), header()));
 }
 
-void AgentVizPublishers::publishGoalImage(const Image& image) {
+void AgentVizPublishers::publishGoalImage(const core::Image& image) {
   goal_image_.publish(AgentViz::goalImage(image, header(false)));
 }
 

@@ -125,7 +125,7 @@ BagReadReport scanUnindexed(const std::string& path, const std::string& topic, c
   std::vector<char> buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   const std::string magic = "#ROSBAG V2.0\n";
   if (buf.size() < magic.size() || std::memcmp(buf.data(), magic.data(), magic.size()) != 0)
-    throw DataError(path + ": not a rosbag 2.0 file");
+    throw core::DataError(path + ": not a rosbag 2.0 file");
   Scanner sc{topic, fn, rep, {}, {}};
   std::string err;
   const std::size_t len = buf.size() - magic.size();
@@ -148,12 +148,12 @@ BagReadReport readExperienceBag(const std::string& path, const std::string& topi
     return scanUnindexed(path, topic, fn);
   } catch (const std::exception& e) {
     std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw DataError(path + ": cannot open bag: " + e.what());
+    if (!probe) throw core::DataError(path + ": cannot open bag: " + e.what());
     // A recording cut off before its index was written can also fail this way: scan it.
     try {
       return scanUnindexed(path, topic, fn);
     } catch (const std::exception&) {
-      throw DataError(path + ": cannot open bag: " + e.what());
+      throw core::DataError(path + ": cannot open bag: " + e.what());
     }
   }
   BagReadReport rep;

@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   const std::string lm_topic = pnh.param<std::string>("landmark_images", "dr_strategy/landmark_images");
   int trials = pnh.param("trials", 0), seed = pnh.param("seed", 0), max_steps = pnh.param("max_steps", 0);
   try {
-    const double near = drs::parseStarts(pnh.param<std::string>("starts", "world"));
+    const double near = drs::core::parseStarts(pnh.param<std::string>("starts", "world"));
     const std::string goals_srv = nh.resolveName(sim) + "/eval_goals", reset_srv = nh.resolveName(sim) + "/reset";
     if (!ros::service::waitForService(goals_srv, ros::Duration(60)))
       throw std::runtime_error(goals_srv + " not available after 60 s (is the simulator running?)");
@@ -65,15 +65,15 @@ int main(int argc, char** argv) {
     ros::NodeHandle simnh(nh.resolveName(sim));
     if (!pnh.getParam("world", world) && !simnh.getParam("world", world)) simnh.getParam("world_name", world);
     std::printf("evaluating %zu goals x %d trials, %d steps each, from %s (through %s)\n", R.goals.size(), trials,
-                max_steps, near > 0 ? (drs::startsText(near) + " starts (achiever only)").c_str() : "the world's start",
+                max_steps, near > 0 ? (drs::core::startsText(near) + " starts (achiever only)").c_str() : "the world's start",
                 nh.resolveName(action).c_str());
     std::fflush(stdout);
     std::string world_name;
     simnh.getParam("world_name", world_name);
-    drs::EvalReport report(world_name, drs::startsText(near));
+    drs::core::EvalReport report(world_name, drs::core::startsText(near));
     for (size_t gi = 0; gi < R.goals.size() && ros::ok(); ++gi) {
       const auto& g = R.goals[gi];
-      const drs::Pose2 gp = drs::node::fromPoseMsg(g.pose);
+      const drs::core::Pose2 gp = drs::node::fromPoseMsg(g.pose);
       for (int t = 0; t < trials && ros::ok(); ++t) {
         dr_strategy::Reset rs;
         rs.request.seed = static_cast<std::uint64_t>(seed + t);
@@ -81,9 +81,9 @@ int main(int argc, char** argv) {
         rs.request.near_goal = static_cast<int>(gi);
         if (!ros::service::call(reset_srv, rs) || !rs.response.success)
           throw std::runtime_error(reset_srv + " failed: " + rs.response.message);
-        drs::TrialRecord tr;
-        tr.states.push_back(drs::WorldState{drs::node::fromPoseMsg(rs.response.observation.pose), {}});
-        tr.phases.push_back(near > 0 ? drs::Phase::Achiever : drs::Phase::Highway);
+        drs::core::TrialRecord tr;
+        tr.states.push_back(drs::core::WorldState{drs::node::fromPoseMsg(rs.response.observation.pose), {}});
+        tr.phases.push_back(near > 0 ? drs::core::Phase::Achiever : drs::core::Phase::Highway);
         std::mutex m;
         int success_step = -1;
         dr_strategy::ReachGoalImageGoal goal;
@@ -94,10 +94,10 @@ int main(int argc, char** argv) {
         ac.sendGoal(goal, {}, {}, [&](const dr_strategy::ReachGoalImageFeedbackConstPtr& fb) {
           std::lock_guard<std::mutex> l(m);
           if (success_step >= 0) return;
-          const drs::Pose2 p = drs::node::fromPoseMsg(fb->pose);
-          tr.states.push_back(drs::WorldState{p, {}});
-          tr.phases.push_back(fb->phase == "highway" ? drs::Phase::Highway : drs::Phase::Achiever);
-          if (drs::poseSuccess(gp, p, R.position_l1, R.heading_deg)) {
+          const drs::core::Pose2 p = drs::node::fromPoseMsg(fb->pose);
+          tr.states.push_back(drs::core::WorldState{p, {}});
+          tr.phases.push_back(fb->phase == "highway" ? drs::core::Phase::Highway : drs::core::Phase::Achiever);
+          if (drs::core::poseSuccess(gp, p, R.position_l1, R.heading_deg)) {
             success_step = fb->step;
             ac.cancelGoal();
           }
@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
         tr.steps = tr.success ? success_step : res ? res->steps : static_cast<int>(tr.states.size()) - 1;
         tr.highway_arrived = res && res->highway_arrived;
         tr.switch_step = res ? res->switch_step : -1;
-        if (tr.switch_step == 0) tr.phases[0] = drs::Phase::Achiever;
+        if (tr.switch_step == 0) tr.phases[0] = drs::core::Phase::Achiever;
         report.add(g.name, gp, tr);
       }
       if (!report.goals().empty()) std::printf("%s", report.goalLine(report.goals().size() - 1).c_str());
@@ -126,17 +126,17 @@ int main(int argc, char** argv) {
     try {
       drs::sim::WorldSpec spec = drs::sim::WorldSpec::load(drs::sim::resolveWorldPath(world));
       drs::sim::WorldMap map = drs::sim::renderMap(spec, 1024);
-      report.drawTrajectories(map.image, [&](const drs::Pose2& p) { return std::make_pair(map.px(p.x), map.py(p.y)); });
-      drs::savePng(map.image, out + "/map.png");
+      report.drawTrajectories(map.image, [&](const drs::core::Pose2& p) { return std::make_pair(map.px(p.x), map.py(p.y)); });
+      drs::core::savePng(map.image, out + "/map.png");
     } catch (const std::exception& e) {
       ROS_WARN("eval_goals: no map.png for world '%s': %s", world.c_str(), e.what());
     }
-    std::vector<drs::Image> sheet;
-    for (const auto& g : R.goals) sheet.push_back(drs::upscaleNearest(drs::node::fromImageMsg(g.image), 2));
-    if (!sheet.empty()) drs::savePng(drs::tile(sheet, 8, 2), out + "/goals.png");
+    std::vector<drs::core::Image> sheet;
+    for (const auto& g : R.goals) sheet.push_back(drs::core::upscaleNearest(drs::node::fromImageMsg(g.image), 2));
+    if (!sheet.empty()) drs::core::savePng(drs::core::tile(sheet, 8, 2), out + "/goals.png");
     {
       std::lock_guard<std::mutex> l(lm_mutex);
-      if (lm_img) drs::savePng(drs::node::fromImageMsg(*lm_img), out + "/landmarks.png");
+      if (lm_img) drs::core::savePng(drs::node::fromImageMsg(*lm_img), out + "/landmarks.png");
     }
     std::printf("  wrote %s/{eval.json, map.png, goals.png%s}\n", out.c_str(), lm_img ? ", landmarks.png" : "");
   } catch (const std::exception& e) {

@@ -24,18 +24,18 @@ int main(int argc, char** argv) {
   }
   try {
     std::filesystem::create_directories(out);
-    std::vector<drs::Image> sheet;
+    std::vector<drs::core::Image> sheet;
     for (size_t i = 0; i < srv.response.goals.size(); ++i) {
       const auto& g = srv.response.goals[i];
-      drs::Image img = drs::node::fromImageMsg(g.image);
+      drs::core::Image img = drs::node::fromImageMsg(g.image);
       char path[512];
       std::snprintf(path, sizeof path, "%s/goal_%02zu_%s.png", out.c_str(), i, g.name.c_str());
-      drs::savePng(img, path);
-      sheet.push_back(drs::upscaleNearest(img, 4));
+      drs::core::savePng(img, path);
+      sheet.push_back(drs::core::upscaleNearest(img, 4));
       printf("goal %2zu %-14s x=%7.2f y=%7.2f yaw=%6.1f deg -> %s\n", i, g.name.c_str(), g.pose.x, g.pose.y,
              g.pose.theta * 180.0 / M_PI, path);
     }
-    if (!sheet.empty()) drs::savePng(drs::tile(sheet, 6, 4), out + "/goals.png");
+    if (!sheet.empty()) drs::core::savePng(drs::core::tile(sheet, 6, 4), out + "/goals.png");
     printf("saved %zu goal images and goals.png to %s (success: L1 < %.2f, heading %s, %d steps, %d trials)\n",
            srv.response.goals.size(), out.c_str(), srv.response.position_l1,
            srv.response.heading_deg > 0 ? (std::to_string(srv.response.heading_deg) + " deg").c_str() : "ignored",

@@ -29,8 +29,8 @@ SimulatorParams SimulatorParams::fromParams(const ros::NodeHandle& pnh) {
   pnh.param("base_frame", p.base_frame, p.base_frame);
   pnh.param("camera_frame", p.camera_frame, p.camera_frame);
   if (p.image_size < 8 || p.image_size > 1024)
-    throw ConfigError(pnh.resolveName("image_size"), "expected 8..1024, got " + std::to_string(p.image_size));
-  if (p.seed < 0) throw ConfigError(pnh.resolveName("seed"), "expected >= 0, got " + std::to_string(p.seed));
+    throw core::ConfigError(pnh.resolveName("image_size"), "expected 8..1024, got " + std::to_string(p.image_size));
+  if (p.seed < 0) throw core::ConfigError(pnh.resolveName("seed"), "expected >= 0, got " + std::to_string(p.seed));
   return p;
 }
 
@@ -94,7 +94,7 @@ SimulatorNode::SimulatorNode(ros::NodeHandle nh, ros::NodeHandle pnh, const Simu
     joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
     // Fixed links never move: publish them once, latched, with map -> world and map -> arm base.
     const ros::Time now(1.0);
-    const WorldState s0 = k->state();
+    const core::WorldState s0 = k->state();
     std::vector<geometry_msgs::TransformStamped> st;
     st.push_back(toTf(Eigen::Isometry3d::Identity(), params_.map_frame, k->sceneModel().links()[0].name, now));
     st.push_back(toTf(k->armBase(), params_.map_frame, k->armModel().links()[0].name, now));
@@ -130,7 +130,7 @@ SimulatorNode::SimulatorNode(ros::NodeHandle nh, ros::NodeHandle pnh, const Simu
   pnh_.setParam("episode_length", env_->episodeLength());
   pnh_.setParam("step_seconds", env_->stepSeconds());
   publishMarkers();
-  Observation first = env_->reset(static_cast<std::uint64_t>(params_.seed));
+  core::Observation first = env_->reset(static_cast<std::uint64_t>(params_.seed));
   last_pose_ = first.state.pose;
   publish(first);
   ROS_INFO("simulator: world '%s' (%d goals, action dim %d, %dx%d images), step with %s",
@@ -140,7 +140,7 @@ SimulatorNode::SimulatorNode(ros::NodeHandle nh, ros::NodeHandle pnh, const Simu
 
 SimulatorNode::~SimulatorNode() = default;
 
-dr_strategy::Observation SimulatorNode::publish(const Observation& obs) {
+dr_strategy::Observation SimulatorNode::publish(const core::Observation& obs) {
   const double dt = env_->stepSeconds();
   ros::Time stamp(1.0 + ticks_ * dt);
   if (params_.publish_clock) {
@@ -169,7 +169,7 @@ dr_strategy::Observation SimulatorNode::publish(const Observation& obs) {
   info.P = {f, 0, obs.image.width / 2.0, 0, 0, f, obs.image.height / 2.0, 0, 0, 0, 1, 0};
   camera_pub_.publish(msg.image, info);
 
-  const Pose2& p = obs.state.pose;
+  const core::Pose2& p = obs.state.pose;
   const bool kitchen = joint_pub_ != nullptr;
   std::vector<geometry_msgs::TransformStamped> tfs(kitchen ? 2 : 3);
   tfs[0].header.stamp = stamp;
@@ -230,7 +230,7 @@ dr_strategy::Observation SimulatorNode::publish(const Observation& obs) {
 
 bool SimulatorNode::onStep(dr_strategy::Step::Request& req, dr_strategy::Step::Response& res) {
   try {
-    Observation o = env_->step(req.action);
+    core::Observation o = env_->step(req.action);
     ++ticks_;
     res.observation = publish(o);
     res.success = true;
@@ -244,11 +244,11 @@ bool SimulatorNode::onStep(dr_strategy::Step::Request& req, dr_strategy::Step::R
 
 bool SimulatorNode::onReset(dr_strategy::Reset::Request& req, dr_strategy::Reset::Response& res) {
   try {
-    Observation o;
+    core::Observation o;
     if (req.near_radius != 0) {  // negative or NaN: refused by resetNear
       const int n = static_cast<int>(env_->goals().size());
       if (req.near_goal < 0 || req.near_goal >= n)
-        throw InvalidInput("near_goal " + std::to_string(req.near_goal) + " out of range 0.." + std::to_string(n - 1));
+        throw core::InvalidInput("near_goal " + std::to_string(req.near_goal) + " out of range 0.." + std::to_string(n - 1));
       o = env_->resetNear(env_->goals()[req.near_goal], req.near_radius, req.seed);
     } else {
       o = env_->reset(req.seed);
@@ -273,20 +273,20 @@ bool SimulatorNode::onObserve(dr_strategy::Observe::Request&, dr_strategy::Obser
 bool SimulatorNode::onRenderGoal(dr_strategy::RenderGoal::Request& req,
                                  dr_strategy::RenderGoal::Response& res) {
   try {
-    WorldState s;
+    core::WorldState s;
     const int n = static_cast<int>(env_->goals().size());
     if (req.goal_index >= 0) {
       if (req.goal_index >= n)
-        throw InvalidInput("goal_index " + std::to_string(req.goal_index) + " out of range 0.." +
+        throw core::InvalidInput("goal_index " + std::to_string(req.goal_index) + " out of range 0.." +
                            std::to_string(n - 1) + " (or -1 for a pose)");
       s = env_->goals()[req.goal_index].state;
     } else if (req.goal_index == -1) {
       if (!std::isfinite(req.pose.x) || !std::isfinite(req.pose.y) || !std::isfinite(req.pose.theta))
-        throw InvalidInput("pose is not finite");
+        throw core::InvalidInput("pose is not finite");
       s.pose = fromPoseMsg(req.pose);
       s.joints = req.joints;
     } else {
-      throw InvalidInput("goal_index must be >= 0, or -1 to render at pose");
+      throw core::InvalidInput("goal_index must be >= 0, or -1 to render at pose");
     }
     if (auto* w = dynamic_cast<sim::WorldEnv*>(env_.get())) w->checkState(s);
     std_msgs::Header h;
@@ -304,7 +304,7 @@ bool SimulatorNode::onRenderGoal(dr_strategy::RenderGoal::Request& req,
 bool SimulatorNode::onEvalGoals(dr_strategy::EvalGoals::Request&, dr_strategy::EvalGoals::Response& res) {
   std_msgs::Header h;
   h.frame_id = params_.camera_frame;
-  for (const Goal& g : env_->goals()) {
+  for (const core::Goal& g : env_->goals()) {
     dr_strategy::Goal m;
     m.name = g.name;
     m.pose = toPoseMsg(g.state.pose);
@@ -321,7 +321,7 @@ bool SimulatorNode::onEvalGoals(dr_strategy::EvalGoals::Request&, dr_strategy::E
   return true;
 }
 
-void SimulatorNode::publishKitchen(const Observation& obs, const ros::Time& stamp) {
+void SimulatorNode::publishKitchen(const core::Observation& obs, const ros::Time& stamp) {
   auto* k = dynamic_cast<sim::KitchenEnv*>(env_.get());
   if (!k) return;
   sensor_msgs::JointState js;
@@ -367,7 +367,7 @@ void SimulatorNode::publishMarkers() {
     m.color = rgba(b.color);
     arr.markers.push_back(m);
   }
-  for (const Goal& g : env_->goals()) {
+  for (const core::Goal& g : env_->goals()) {
     visualization_msgs::Marker m;
     m.header.frame_id = params_.map_frame;
     m.ns = "goals";

@@ -41,7 +41,7 @@ TrainerParams TrainerParams::fromParams(const ros::NodeHandle& pnh) {
   pnh.param("min_frames", p.min_frames, p.min_frames);
   pnh.param("exit_when_done", p.exit_when_done, !p.live);
   auto bad = [&](const char* n, const std::string& v, const char* want) {
-    throw ConfigError(pnh.resolveName(n), std::string("expected ") + want + ", got " + v);
+    throw core::ConfigError(pnh.resolveName(n), std::string("expected ") + want + ", got " + v);
   };
   if (p.out.empty()) bad("out", "''", "a run directory");
   if (seed < 0) bad("seed", std::to_string(seed), ">= 0");
@@ -75,19 +75,19 @@ void TrainerNode::open(int action_dim, int state_dim, const std::string& world) 
   const bool resume = run_dir_->resuming();
   if (!resume) run.world_model.action_dim = action_dim;
   agent_ = std::make_unique<agent::Agent>(run, ac);
-  ReplayConfig rc;
+  core::ReplayConfig rc;
   rc.capacity = run.replay.capacity;
   rc.image_size = run.world_model.image_size;
   rc.action_dim = run.world_model.action_dim;
   rc.chunk = run.replay.chunk;
   // Ground truth (diagnostics only): as the run's replay chunks keep it, else as the messages do.
   int image_size = 0, chunk_action_dim = 0, chunk_state_dim = 0;
-  rc.state_dim = resume && ReplayBuffer::probe(run_dir_->files().replayDir(), &image_size, &chunk_action_dim,
+  rc.state_dim = resume && core::ReplayBuffer::probe(run_dir_->files().replayDir(), &image_size, &chunk_action_dim,
                                                &chunk_state_dim) && chunk_state_dim > 0
                      ? chunk_state_dim
                      : state_dim;
-  replay_ = std::make_unique<ReplayBuffer>(rc);
-  RunState identity;
+  replay_ = std::make_unique<core::ReplayBuffer>(rc);
+  core::RunState identity;
   identity.world = world;
   identity.kind = ac.kind;
   identity.seed = params_.seed;
@@ -112,10 +112,10 @@ bool TrainerNode::add(const dr_strategy::Experience& m, const std::string& sende
     open(static_cast<int>(m.action.size()), 3 + static_cast<int>(m.joints.size()), m.world.empty() ? "experience" : m.world);
   try {
     if (static_cast<int>(m.action.size()) != replay_->config().action_dim)
-      throw InvalidInput("action of " + std::to_string(m.action.size()) + " values, expected " +
+      throw core::InvalidInput("action of " + std::to_string(m.action.size()) + " values, expected " +
                          std::to_string(replay_->config().action_dim));
-    Image img = fromImageMsg(m.image, image_size_);
-    WorldState truth{{m.pose.x, m.pose.y, m.pose.theta}, m.joints};
+    core::Image img = fromImageMsg(m.image, image_size_);
+    core::WorldState truth{{m.pose.x, m.pose.y, m.pose.theta}, m.joints};
     auto [it, is_new] = senders_.try_emplace(sender);
     Sender& s = it->second;
     if (is_new) {
@@ -124,12 +124,12 @@ bool TrainerNode::add(const dr_strategy::Experience& m, const std::string& sende
     }
     // A lost message (a gap in the sender's frame count) must not join its neighbours.
     const bool gap = s.frames > 0 && m.frame != s.last_frame + 1;
-    replay_->add(img, m.action, m.is_first || gap, m.is_last, stateVector(truth), s.stream);
+    replay_->add(img, m.action, m.is_first || gap, m.is_last, core::stateVector(truth), s.stream);
     ++s.frames;
     s.last_frame = m.frame;
     ++state_.frames;
     return true;
-  } catch (const InvalidInput& e) {
+  } catch (const core::InvalidInput& e) {
     ++refused_;
     ROS_WARN_THROTTLE(5.0, "trainer: experience refused (%llu so far): %s", static_cast<unsigned long long>(refused_),
                       e.what());
@@ -192,14 +192,14 @@ void TrainerNode::publishDiagnostics() {
 
 int TrainerNode::run() {
   // SIGINT ends ros::ok(); SIGTERM (systemd, docker, a supervisor) stops here: both checkpoint.
-  StopSignals sigterm({SIGTERM});
-  auto stopping = [] { return !ros::ok() || StopSignals::requested(); };
+  core::StopSignals sigterm({SIGTERM});
+  auto stopping = [] { return !ros::ok() || core::StopSignals::requested(); };
   // A resumed run's replay holds the bags it read before its checkpoint: they are not read again.
   std::set<std::string> read_before;
   std::int64_t stored_target = -1;
-  const RunDirectory files(params_.out);
+  const core::RunDirectory files(params_.out);
   if (files.resumable()) {
-    const RunState st = files.readState();
+    const core::RunState st = files.readState();
     read_before.insert(st.sources.begin(), st.sources.end());
     stored_target = st.update_target;
   }
@@ -239,7 +239,7 @@ int TrainerNode::run() {
     if (!new_bags.empty()) checkpoint();
   }
   std::int64_t since_ckpt = 0;
-  Progress progress("trainer", params_.live ? 0 : static_cast<std::uint64_t>(std::max<std::int64_t>(0, bag_target)),
+  core::Progress progress("trainer", params_.live ? 0 : static_cast<std::uint64_t>(std::max<std::int64_t>(0, bag_target)),
                     std::cout, 10.0, static_cast<std::uint64_t>(std::max<std::int64_t>(0, start)));
   last_diag_ = std::chrono::steady_clock::now();
   updates_at_diag_ = start;
@@ -272,8 +272,8 @@ int TrainerNode::run() {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (agent_ && (since_ckpt > 0 || state_.frames != checkpointed_frames_)) checkpoint();
-  if (StopSignals::requested() || !ros::ok())
-    std::cout << "trainer: stopped (" << (StopSignals::requested() ? StopSignals::name() : "shutdown")
+  if (core::StopSignals::requested() || !ros::ok())
+    std::cout << "trainer: stopped (" << (core::StopSignals::requested() ? core::StopSignals::name() : "shutdown")
               << "); checkpoint written, restart on the same ~out to resume" << std::endl;
   if (agent_) progress.update(static_cast<std::uint64_t>(agent_->updates()), "done", true);
   // Let the latched announcement reach subscribers before the node goes away.

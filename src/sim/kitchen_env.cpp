@@ -43,28 +43,28 @@ KitchenEnv::KitchenEnv(WorldSpec spec, int image_size)
     : WorldEnv(std::move(spec), image_size),
       arm_(UrdfModel::load(spec_.kitchen.arm_urdf)),
       scene_(UrdfModel::load(spec_.kitchen.scene_urdf)) {
-  if (spec_.type != WorldType::Kitchen) throw InvalidInput(spec_.file + ": not a kitchen world");
+  if (spec_.type != WorldType::Kitchen) throw core::InvalidInput(spec_.file + ": not a kitchen world");
   const KitchenSpec& k = spec_.kitchen;
   const std::string where = spec_.file + ": kitchen";
 
   // The controlled chain, its home pose and the fingers.
   kin_ = std::make_unique<ArmKinematics>(arm_, k.base_link, k.tip_link, where + ".tip_link");
   if (arm_.links()[0].name != k.base_link)
-    throw ConfigError(where + ".base_link", "'" + k.base_link + "' is not the root link of " + arm_.file() +
+    throw core::ConfigError(where + ".base_link", "'" + k.base_link + "' is not the root link of " + arm_.file() +
                                                 " (the root is '" + arm_.links()[0].name + "')");
   if (static_cast<int>(k.home.size()) != kin_->dof())
-    throw ConfigError(where + ".home", "expected " + std::to_string(kin_->dof()) + " values (the chain " +
+    throw core::ConfigError(where + ".home", "expected " + std::to_string(kin_->dof()) + " values (the chain " +
                                            k.base_link + " -> " + k.tip_link + "), got " + std::to_string(k.home.size()));
   home_ = Eigen::Map<const Eigen::VectorXd>(k.home.data(), kin_->dof());
   for (int i = 0; i < kin_->dof(); ++i)
     if (home_[i] < kin_->lower()[i] || home_[i] > kin_->upper()[i])
-      throw ConfigError(where + ".home[" + std::to_string(i) + "]",
+      throw core::ConfigError(where + ".home[" + std::to_string(i) + "]",
                         std::to_string(home_[i]) + " is outside the limits of joint '" +
                             arm_.joints()[kin_->jointIndices()[i]].name + "'");
   for (const std::string& f : k.finger_joints) {
     const int j = arm_.requireJoint(f, where + ".finger_joints");
     if (arm_.joints()[j].type != JointType::Prismatic)
-      throw ConfigError(where + ".finger_joints", "joint '" + f + "' is not prismatic");
+      throw core::ConfigError(where + ".finger_joints", "joint '" + f + "' is not prismatic");
     finger_joint_.push_back(j);
   }
   for (size_t j = 0; j < arm_.joints().size(); ++j) {
@@ -73,7 +73,7 @@ KitchenEnv::KitchenEnv(WorldSpec spec, int image_size)
     const bool on_chain = std::count(kin_->jointIndices().begin(), kin_->jointIndices().end(), static_cast<int>(j)) > 0;
     const bool finger = std::count(finger_joint_.begin(), finger_joint_.end(), static_cast<int>(j)) > 0;
     if (!on_chain && !finger)
-      throw ConfigError(where, "joint '" + arm_.joints()[j].name + "' of " + arm_.file() +
+      throw core::ConfigError(where, "joint '" + arm_.joints()[j].name + "' of " + arm_.file() +
                                    " is neither on the chain to " + k.tip_link + " nor in finger_joints");
   }
 
@@ -84,10 +84,10 @@ KitchenEnv::KitchenEnv(WorldSpec spec, int image_size)
     const std::string ow = where + ".objects[" + std::to_string(i) + "] (" + o.name + ")";
     const int j = scene_.requireJoint(o.joint, ow + ".joint");
     const ModelJoint& mj = scene_.joints()[j];
-    if (mj.type == JointType::Fixed) throw ConfigError(ow + ".joint", "joint '" + o.joint + "' is fixed");
+    if (mj.type == JointType::Fixed) throw core::ConfigError(ow + ".joint", "joint '" + o.joint + "' is fixed");
     if ((mj.type == JointType::Floating) != (o.rule == KitchenRule::XyDistance))
-      throw ConfigError(ow, "xy_distance is the rule of free (floating) objects, and only of them");
-    if (used[j]) throw ConfigError(ow + ".joint", "joint '" + o.joint + "' belongs to another object");
+      throw core::ConfigError(ow, "xy_distance is the rule of free (floating) objects, and only of them");
+    if (used[j]) throw core::ConfigError(ow + ".joint", "joint '" + o.joint + "' belongs to another object");
     used[j] = true;
     object_joint_.push_back(j);
     object_offset_.push_back(state_size_);
@@ -102,7 +102,7 @@ KitchenEnv::KitchenEnv(WorldSpec spec, int image_size)
   }
   for (size_t j = 0; j < scene_.joints().size(); ++j)
     if (!used[j] && scene_.joints()[j].type != JointType::Fixed)
-      throw ConfigError(where + ".objects", "joint '" + scene_.joints()[j].name + "' of " + scene_.file() +
+      throw core::ConfigError(where + ".objects", "joint '" + scene_.joints()[j].name + "' of " + scene_.file() +
                                                 " moves but is no object (every moving joint must be one)");
   arm_offset_ = state_size_;
   for (int j : kin_->jointIndices()) joint_names_.push_back(arm_.joints()[j].name);
@@ -123,14 +123,14 @@ KitchenEnv::KitchenEnv(WorldSpec spec, int image_size)
     start_.joints[arm_offset_ + kin_->dof() + f] = arm_.joints()[finger_joint_[f]].upper;
   {
     const Eigen::Isometry3d tcp = tcpPose(start_);
-    start_.pose = Pose2{tcp.translation().x(), tcp.translation().y(),
+    start_.pose = core::Pose2{tcp.translation().x(), tcp.translation().y(),
                         std::atan2(tcp.linear()(1, 0), tcp.linear()(0, 0))};
   }
   spec_.start = start_.pose;
 
   // Goals: the start state with the goal's objects set (the arm at home or at arm_target).
   for (size_t g = 0; g < spec_.goals.size(); ++g) {
-    WorldState s = start_;
+    core::WorldState s = start_;
     const KitchenGoalSpec& gs = k.goals[g];
     for (const auto& kv : gs.set) {
       const int i = kv.first;
@@ -141,7 +141,7 @@ KitchenEnv::KitchenEnv(WorldSpec spec, int image_size)
         s.joints[object_offset_[i] + 1] = kv.second[1];
       } else {
         if (mj.limited && (kv.second[0] < mj.lower || kv.second[0] > mj.upper))
-          throw ConfigError(gw, std::to_string(kv.second[0]) + " is outside the limits [" + std::to_string(mj.lower) +
+          throw core::ConfigError(gw, std::to_string(kv.second[0]) + " is outside the limits [" + std::to_string(mj.lower) +
                                     ", " + std::to_string(mj.upper) + "] of joint '" + mj.name + "'");
         s.joints[object_offset_[i]] = kv.second[0];
       }
@@ -157,13 +157,13 @@ KitchenEnv::KitchenEnv(WorldSpec spec, int image_size)
       o.nullspace_gain = 0.2;
       IkResult r = kin_->solve(arm_base_.inverse() * target, home_, o, &home_);
       if (!r.converged)
-        throw ConfigError(spec_.file + ": goals[" + std::to_string(g) + "].arm_target",
+        throw core::ConfigError(spec_.file + ": goals[" + std::to_string(g) + "].arm_target",
                           "the arm cannot reach it with the hand pointing down (error " +
                               std::to_string(r.position_error) + " m)");
       for (int i = 0; i < kin_->dof(); ++i) s.joints[arm_offset_ + i] = r.q[i];
     }
     const Eigen::Isometry3d tcp = tcpPose(s);
-    s.pose = Pose2{tcp.translation().x(), tcp.translation().y(), std::atan2(tcp.linear()(1, 0), tcp.linear()(0, 0))};
+    s.pose = core::Pose2{tcp.translation().x(), tcp.translation().y(), std::atan2(tcp.linear()(1, 0), tcp.linear()(0, 0))};
     spec_.goals[g].state = s;
   }
 
@@ -221,10 +221,10 @@ double KitchenEnv::stepSeconds() const {
 int KitchenEnv::objectOffset(const std::string& name) const {
   for (size_t i = 0; i < spec_.kitchen.objects.size(); ++i)
     if (spec_.kitchen.objects[i].name == name) return object_offset_[i];
-  throw InvalidInput("no kitchen object '" + name + "'");
+  throw core::InvalidInput("no kitchen object '" + name + "'");
 }
 
-UrdfModel::Values KitchenEnv::armValues(const WorldState& s) const {
+UrdfModel::Values KitchenEnv::armValues(const core::WorldState& s) const {
   UrdfModel::Values v = arm_.zeroValues();
   const int n = kin_->dof();
   for (int i = 0; i < n; ++i) v.q[kin_->jointIndices()[i]] = s.joints[arm_offset_ + i];
@@ -232,7 +232,7 @@ UrdfModel::Values KitchenEnv::armValues(const WorldState& s) const {
   return v;
 }
 
-UrdfModel::Values KitchenEnv::sceneValues(const WorldState& s) const {
+UrdfModel::Values KitchenEnv::sceneValues(const core::WorldState& s) const {
   UrdfModel::Values v = scene_.zeroValues();
   for (size_t i = 0; i < object_joint_.size(); ++i) {
     const int j = object_joint_[i];
@@ -242,33 +242,33 @@ UrdfModel::Values KitchenEnv::sceneValues(const WorldState& s) const {
   return v;
 }
 
-Eigen::Isometry3d KitchenEnv::tcpPose(const WorldState& s) const {
+Eigen::Isometry3d KitchenEnv::tcpPose(const core::WorldState& s) const {
   Eigen::VectorXd q(kin_->dof());
   for (int i = 0; i < kin_->dof(); ++i) q[i] = s.joints[arm_offset_ + i];
   return arm_base_ * kin_->fk(q);
 }
 
-std::vector<Eigen::Isometry3d> KitchenEnv::armLinkPoses(const WorldState& s) const {
+std::vector<Eigen::Isometry3d> KitchenEnv::armLinkPoses(const core::WorldState& s) const {
   if (static_cast<int>(s.joints.size()) != state_size_)
-    throw InvalidInput("kitchen state has " + std::to_string(s.joints.size()) + " joint values, expected " +
+    throw core::InvalidInput("kitchen state has " + std::to_string(s.joints.size()) + " joint values, expected " +
                        std::to_string(state_size_));
   return arm_.linkPoses(arm_base_, armValues(s));
 }
 
-std::vector<Eigen::Isometry3d> KitchenEnv::sceneLinkPoses(const WorldState& s) const {
+std::vector<Eigen::Isometry3d> KitchenEnv::sceneLinkPoses(const core::WorldState& s) const {
   if (static_cast<int>(s.joints.size()) != state_size_)
-    throw InvalidInput("kitchen state has " + std::to_string(s.joints.size()) + " joint values, expected " +
+    throw core::InvalidInput("kitchen state has " + std::to_string(s.joints.size()) + " joint values, expected " +
                        std::to_string(state_size_));
   return scene_.linkPoses(Eigen::Isometry3d::Identity(), sceneValues(s));
 }
 
-bool KitchenEnv::objectOn(int i, const WorldState& s) const {
+bool KitchenEnv::objectOn(int i, const core::WorldState& s) const {
   const KitchenObject& o = spec_.kitchen.objects[i];
   return o.rule == KitchenRule::Threshold && s.joints[object_offset_[i]] > o.value;
 }
 
-WorldState KitchenEnv::readState() const {
-  WorldState s;
+core::WorldState KitchenEnv::readState() const {
+  core::WorldState s;
   s.joints.assign(state_size_, 0.0);
   const UrdfModel::Values sv = physics_->values(scene_id_);
   for (size_t i = 0; i < object_joint_.size(); ++i) {
@@ -281,11 +281,11 @@ WorldState KitchenEnv::readState() const {
   for (size_t f = 0; f < finger_joint_.size(); ++f)
     s.joints[arm_offset_ + n + f] = physics_->jointValue(arm_id_, finger_joint_[f]);
   const Eigen::Isometry3d tcp = tcpPose(s);
-  s.pose = Pose2{tcp.translation().x(), tcp.translation().y(), std::atan2(tcp.linear()(1, 0), tcp.linear()(0, 0))};
+  s.pose = core::Pose2{tcp.translation().x(), tcp.translation().y(), std::atan2(tcp.linear()(1, 0), tcp.linear()(0, 0))};
   return s;
 }
 
-void KitchenEnv::setPhysics(const WorldState& s) {
+void KitchenEnv::setPhysics(const core::WorldState& s) {
   physics_->setValues(arm_id_, armValues(s));
   physics_->setValues(scene_id_, sceneValues(s));
   command_ = tcpPose(s);
@@ -297,8 +297,8 @@ void KitchenEnv::placeAtStart() {
   state_ = readState();
 }
 
-Observation KitchenEnv::step(const std::vector<float>& action) {
-  checkAction(action, actionDim());
+core::Observation KitchenEnv::step(const std::vector<float>& action) {
+  core::checkAction(action, actionDim());
   if (spec_.kitchen.reset_each_episode && next_is_first_) placeAtStart();
   else advance(action);
   ++steps_;
@@ -310,7 +310,7 @@ Observation KitchenEnv::step(const std::vector<float>& action) {
 
 void KitchenEnv::advance(const std::vector<float>& a) {
   const KitchenSpec& k = spec_.kitchen;
-  const WorldState before = state_;
+  const core::WorldState before = state_;
   const int n = kin_->dof();
   const Eigen::Isometry3d base_inv = arm_base_.inverse();
   IkOptions ik;
@@ -362,7 +362,7 @@ void KitchenEnv::advance(const std::vector<float>& a) {
       physics_->step();
     }
   }
-  WorldState after = readState();
+  core::WorldState after = readState();
   bool ok = physics_->finite();
   for (double v : after.joints) ok = ok && std::isfinite(v);
   // A free object thrown out of the kitchen is as bad a state as a non-finite one.
@@ -381,7 +381,7 @@ void KitchenEnv::advance(const std::vector<float>& a) {
   state_ = after;
 }
 
-bool KitchenEnv::success(const Goal& goal, const WorldState& s) const {
+bool KitchenEnv::success(const core::Goal& goal, const core::WorldState& s) const {
   if (static_cast<int>(s.joints.size()) != state_size_ || static_cast<int>(goal.state.joints.size()) != state_size_)
     return false;
   for (size_t i = 0; i < spec_.kitchen.objects.size(); ++i) {
@@ -403,15 +403,15 @@ bool KitchenEnv::success(const Goal& goal, const WorldState& s) const {
   return true;
 }
 
-void KitchenEnv::checkState(const WorldState& s) const {
+void KitchenEnv::checkState(const core::WorldState& s) const {
   if (static_cast<int>(s.joints.size()) != state_size_)
-    throw InvalidInput("kitchen state has " + std::to_string(s.joints.size()) + " joint values, expected " +
+    throw core::InvalidInput("kitchen state has " + std::to_string(s.joints.size()) + " joint values, expected " +
                        std::to_string(state_size_) + " (objects, then arm joints; see jointNames())");
   for (size_t i = 0; i < s.joints.size(); ++i)
-    if (!std::isfinite(s.joints[i])) throw InvalidInput("kitchen state value " + joint_names_[i] + " is not finite");
+    if (!std::isfinite(s.joints[i])) throw core::InvalidInput("kitchen state value " + joint_names_[i] + " is not finite");
 }
 
-Image KitchenEnv::renderState(const WorldState& s) {
+core::Image KitchenEnv::renderState(const core::WorldState& s) {
   checkState(s);
   std::vector<PrimitiveRenderer::Item> items;
   items.reserve(48);

@@ -51,7 +51,7 @@ std::string linkList(const std::map<std::string, int>& m) {
 bool finitePositive(double v) { return std::isfinite(v) && v > 0; }
 
 Shape toShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, const std::string& where) {
-  if (!g) throw ConfigError(where, "has no <geometry>");
+  if (!g) throw core::ConfigError(where, "has no <geometry>");
   Shape s;
   s.pose = toIso(origin);
   switch (g->type) {
@@ -60,7 +60,7 @@ Shape toShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, const 
       s.type = ShapeType::Box;
       s.size = Eigen::Vector3d(b->dim.x, b->dim.y, b->dim.z);
       if (!finitePositive(b->dim.x) || !finitePositive(b->dim.y) || !finitePositive(b->dim.z))
-        throw ConfigError(where, "box size must be 3 positive numbers");
+        throw core::ConfigError(where, "box size must be 3 positive numbers");
       break;
     }
     case urdf::Geometry::CYLINDER: {
@@ -68,18 +68,18 @@ Shape toShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, const 
       s.type = ShapeType::Cylinder;
       s.size = Eigen::Vector3d(c->radius, c->length, 0);
       if (!finitePositive(c->radius) || !finitePositive(c->length))
-        throw ConfigError(where, "cylinder radius and length must be positive");
+        throw core::ConfigError(where, "cylinder radius and length must be positive");
       break;
     }
     case urdf::Geometry::SPHERE: {
       auto* sp = static_cast<const urdf::Sphere*>(g.get());
       s.type = ShapeType::Sphere;
       s.size = Eigen::Vector3d(sp->radius, 0, 0);
-      if (!finitePositive(sp->radius)) throw ConfigError(where, "sphere radius must be positive");
+      if (!finitePositive(sp->radius)) throw core::ConfigError(where, "sphere radius must be positive");
       break;
     }
     case urdf::Geometry::MESH:
-      throw ConfigError(where, "mesh geometry '" + static_cast<const urdf::Mesh*>(g.get())->filename +
+      throw core::ConfigError(where, "mesh geometry '" + static_cast<const urdf::Mesh*>(g.get())->filename +
                                    "' is not supported (use box, cylinder or sphere)");
   }
   return s;
@@ -89,7 +89,7 @@ Shape toShape(const urdf::GeometrySharedPtr& g, const urdf::Pose& origin, const 
 
 UrdfModel UrdfModel::load(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw ConfigError(path, "cannot open the URDF file");
+  if (!in) throw core::ConfigError(path, "cannot open the URDF file");
   std::stringstream ss;
   ss << in.rdbuf();
   return parse(ss.str(), path);
@@ -113,14 +113,14 @@ UrdfModel UrdfModel::parse(const std::string& xml, const std::string& name) {
     messages = capture.messages;
   }
   if (!m)
-    throw ConfigError(name, "not a valid URDF" + (messages.empty() ? std::string() : " (urdfdom: " + messages + ")"));
+    throw core::ConfigError(name, "not a valid URDF" + (messages.empty() ? std::string() : " (urdfdom: " + messages + ")"));
 
   UrdfModel out;
   out.name_ = m->getName();
   out.file_ = name;
   out.xml_ = xml;
   auto root = m->getRoot();
-  if (!root) throw ConfigError(name, "URDF has no root link");
+  if (!root) throw core::ConfigError(name, "URDF has no root link");
 
   // Breadth-first from the root: parents before children, children in file order.
   std::vector<urdf::LinkConstSharedPtr> queue{root};
@@ -149,7 +149,7 @@ UrdfModel UrdfModel::parse(const std::string& xml, const std::string& name) {
       link.inertia = o.linear() * I * o.linear().transpose();
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(link.inertia);
       if (!(in.mass > 0) || !std::isfinite(in.mass) || eig.eigenvalues().minCoeff() <= 0)
-        throw ConfigError(where + " <inertial>", "mass must be positive and the inertia positive definite");
+        throw core::ConfigError(where + " <inertial>", "mass must be positive and the inertia positive definite");
     }
     const int index = static_cast<int>(out.links_.size());
     out.link_index_[link.name] = index;
@@ -167,10 +167,10 @@ UrdfModel UrdfModel::parse(const std::string& xml, const std::string& name) {
         case urdf::Joint::CONTINUOUS: j.type = JointType::Revolute; break;
         case urdf::Joint::PRISMATIC: j.type = JointType::Prismatic; j.limited = true; break;
         case urdf::Joint::FLOATING: j.type = JointType::Floating; break;
-        default: throw ConfigError(jwhere, "joint type not supported (use fixed, revolute, continuous, prismatic or floating)");
+        default: throw core::ConfigError(jwhere, "joint type not supported (use fixed, revolute, continuous, prismatic or floating)");
       }
       if (j.type == JointType::Revolute || j.type == JointType::Prismatic) {
-        if (!(axis.norm() > 1e-9)) throw ConfigError(jwhere, "axis must be non-zero");
+        if (!(axis.norm() > 1e-9)) throw core::ConfigError(jwhere, "axis must be non-zero");
         j.axis = axis.normalized();
       }
       if (pj->limits) {
@@ -179,17 +179,17 @@ UrdfModel UrdfModel::parse(const std::string& xml, const std::string& name) {
         j.effort = pj->limits->effort;
         j.velocity = pj->limits->velocity;
         if (j.limited && !(j.lower <= j.upper))
-          throw ConfigError(jwhere, "limit lower " + std::to_string(j.lower) + " > upper " + std::to_string(j.upper));
+          throw core::ConfigError(jwhere, "limit lower " + std::to_string(j.lower) + " > upper " + std::to_string(j.upper));
       }
       if (pj->dynamics) {
         j.damping = pj->dynamics->damping;
         j.friction = pj->dynamics->friction;
-        if (j.damping < 0 || j.friction < 0) throw ConfigError(jwhere, "damping and friction must be >= 0");
+        if (j.damping < 0 || j.friction < 0) throw core::ConfigError(jwhere, "damping and friction must be >= 0");
       }
       if (j.type != JointType::Fixed && j.type != JointType::Floating && link.mass <= 0)
-        throw ConfigError(name + ": link '" + l->name + "'", "a moving link needs an <inertial> with a positive mass");
+        throw core::ConfigError(name + ": link '" + l->name + "'", "a moving link needs an <inertial> with a positive mass");
       if (j.type == JointType::Floating && link.mass <= 0)
-        throw ConfigError(name + ": link '" + l->name + "'", "a free link needs an <inertial> with a positive mass");
+        throw core::ConfigError(name + ": link '" + l->name + "'", "a free link needs an <inertial> with a positive mass");
       link.parent_joint = static_cast<int>(out.joints_.size());
       out.joint_index_[j.name] = link.parent_joint;
       out.joints_.push_back(j);
@@ -212,13 +212,13 @@ int UrdfModel::jointIndex(const std::string& n) const {
 
 int UrdfModel::requireLink(const std::string& n, const std::string& where) const {
   int i = linkIndex(n);
-  if (i < 0) throw ConfigError(where, "no link '" + n + "' in " + file_ + " (links: " + linkList(link_index_) + ")");
+  if (i < 0) throw core::ConfigError(where, "no link '" + n + "' in " + file_ + " (links: " + linkList(link_index_) + ")");
   return i;
 }
 
 int UrdfModel::requireJoint(const std::string& n, const std::string& where) const {
   int i = jointIndex(n);
-  if (i < 0) throw ConfigError(where, "no joint '" + n + "' in " + file_ + " (joints: " + linkList(joint_index_) + ")");
+  if (i < 0) throw core::ConfigError(where, "no joint '" + n + "' in " + file_ + " (joints: " + linkList(joint_index_) + ")");
   return i;
 }
 
@@ -261,7 +261,7 @@ ArmKinematics::ArmKinematics(const UrdfModel& model, const std::string& base_lin
   while (l != base) {
     const int ji = model.links()[l].parent_joint;
     if (ji < 0)
-      throw ConfigError(where, "link '" + tip_link + "' does not descend from link '" + base_link + "' in " + model.file());
+      throw core::ConfigError(where, "link '" + tip_link + "' does not descend from link '" + base_link + "' in " + model.file());
     path.push_back(ji);
     l = model.joints()[ji].parent_link;
   }
@@ -271,13 +271,13 @@ ArmKinematics::ArmKinematics(const UrdfModel& model, const std::string& base_lin
     acc = acc * j.origin;
     if (j.type == JointType::Fixed) continue;
     if (j.type == JointType::Floating)
-      throw ConfigError(where, "joint '" + j.name + "' on the arm chain is floating");
+      throw core::ConfigError(where, "joint '" + j.name + "' on the arm chain is floating");
     pre_.push_back(acc);
     acc = Eigen::Isometry3d::Identity();
     joints_.push_back(*it);
   }
   post_ = acc;
-  if (joints_.empty()) throw ConfigError(where, "the chain " + base_link + " -> " + tip_link + " has no movable joint");
+  if (joints_.empty()) throw core::ConfigError(where, "the chain " + base_link + " -> " + tip_link + " has no movable joint");
   const int n = dof();
   lower_.resize(n);
   upper_.resize(n);

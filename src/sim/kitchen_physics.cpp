@@ -105,7 +105,7 @@ int UrdfPhysics::addModel(const UrdfModel& model, const Eigen::Isometry3d& base,
     } else {
       md.group[i] = static_cast<int>(i);
       if (j.type == JointType::Floating && md.group[j.parent_link] != 0)
-        throw ConfigError(model.file() + ": joint '" + j.name + "'",
+        throw core::ConfigError(model.file() + ": joint '" + j.name + "'",
                           "a floating joint must hang from the static root of the model");
     }
   }
@@ -122,7 +122,7 @@ int UrdfPhysics::addModel(const UrdfModel& model, const Eigen::Isometry3d& base,
         mass += links[i].mass;
         mc += links[i].mass * (md.in_group[i] * links[i].com);
       }
-    if (!(mass > 0)) throw ConfigError(model.file() + ": link '" + links[g].name + "'", "a moving link needs mass");
+    if (!(mass > 0)) throw core::ConfigError(model.file() + ": link '" + links[g].name + "'", "a moving link needs mass");
     const Eigen::Vector3d com = mc / mass;
     Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
     for (size_t i = 0; i < n; ++i)
@@ -268,14 +268,14 @@ UrdfModel::Values UrdfPhysics::values(int m) const {
 
 double UrdfPhysics::jointValue(int m, int j) const {
   const int k = models_[m].joint[j];
-  if (k < 0) throw InvalidInput("joint " + std::to_string(j) + " of model " + std::to_string(m) + " is not movable");
+  if (k < 0) throw core::InvalidInput("joint " + std::to_string(j) + " of model " + std::to_string(m) + " is not movable");
   const Joint& jt = joints_[k];
   return jt.type == JointType::Revolute ? jt.unwrapped : dJointGetSliderPosition(jt.id);
 }
 
 void UrdfPhysics::setJointVelocity(int m, int j, double velocity) {
   const int k = models_[m].joint[j];
-  if (k < 0) throw InvalidInput("joint " + std::to_string(j) + " of model " + std::to_string(m) + " is not movable");
+  if (k < 0) throw core::InvalidInput("joint " + std::to_string(j) + " of model " + std::to_string(m) + " is not movable");
   Joint& jt = joints_[k];
   const ModelJoint& mj = models_[m].model->joints()[j];
   if (!jt.motor) {

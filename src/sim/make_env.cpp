@@ -20,7 +20,7 @@ std::string worldsDir() {
 }  // namespace
 
 std::string resolveWorldPath(const std::string& name_or_path) {
-  if (name_or_path.empty()) throw ConfigError("world", "empty world name");
+  if (name_or_path.empty()) throw core::ConfigError("world", "empty world name");
   if (fs::exists(name_or_path) && fs::is_regular_file(name_or_path)) return name_or_path;
   fs::path p = fs::path(worldsDir()) / (name_or_path + ".yaml");
   if (fs::exists(p)) return p.string();
@@ -31,17 +31,17 @@ std::string resolveWorldPath(const std::string& name_or_path) {
   std::sort(known.begin(), known.end());
   std::string list;
   for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-  throw ConfigError("world '" + name_or_path + "'",
+  throw core::ConfigError("world '" + name_or_path + "'",
                     "unknown world (not a file, not in " + worldsDir() + "); known worlds: " + list);
 }
 
-std::unique_ptr<Env> makeEnv(const std::string& name_or_path, const EnvOptions& options) {
+std::unique_ptr<core::Env> makeEnv(const std::string& name_or_path, const EnvOptions& options) {
   WorldSpec spec = WorldSpec::load(resolveWorldPath(name_or_path));
   switch (spec.type) {
     case WorldType::Rooms: return std::make_unique<RoomsEnv>(std::move(spec), options.image_size);
     case WorldType::Maze: return std::make_unique<MazeEnv>(std::move(spec), options.image_size);
     case WorldType::Kitchen: return std::make_unique<KitchenEnv>(std::move(spec), options.image_size);
-    default: throw ConfigError(spec.file, "world type not supported yet");
+    default: throw core::ConfigError(spec.file, "world type not supported yet");
   }
 }
 

@@ -28,7 +28,7 @@ WorldMap renderMap(const WorldSpec& spec, int long_side, bool markers) {
   if (markers) {
     const double r = 0.012 * std::max(w, h);
     boxes.push_back(marker(spec.start.x, spec.start.y, r, Color{0.1f, 0.9f, 0.1f}));
-    for (const Goal& g : spec.goals)
+    for (const core::Goal& g : spec.goals)
       boxes.push_back(marker(g.state.pose.x, g.state.pose.y, r, Color{0.95f, 0.05f, 0.05f}));
   }
   FloorStyle floor;

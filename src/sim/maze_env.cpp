@@ -9,7 +9,7 @@
 namespace drs::sim {
 
 MazeEnv::MazeEnv(WorldSpec spec, int image_size) : WorldEnv(std::move(spec), image_size) {
-  if (spec_.type != WorldType::Maze) throw InvalidInput(spec_.file + ": not a maze world");
+  if (spec_.type != WorldType::Maze) throw core::InvalidInput(spec_.file + ": not a maze world");
   renderer_ = std::make_unique<Renderer>(image_size, image_size, sceneBoxes(spec_), spec_.maze.sky,
                                          FloorStyle{}, spec_.supersample);
   walls_ = std::make_unique<OdeWalls>(wallBoxes(spec_), spec_.maze.ball_radius);
@@ -19,19 +19,19 @@ MazeEnv::MazeEnv(WorldSpec spec, int image_size) : WorldEnv(std::move(spec), ima
 
 MazeEnv::~MazeEnv() = default;
 
-void MazeEnv::placeAt(const Pose2& pose) {
-  state_ = WorldState{};
+void MazeEnv::placeAt(const core::Pose2& pose) {
+  state_ = core::WorldState{};
   state_.pose = pose;
   ball_->place(pose.x, pose.y);
 }
 
 void MazeEnv::advance(const std::vector<float>& a) {
   const MazeSpec& m = spec_.maze;
-  const Pose2 before = state_.pose;
+  const core::Pose2 before = state_.pose;
   const double dt = 1.0 / (m.control_hz * m.substeps);
   double yaw = state_.pose.yaw;
   for (int i = 0; i < m.substeps; ++i) {
-    yaw = wrapAngle(yaw + a[1] * m.max_turn_deg * M_PI / 180.0 * dt);
+    yaw = core::wrapAngle(yaw + a[1] * m.max_turn_deg * M_PI / 180.0 * dt);
     const double v = a[0] * m.max_speed;
     ball_->step(v * std::cos(yaw), v * std::sin(yaw), dt);
   }
@@ -48,10 +48,10 @@ void MazeEnv::advance(const std::vector<float>& a) {
     state_.pose = before;
     return;
   }
-  state_.pose = Pose2{x, y, yaw};
+  state_.pose = core::Pose2{x, y, yaw};
 }
 
-Image MazeEnv::renderState(const WorldState& s) {
+core::Image MazeEnv::renderState(const core::WorldState& s) {
   return renderer_->firstPerson(s.pose.x, s.pose.y, spec_.maze.camera_height, s.pose.yaw,
                                 spec_.maze.fov_deg);
 }

@@ -145,7 +145,7 @@ void PrimitiveRenderer::setCamera(const Eigen::Vector3d& eye, const Eigen::Vecto
   fov_deg_ = fov_deg;
 }
 
-Image PrimitiveRenderer::render(const std::vector<Item>& items) {
+core::Image PrimitiveRenderer::render(const std::vector<Item>& items) {
   ctx_->makeCurrent();
   glClearColor(clear_.r, clear_.g, clear_.b, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -169,7 +169,7 @@ Image PrimitiveRenderer::render(const std::vector<Item>& items) {
     glPopMatrix();
   }
   glFinish();
-  Image img(width(), height());
+  core::Image img(width(), height());
   const std::uint8_t* src = ctx_->rgba();
   const size_t n = static_cast<size_t>(width()) * height();
   for (size_t i = 0; i < n; ++i) {

@@ -66,7 +66,7 @@ Renderer::Renderer(int width, int height, const std::vector<SceneBox>& boxes, Co
                    FloorStyle floor, int supersample)
     : width_(width), height_(height), supersample_(supersample) {
   if (supersample < 1 || supersample > 8)
-    throw InvalidInput("supersample " + std::to_string(supersample) + " outside 1..8");
+    throw core::InvalidInput("supersample " + std::to_string(supersample) + " outside 1..8");
   ctx_ = std::make_unique<GlContext>(width * supersample, height * supersample);
   ctx_->makeCurrent();
   glViewport(0, 0, width * supersample, height * supersample);
@@ -109,7 +109,7 @@ Renderer::~Renderer() {
 int Renderer::width() const { return width_; }
 int Renderer::height() const { return height_; }
 
-Image Renderer::topDown(double cx, double cy, double half_w, double half_h, const Marker* marker,
+core::Image Renderer::topDown(double cx, double cy, double half_w, double half_h, const Marker* marker,
                         std::optional<double> up_yaw) {
   ctx_->makeCurrent();
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -137,7 +137,7 @@ Image Renderer::topDown(double cx, double cy, double half_w, double half_h, cons
   return readImage();
 }
 
-Image Renderer::firstPerson(double x, double y, double z, double yaw, double fov_deg) {
+core::Image Renderer::firstPerson(double x, double y, double z, double yaw, double fov_deg) {
   ctx_->makeCurrent();
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glMatrixMode(GL_PROJECTION);
@@ -156,9 +156,9 @@ Image Renderer::firstPerson(double x, double y, double z, double yaw, double fov
   return readImage();
 }
 
-Image Renderer::readImage() {
+core::Image Renderer::readImage() {
   glFinish();
-  Image img(width_, height_);
+  core::Image img(width_, height_);
   const std::uint8_t* src = ctx_->rgba();
   std::uint8_t* dst = img.data.data();
   const int k = supersample_, src_w = width_ * k;

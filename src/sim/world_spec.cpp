@@ -14,7 +14,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-Color parseColor(const YamlField& f) {
+Color parseColor(const core::YamlField& f) {
   std::vector<double> v = f.as<std::vector<double>>();
   if (v.size() != 3) f.fail("expected a colour [r, g, b] with 3 values in 0..255");
   for (double c : v)
@@ -23,12 +23,12 @@ Color parseColor(const YamlField& f) {
                static_cast<float>(v[2] / 255.0)};
 }
 
-double positive(const YamlField& parent, const std::string& key, double fallback) {
-  return parent.has(key) ? positiveNumber(parent[key]) : fallback;
+double positive(const core::YamlField& parent, const std::string& key, double fallback) {
+  return parent.has(key) ? core::positiveNumber(parent[key]) : fallback;
 }
 
 template <size_t N>
-std::array<Color, N> parseColors(const YamlField& f) {
+std::array<Color, N> parseColors(const core::YamlField& f) {
   if (!f.isSequence() || f.size() != N) f.fail("expected a list of " + std::to_string(N) + " colours");
   std::array<Color, N> out;
   for (size_t i = 0; i < N; ++i) out[i] = parseColor(f[i]);
@@ -58,8 +58,8 @@ SceneBox box(double x0, double y0, double z0, double x1, double y1, double z1, C
   return b;
 }
 
-void parseRooms(const YamlField& root, WorldSpec& w) {
-  YamlField f = root["rooms"];
+void parseRooms(const core::YamlField& root, WorldSpec& w) {
+  core::YamlField f = root["rooms"];
   RoomsSpec& r = w.rooms;
   std::vector<int> grid = f["grid"].as<std::vector<int>>();
   if (grid.size() != 2 || grid[0] < 1 || grid[1] < 1 || grid[0] * grid[1] > 400)
@@ -93,7 +93,7 @@ void parseRooms(const YamlField& root, WorldSpec& w) {
   if (f.has("door_color")) r.door_color = parseColor(f["door_color"]);
 
   const int n = r.rows * r.cols;
-  YamlField conns = f["connections"];
+  core::YamlField conns = f["connections"];
   std::set<std::pair<int, int>> seen;
   for (size_t i = 0; i < conns.size(); ++i) {
     std::vector<int> c = conns[i].as<std::vector<int>>();
@@ -107,7 +107,7 @@ void parseRooms(const YamlField& root, WorldSpec& w) {
     r.connections.push_back({a, b});
   }
 
-  YamlField styles = f["room_styles"];
+  core::YamlField styles = f["room_styles"];
   if (styles.size() != static_cast<size_t>(n))
     styles.fail("expected one style per room (" + std::to_string(n) + "), got " +
                 std::to_string(styles.size()));
@@ -116,25 +116,25 @@ void parseRooms(const YamlField& root, WorldSpec& w) {
     r.box_colors.push_back(parseColors<9>(styles[i]["boxes"]));
   }
 
-  YamlField goals = root["goals"];
+  core::YamlField goals = root["goals"];
   for (size_t i = 0; i < goals.size(); ++i) {
-    Goal g;
+    core::Goal g;
     g.name = goals[i]["name"].as<std::string>();
     g.state.pose.x = goals[i]["x"].as<double>();
     g.state.pose.y = goals[i]["y"].as<double>();
     g.state.pose.yaw = goals[i].get<double>("yaw_deg", 0.0) * kDeg;
     w.goals.push_back(g);
   }
-  YamlField s = root["start"];
+  core::YamlField s = root["start"];
   w.start.x = s["x"].as<double>();
   w.start.y = s["y"].as<double>();
   w.start.yaw = s.get<double>("yaw_deg", 0.0) * kDeg;
 }
 
-void parseMaze(const YamlField& root, WorldSpec& w) {
-  YamlField f = root["maze"];
+void parseMaze(const core::YamlField& root, WorldSpec& w) {
+  core::YamlField f = root["maze"];
   MazeSpec& m = w.maze;
-  YamlField lay = f["layout"];
+  core::YamlField lay = f["layout"];
   std::string text = lay.as<std::string>();
   size_t pos = 0;
   while (pos <= text.size()) {
@@ -173,8 +173,8 @@ void parseMaze(const YamlField& root, WorldSpec& w) {
   m.floor_colors = parseColors<9>(f["floor_colors"]);
   if (f.has("sky")) m.sky = parseColor(f["sky"]);
 
-  auto cellPose = [&](const YamlField& g, Pose2& p) {
-    YamlField cf = g["cell"];
+  auto cellPose = [&](const core::YamlField& g, core::Pose2& p) {
+    core::YamlField cf = g["cell"];
     std::vector<int> c = cf.as<std::vector<int>>();
     if (c.size() != 2) cf.fail("expected [row, col]");
     if (m.isWall(c[0], c[1])) cf.fail("cell is a wall or outside the layout");
@@ -183,9 +183,9 @@ void parseMaze(const YamlField& root, WorldSpec& w) {
     p.y = xy.second + g.get<double>("dy", 0.0) * m.cell;
     p.yaw = g.get<double>("yaw_deg", 0.0) * kDeg;
   };
-  YamlField goals = root["goals"];
+  core::YamlField goals = root["goals"];
   for (size_t i = 0; i < goals.size(); ++i) {
-    Goal g;
+    core::Goal g;
     g.name = goals[i]["name"].as<std::string>();
     cellPose(goals[i], g.state.pose);
     w.goals.push_back(g);
@@ -194,7 +194,7 @@ void parseMaze(const YamlField& root, WorldSpec& w) {
 }
 
 
-std::array<double, 3> vec3(const YamlField& f) {
+std::array<double, 3> vec3(const core::YamlField& f) {
   std::vector<double> v = f.as<std::vector<double>>();
   if (v.size() != 3) f.fail("expected [x, y, z]");
   for (double x : v)
@@ -202,8 +202,8 @@ std::array<double, 3> vec3(const YamlField& f) {
   return {v[0], v[1], v[2]};
 }
 
-void parseKitchen(const YamlField& root, WorldSpec& w) {
-  YamlField f = root["kitchen"];
+void parseKitchen(const core::YamlField& root, WorldSpec& w) {
+  core::YamlField f = root["kitchen"];
   KitchenSpec& k = w.kitchen;
   // URDF paths are relative to the world file.
   const std::filesystem::path dir = std::filesystem::path(root.file()).parent_path();
@@ -218,13 +218,13 @@ void parseKitchen(const YamlField& root, WorldSpec& w) {
   k.base_link = f.get<std::string>("base_link", k.base_link);
   k.tip_link = f.get<std::string>("tip_link", k.tip_link);
   k.finger_joints = f.get<std::vector<std::string>>("finger_joints", {});
-  YamlField base = f["base"];
+  core::YamlField base = f["base"];
   k.base_xyz = vec3(base["xyz"]);
   k.base_yaw = base.get<double>("yaw_deg", 0.0) * kDeg;
   k.home = f["home"].as<std::vector<double>>();
   if (k.home.empty()) f["home"].fail("expected the chain's joint values at reset");
 
-  YamlField c = f["control"];
+  core::YamlField c = f["control"];
   k.timestep = positive(c, "timestep", k.timestep);
   if (k.timestep > 0.02) c["timestep"].fail("expected at most 0.02 s");
   k.frame_skip = c.get<int>("frame_skip", k.frame_skip);
@@ -239,14 +239,14 @@ void parseKitchen(const YamlField& root, WorldSpec& w) {
   k.nullspace_gain = c.get<double>("nullspace_gain", k.nullspace_gain);
   if (k.nullspace_gain < 0) c["nullspace_gain"].fail("expected >= 0");
   k.joint_gain = positive(c, "joint_gain", k.joint_gain);
-  YamlField ws = c["workspace"];
+  core::YamlField ws = c["workspace"];
   if (!ws.isSequence() || ws.size() != 2) ws.fail("expected [[xmin, ymin, zmin], [xmax, ymax, zmax]]");
   auto lo = vec3(ws[0]), hi = vec3(ws[1]);
   for (int i = 0; i < 3; ++i)
     if (!(lo[i] < hi[i])) ws.fail("each min must be below its max");
   k.workspace = {lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]};
 
-  YamlField cam = f["camera"];
+  core::YamlField cam = f["camera"];
   k.camera_eye = vec3(cam["eye"]);
   k.camera_target = vec3(cam["target"]);
   k.camera_fov_deg = positive(cam, "fov_deg", k.camera_fov_deg);
@@ -254,11 +254,11 @@ void parseKitchen(const YamlField& root, WorldSpec& w) {
   if (f.has("sky")) k.sky = parseColor(f["sky"]);
   k.reset_each_episode = f.get<bool>("reset_each_episode", k.reset_each_episode);
 
-  YamlField objs = f["objects"];
+  core::YamlField objs = f["objects"];
   if (!objs.isSequence() || objs.size() == 0) objs.fail("expected a list of objects");
   std::set<std::string> names;
   for (size_t i = 0; i < objs.size(); ++i) {
-    YamlField o = objs[i];
+    core::YamlField o = objs[i];
     KitchenObject ob;
     ob.name = o["name"].as<std::string>();
     if (!names.insert(ob.name).second) o["name"].fail("duplicate object name");
@@ -286,15 +286,15 @@ void parseKitchen(const YamlField& root, WorldSpec& w) {
     k.objects.push_back(ob);
   }
 
-  YamlField goals = root["goals"];
+  core::YamlField goals = root["goals"];
   std::set<std::string> goal_names;
   for (size_t i = 0; i < goals.size(); ++i) {
-    YamlField g = goals[i];
-    Goal goal;
+    core::YamlField g = goals[i];
+    core::Goal goal;
     goal.name = g["name"].as<std::string>();
     if (!goal_names.insert(goal.name).second) g["name"].fail("duplicate goal name");
     KitchenGoalSpec gs;
-    YamlField set = g["set"];
+    core::YamlField set = g["set"];
     if (!set.isMap() || set.keys().empty()) set.fail("expected a map {object: goal value}");
     for (const std::string& key : set.keys()) {
       auto it = std::find_if(k.objects.begin(), k.objects.end(), [&](const KitchenObject& o) { return o.name == key; });
@@ -317,7 +317,7 @@ void parseKitchen(const YamlField& root, WorldSpec& w) {
   }
 }
 
-WorldSpec parseRoot(const YamlField& root) {
+WorldSpec parseRoot(const core::YamlField& root) {
   WorldSpec w;
   w.file = root.file();
   w.name = root["name"].as<std::string>();
@@ -329,7 +329,7 @@ WorldSpec parseRoot(const YamlField& root) {
 
   w.episode_length = root["episode_length"].as<int>();
   if (w.episode_length < 1) root["episode_length"].fail("expected a positive integer");
-  YamlField ev = root["evaluation"];
+  core::YamlField ev = root["evaluation"];
   w.goal_step_limit = ev["step_limit"].as<int>();
   if (w.goal_step_limit < 1) ev["step_limit"].fail("expected a positive integer");
   w.goal_trials = ev.get<int>("trials", 3);
@@ -342,7 +342,7 @@ WorldSpec parseRoot(const YamlField& root) {
     if (root["goals"].size() == 0) root["goals"].fail("expected at least one goal");
     return w;
   }
-  YamlField s = root["success"];
+  core::YamlField s = root["success"];
   w.success.position_l1 = s["position_l1"].as<double>();
   if (!(w.success.position_l1 > 0)) s["position_l1"].fail("expected a positive number");
   w.success.heading_deg = s.get<double>("heading_deg", -1.0);
@@ -354,7 +354,7 @@ WorldSpec parseRoot(const YamlField& root) {
   double radius = w.type == WorldType::Rooms ? w.rooms.agent_radius : w.maze.ball_radius;
   std::set<std::string> names;
   for (size_t i = 0; i < w.goals.size(); ++i) {
-    const Pose2& p = w.goals[i].state.pose;
+    const core::Pose2& p = w.goals[i].state.pose;
     if (!isFree(w, p.x, p.y, radius))
       root["goals"][i].fail("goal inside a wall or outside the world (x=" + std::to_string(p.x) +
                             ", y=" + std::to_string(p.y) + ")");
@@ -381,7 +381,7 @@ YAML::Node mergeOver(const YAML::Node& base, const YAML::Node& over) {
 
 // The file with its `base:` chain merged under it (a base is a world name beside the file or a path).
 YAML::Node loadMerged(const std::string& path, int depth) {
-  YamlField f = YamlField::loadFile(path);
+  core::YamlField f = core::YamlField::loadFile(path);
   if (!f.isMap() || !f.has("base")) return f.node();
   if (depth >= 8) f["base"].fail("more than 8 bases in a chain (a cycle?)");
   const std::string name = f["base"].as<std::string>();
@@ -396,10 +396,10 @@ YAML::Node loadMerged(const std::string& path, int depth) {
 
 }  // namespace
 
-WorldSpec WorldSpec::load(const std::string& path) { return parseRoot(YamlField(loadMerged(path, 0), path, "")); }
+WorldSpec WorldSpec::load(const std::string& path) { return parseRoot(core::YamlField(loadMerged(path, 0), path, "")); }
 
 WorldSpec WorldSpec::parse(const std::string& yaml_text, const std::string& name) {
-  return parseRoot(YamlField::parse(yaml_text, name));
+  return parseRoot(core::YamlField::parse(yaml_text, name));
 }
 
 std::array<double, 4> worldBounds(const WorldSpec& w) {

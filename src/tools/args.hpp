@@ -18,9 +18,9 @@ struct HelpRequested {
 
 /// A bad command line: `drs` prints the message, then `usage` (the command's; empty: the tool's),
 /// and exits 2.
-class UsageError : public InvalidInput {
+class UsageError : public core::InvalidInput {
  public:
-  UsageError(const std::string& msg, std::string usage) : InvalidInput(msg), usage_(std::move(usage)) {}
+  UsageError(const std::string& msg, std::string usage) : core::InvalidInput(msg), usage_(std::move(usage)) {}
   const std::string& usage() const { return usage_; }
 
  private:

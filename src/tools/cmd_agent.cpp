@@ -19,7 +19,7 @@
 #include "dr_strategy/core/yaml_path.hpp"
 #include "dr_strategy/sim/make_env.hpp"
 
-namespace drs {
+namespace drs::tool {
 
 int cmdTrain(const std::vector<std::string>& argv) {
   const tool::Args a(argv, {"world", "preset", "agent", "frames", "seed", "out", "threads", "set"}, {"no-eval"});
@@ -34,15 +34,15 @@ int cmdTrain(const std::vector<std::string>& argv) {
   o.overrides = a.list("set");
   o.final_eval = !a.flag("no-eval");
   // SIGINT / SIGTERM: the loop stops after the current step, checkpoints and exits 128 + signal.
-  StopSignals signals;
+  core::StopSignals signals;
   agent::TrainHooks hooks;
   hooks.stop = [told = false]() mutable {
-    if (!StopSignals::requested()) return false;
-    if (!told) std::cout << StopSignals::name() << ": saving a checkpoint before exiting (again: exit now)" << std::endl;
+    if (!core::StopSignals::requested()) return false;
+    if (!told) std::cout << core::StopSignals::name() << ": saving a checkpoint before exiting (again: exit now)" << std::endl;
     told = true;
     return true;
   };
-  hooks.stopped_exit_code = [] { return StopSignals::requested() ? StopSignals::exitCode() : 0; };
+  hooks.stopped_exit_code = [] { return core::StopSignals::requested() ? core::StopSignals::exitCode() : 0; };
   return agent::train(o, std::cout, hooks);
 }
 
@@ -51,20 +51,20 @@ int cmdEval(const std::vector<std::string>& argv) {
   agent::EvalOptions eval;
   eval.trials = static_cast<int>(a.integer("trials", 0));
   eval.seed = static_cast<std::uint64_t>(a.integer("seed", 0));
-  eval.near_radius = parseStarts(a.str("starts", "world"));
+  eval.near_radius = core::parseStarts(a.str("starts", "world"));
   eval.max_steps = static_cast<int>(a.integer("steps", 0));
   if (eval.max_steps < 0) a.fail("--steps must be >= 0 (0: the world's limit)");
   const std::string run = a.str("run");
   auto ag = agent::loadRun(run, static_cast<int>(a.integer("threads", 0)), a.list("set"), &std::cout);
   std::string world = a.str("world", "");
   if (world.empty()) {
-    YamlField st = YamlField::loadFile(run + "/state.yaml");
+    core::YamlField st = core::YamlField::loadFile(run + "/state.yaml");
     world = st["world"].as<std::string>();
   }
   sim::EnvOptions eo;
   eo.image_size = ag->imageSize();
   auto env = sim::makeEnv(world, eo);
-  std::string starts = startsText(eval.near_radius);  // eval/ or eval_near_3/
+  std::string starts = core::startsText(eval.near_radius);  // eval/ or eval_near_3/
   std::replace(starts.begin(), starts.end(), ':', '_');
   const std::string dflt = run + (eval.near_radius > 0 ? "/eval_" + starts : "/eval");
   agent::EvalReport r = agent::evaluate(*ag, *env, eval, a.str("out", dflt), std::cout);
@@ -81,7 +81,7 @@ int cmdTrainAchiever(const std::vector<std::string>& argv) {
   o.world = a.str("world", o.world);
   o.updates = static_cast<int>(a.integer("updates", o.updates));
   o.eval_every = static_cast<int>(a.integer("eval-every", o.eval_every));
-  o.near_radius = parseStarts(a.str("starts", "near:3"));
+  o.near_radius = core::parseStarts(a.str("starts", "near:3"));
   o.steps = static_cast<int>(a.integer("steps", o.steps));
   o.trials = static_cast<int>(a.integer("trials", o.trials));
   o.seed = static_cast<std::uint64_t>(a.integer("seed", 0));
@@ -98,9 +98,9 @@ int cmdConfig(const std::vector<std::string>& argv) {
   for (std::string w; words >> w;) overrides.push_back(w);
   std::pair<learn::RunConfig, agent::AgentConfig> c;
   if (!a.has("preset")) {
-    const RunDirectory files(a.str("run"));
+    const core::RunDirectory files(a.str("run"));
     if (!std::filesystem::exists(files.configPath()))
-      throw DataError(a.str("run") + ": no config.yaml (not a run directory?)");
+      throw core::DataError(a.str("run") + ": no config.yaml (not a run directory?)");
     c = agent::storedConfigs(files.configPath(), overrides);
   } else {
     agent::RunSpec spec;
@@ -111,7 +111,7 @@ int cmdConfig(const std::vector<std::string>& argv) {
   // The config as the run saves it (its config.yaml).
   YAML::Node n = agent::savedConfig(c.first, c.second);
   if (a.has("get")) {
-    n = findPath(n, splitDotted(a.str("get")));
+    n = core::findPath(n, core::splitDotted(a.str("get")));
     if (!n.IsDefined()) a.fail("--get " + a.str("get") + ": no such field");
   }
   if (n.IsScalar()) {
@@ -131,16 +131,16 @@ int cmdBenchAgent(const std::vector<std::string>& argv) {
   run.world_model.action_dim = static_cast<int>(a.integer("action-dim", 2));
   agent::Agent ag(run, cfg);
   // Synthetic replay: smooth random frames so the model sees structure, random actions.
-  ReplayConfig rc;
+  core::ReplayConfig rc;
   rc.image_size = run.world_model.image_size;
   rc.action_dim = run.world_model.action_dim;
   rc.capacity = 4096;
   rc.chunk = 1024;
-  ReplayBuffer replay(rc);
+  core::ReplayBuffer replay(rc);
   std::mt19937_64 rng(0);
   std::uniform_int_distribution<int> px(0, 255);
   std::uniform_real_distribution<float> act(-1, 1);
-  Image img(rc.image_size, rc.image_size);
+  core::Image img(rc.image_size, rc.image_size);
   std::vector<float> action(rc.action_dim);
   for (int i = 0; i < 2048; ++i) {
     for (auto& b : img.data) b = static_cast<std::uint8_t>(px(rng));
@@ -174,4 +174,4 @@ int cmdBenchAgent(const std::vector<std::string>& argv) {
   return 0;
 }
 
-}  // namespace drs
+}  // namespace drs::tool

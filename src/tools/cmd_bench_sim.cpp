@@ -7,7 +7,7 @@
 #include "commands.hpp"
 #include "dr_strategy/sim/make_env.hpp"
 
-namespace drs {
+namespace drs::tool {
 
 int cmdBenchSim(const std::vector<std::string>& argv) {
   const tool::Args args(argv, {"world", "steps", "size", "seed"});
@@ -27,7 +27,7 @@ int cmdBenchSim(const std::vector<std::string>& argv) {
   auto t0 = std::chrono::steady_clock::now();
   for (long long i = 0; i < steps; ++i) {
     for (auto& v : a) v = u(rng);
-    Observation o = env->step(a);
+    core::Observation o = env->step(a);
     checksum += o.image.data[o.image.data.size() / 2];
   }
   double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -37,4 +37,4 @@ int cmdBenchSim(const std::vector<std::string>& argv) {
   return 0;
 }
 
-}  // namespace drs
+}  // namespace drs::tool

@@ -5,7 +5,7 @@
 #include "args.hpp"
 #include "dr_strategy/learn/wm_tools.hpp"
 
-namespace drs {
+namespace drs::tool {
 
 int cmdBenchWm(const std::vector<std::string>& args) {
   const std::string usage =
@@ -28,4 +28,4 @@ int cmdBenchWm(const std::vector<std::string>& args) {
   return learn::benchWorldModel(o, std::cout);
 }
 
-}  // namespace drs
+}  // namespace drs::tool

@@ -14,15 +14,15 @@
 #include "dr_strategy/sim/make_env.hpp"
 #include "dr_strategy/sim/map.hpp"
 
-namespace drs {
+namespace drs::tool {
 
 
-void writeVisited(const sim::WorldEnv& env, const std::vector<Pose2>& visited, const std::string& dir) {
+void writeVisited(const sim::WorldEnv& env, const std::vector<core::Pose2>& visited, const std::string& dir) {
   sim::WorldMap map = sim::renderMap(env.spec(), 768, true);
   const std::uint8_t ink[3] = {10, 10, 10};
-  for (const auto& p : visited) drawDisc(map.image, map.px(p.x), map.py(p.y), 1.0, ink);
+  for (const auto& p : visited) core::drawDisc(map.image, map.px(p.x), map.py(p.y), 1.0, ink);
   const std::string path = (std::filesystem::path(dir) / "visited.png").string();
-  savePng(map.image, path);
+  core::savePng(map.image, path);
   std::ostringstream rooms;
   if (env.spec().type == sim::WorldType::Rooms) {
     const auto& r = env.spec().rooms;
@@ -62,35 +62,35 @@ int cmdCollect(const std::vector<std::string>& args) {
   if (repeat < 1) a.fail("--repeat: expected >= 1");
   auto env = sim::makeEnv(world, eo);
 
-  ReplayConfig rc;
+  core::ReplayConfig rc;
   rc.image_size = env->imageSize();
   rc.action_dim = env->actionDim();
   rc.chunk = static_cast<std::uint64_t>(a.integer("chunk", 1000));
   rc.capacity = std::max<std::uint64_t>(rc.chunk, 2 * rc.chunk);  // only the open chunk is needed
-  rc.state_dim = static_cast<int>(stateVector(env->state()).size());
-  ReplayBuffer rb(rc);
+  rc.state_dim = static_cast<int>(core::stateVector(env->state()).size());
+  core::ReplayBuffer rb(rc);
   rb.setSaveDir(out_dir);
   {
     std::ostringstream meta;
     meta << "world: " << env->name() << "\nimage_size: " << rc.image_size << "\naction_dim: " << rc.action_dim
          << "\nepisode_length: " << env->episodeLength() << "\npolicy: random_uniform\nrepeat: " << repeat
          << "\nseed: " << seed << "\n";
-    atomicWriteText((std::filesystem::path(out_dir) / "replay.yaml").string(), meta.str());
+    core::atomicWriteText((std::filesystem::path(out_dir) / "replay.yaml").string(), meta.str());
   }
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<float> u(-1.f, 1.f);
-  Observation obs = env->reset(seed);
+  core::Observation obs = env->reset(seed);
   std::vector<float> zero(rc.action_dim, 0.f), action(rc.action_dim, 0.f);
-  rb.add(obs.image, zero, true, obs.is_last, stateVector(obs.state));
-  std::vector<Pose2> visited{obs.state.pose};
-  Progress progress("collect", static_cast<std::uint64_t>(steps), std::cout);
+  rb.add(obs.image, zero, true, obs.is_last, core::stateVector(obs.state));
+  std::vector<core::Pose2> visited{obs.state.pose};
+  core::Progress progress("collect", static_cast<std::uint64_t>(steps), std::cout);
   for (long long i = 1; i < steps; ++i) {
     if ((i - 1) % repeat == 0)
       for (auto& x : action) x = u(rng);
     obs = env->step(action);
     // The env marks is_first after an episode boundary; the agent continues from where it is,
     // and the action that led here is recorded as usual (the model resets on is_first).
-    rb.add(obs.image, obs.is_first ? zero : action, obs.is_first, obs.is_last, stateVector(obs.state));
+    rb.add(obs.image, obs.is_first ? zero : action, obs.is_first, obs.is_last, core::stateVector(obs.state));
     visited.push_back(obs.state.pose);
     progress.update(static_cast<std::uint64_t>(i + 1));
   }
@@ -102,4 +102,4 @@ int cmdCollect(const std::vector<std::string>& args) {
   return 0;
 }
 
-}  // namespace drs
+}  // namespace drs::tool

@@ -12,20 +12,20 @@
 #include "dr_strategy/core/replay.hpp"
 #include "dr_strategy/learn/wm_tools.hpp"
 
-namespace drs {
+namespace drs::tool {
 
 namespace fs = std::filesystem;
 
 namespace {
 
 // Loads a replay directory whole; throws DataError if it holds no chunks.
-std::unique_ptr<ReplayBuffer> loadReplay(const std::string& dir) {
-  ReplayConfig rc;
-  if (!ReplayBuffer::probe(dir, &rc.image_size, &rc.action_dim, &rc.state_dim))
-    throw DataError(dir + ": no replay chunks");
+std::unique_ptr<core::ReplayBuffer> loadReplay(const std::string& dir) {
+  core::ReplayConfig rc;
+  if (!core::ReplayBuffer::probe(dir, &rc.image_size, &rc.action_dim, &rc.state_dim))
+    throw core::DataError(dir + ": no replay chunks");
   rc.capacity = 1ull << 40;  // only what is on disk; memory grows with it
   rc.chunk = 1000;
-  auto rb = std::make_unique<ReplayBuffer>(rc);
+  auto rb = std::make_unique<core::ReplayBuffer>(rc);
   rb->load(dir);
   return rb;
 }
@@ -53,7 +53,7 @@ int cmdFidelity(const std::vector<std::string>& args) {
                       "probe-input", "probe", "probe-steps", "threads"},
                      {"sample"}, usage);
   const std::string run = a.str("run");
-  if (!fs::is_directory(run)) throw InvalidInput("--run: no such directory: " + run);
+  if (!fs::is_directory(run)) throw core::InvalidInput("--run: no such directory: " + run);
   learn::FidelitySpec spec;
   spec.context = static_cast<int>(a.integer("context", spec.context));
   spec.sequences = static_cast<int>(a.integer("sequences", spec.sequences));
@@ -72,14 +72,14 @@ int cmdFidelity(const std::vector<std::string>& args) {
   learn::TrainWmData wm_data;
   const bool wm_run = !agent_run && learn::readTrainWmData(run, &wm_data);
   if (!agent_run && !wm_run)
-    throw InvalidInput(run + ": neither a drs train run (state.yaml) nor a drs train-wm run (train_wm.yaml)");
+    throw core::InvalidInput(run + ": neither a drs train run (state.yaml) nor a drs train-wm run (train_wm.yaml)");
 
   // The run's own data: its replay (drs train) or the data it trained on (train-wm).
-  std::unique_ptr<ReplayBuffer> own, held_buf, probe_buf;
+  std::unique_ptr<core::ReplayBuffer> own, held_buf, probe_buf;
   const std::string own_dir = agent_run ? (fs::path(run) / "replay").string() : wm_data.data_dir;
   learn::ReplayRange held, probe;
   std::string held_what, probe_what;
-  auto ownBuffer = [&]() -> ReplayBuffer& {
+  auto ownBuffer = [&]() -> core::ReplayBuffer& {
     if (!own) own = loadReplay(own_dir);
     return *own;
   };
@@ -88,7 +88,7 @@ int cmdFidelity(const std::vector<std::string>& args) {
     held = {held_buf.get(), held_buf->begin(), held_buf->end()};
     held_what = a.str("data") + " (all of it)";
   } else {
-    ReplayBuffer& o = ownBuffer();
+    core::ReplayBuffer& o = ownBuffer();
     const std::uint64_t cut = agent_run ? o.end() - o.size() / 10 : std::max(o.begin(), wm_data.holdout_begin);
     held = {&o, cut, o.end()};
     held_what = own_dir + (agent_run ? " (newest 10%, trained on)" : " (train-wm's held-out tail)");
@@ -98,7 +98,7 @@ int cmdFidelity(const std::vector<std::string>& args) {
     probe = {probe_buf.get(), probe_buf->begin(), probe_buf->end()};
     probe_what = a.str("probe-data");
   } else {
-    ReplayBuffer& o = ownBuffer();
+    core::ReplayBuffer& o = ownBuffer();
     const std::uint64_t cut = agent_run ? o.end() - o.size() / 10 : std::max(o.begin(), wm_data.holdout_begin);
     probe = {&o, o.begin(), cut};
     probe_what = own_dir + " (training part)";
@@ -121,13 +121,13 @@ int cmdFidelity(const std::vector<std::string>& args) {
             << (spec.sample ? "sampled" : "mode") << " prior\n"
             << learn::fidelityTable(r);
   fs::create_directories(out);
-  atomicWriteText((fs::path(out) / "fidelity.json").string(),
+  core::atomicWriteText((fs::path(out) / "fidelity.json").string(),
                   learn::fidelityJson(r, {{"run", run}, {"held_out", held_what}, {"probe", probe_what},
                                           {"probe_input", spec.probe_input}}));
-  savePng(learn::fidelityPlot(r, fs::path(run).filename().string()), (fs::path(out) / "fidelity.png").string());
+  core::savePng(learn::fidelityPlot(r, fs::path(run).filename().string()), (fs::path(out) / "fidelity.png").string());
   std::cout << "wrote " << out << "/fidelity.json and fidelity.png (charts; strip: pairs of rows true / model, "
             << "the first " << spec.context << " model frames reconstructed, the rest imagined)" << std::endl;
   return 0;
 }
 
-}  // namespace drs
+}  // namespace drs::tool

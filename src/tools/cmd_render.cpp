@@ -11,7 +11,7 @@
 #include "dr_strategy/sim/make_env.hpp"
 #include "dr_strategy/sim/map.hpp"
 
-namespace drs {
+namespace drs::tool {
 
 
 int cmdRender(const std::vector<std::string>& argv) {
@@ -23,22 +23,22 @@ int cmdRender(const std::vector<std::string>& argv) {
   auto* wenv = dynamic_cast<sim::WorldEnv*>(env.get());
   std::filesystem::create_directories(out);
 
-  std::vector<Image> sheet;
+  std::vector<core::Image> sheet;
   for (size_t i = 0; i < env->goals().size(); ++i) {
-    const Goal& g = env->goals()[i];
-    Image img = env->renderState(g.state);
+    const core::Goal& g = env->goals()[i];
+    core::Image img = env->renderState(g.state);
     char name[256];
     std::snprintf(name, sizeof name, "%s/goal_%02zu_%s.png", out.c_str(), i, g.name.c_str());
-    savePng(img, name);
-    sheet.push_back(upscaleNearest(img, std::max(1, 256 / img.width)));
+    core::savePng(img, name);
+    sheet.push_back(core::upscaleNearest(img, std::max(1, 256 / img.width)));
   }
-  savePng(tile(sheet, 6, 4), out + "/goals.png");
-  Image start = env->reset(0).image;
-  savePng(upscaleNearest(start, std::max(1, 256 / start.width)), out + "/start_view.png");
+  core::savePng(core::tile(sheet, 6, 4), out + "/goals.png");
+  core::Image start = env->reset(0).image;
+  core::savePng(core::upscaleNearest(start, std::max(1, 256 / start.width)), out + "/start_view.png");
 
   // Full top-down map with the start (green) and goals (red) marked; the kitchen has no map:
   // its third-person view at map size stands in.
-  Image map_image;
+  core::Image map_image;
   if (wenv->spec().type == sim::WorldType::Kitchen) {
     sim::EnvOptions big;
     big.image_size = static_cast<int>(std::min<long long>(1024, args.integer("map-size", 1024)));
@@ -46,7 +46,7 @@ int cmdRender(const std::vector<std::string>& argv) {
   } else {
     map_image = sim::renderMap(wenv->spec(), static_cast<int>(args.integer("map-size", 1024))).image;
   }
-  savePng(map_image, out + "/map.png");
+  core::savePng(map_image, out + "/map.png");
   const int pw = map_image.width, ph = map_image.height;
 
   std::cout << "wrote " << env->goals().size() << " goal images, goals.png, start_view.png and map.png ("
@@ -54,4 +54,4 @@ int cmdRender(const std::vector<std::string>& argv) {
   return 0;
 }
 
-}  // namespace drs
+}  // namespace drs::tool

@@ -12,7 +12,7 @@
 #include "dr_strategy/sim/envs.hpp"
 #include "dr_strategy/sim/make_env.hpp"
 
-namespace drs {
+namespace drs::tool {
 
 int cmdReplay(const std::vector<std::string>& argv) {
   const tool::Args args(argv, {"data", "length", "samples", "seed", "world", "out"});
@@ -20,13 +20,13 @@ int cmdReplay(const std::vector<std::string>& argv) {
   const long long length = args.integer("length", 16), samples = args.integer("samples", 1000);
   if (length < 1) args.fail("option --length expects >= 1, got " + std::to_string(length));
   if (samples < 1) args.fail("option --samples expects >= 1, got " + std::to_string(samples));
-  ReplayConfig rc;
-  if (!ReplayBuffer::probe(dir, &rc.image_size, &rc.action_dim, &rc.state_dim))
-    throw DataError(dir + ": no replay chunks");
+  core::ReplayConfig rc;
+  if (!core::ReplayBuffer::probe(dir, &rc.image_size, &rc.action_dim, &rc.state_dim))
+    throw core::DataError(dir + ": no replay chunks");
   rc.capacity = 100000000;  // memory grows with what is loaded, not with the capacity
   rc.chunk = 1000;
-  ReplayBuffer rb(rc);
-  const ReplayLoadReport rep = rb.load(dir);
+  core::ReplayBuffer rb(rc);
+  const core::ReplayLoadReport rep = rb.load(dir);
   const std::vector<std::uint32_t> streams = rb.streams();
   std::cout << "replay " << dir << ": " << rb.size() << " steps in " << streams.size() << " streams from "
             << rep.chunks_loaded << " chunks (" << rep.chunks_skipped << " skipped)\n";
@@ -45,7 +45,7 @@ int cmdReplay(const std::vector<std::string>& argv) {
   std::uint64_t moves = 0, still = 0;  // steps with a pose before them; those that did not move
   for (long long done = 0; done < samples;) {
     const int B = static_cast<int>(std::min<long long>(64, samples - done));
-    const ReplayBatch b = rb.sample(B, T, rng);
+    const core::ReplayBatch b = rb.sample(B, T, rng);
     for (int i = 0; i < B; ++i) {
       bool crosses = false;
       for (int t = 1; t < T; ++t) {
@@ -76,14 +76,14 @@ int cmdReplay(const std::vector<std::string>& argv) {
   std::cout << "\nstreams=" << streams.size() << " crossing=" << crossing << " still=" << still_share
             << " max_move=" << max_move << std::endl;
   if (args.has("world")) {  // where the steps were: the explorer's coverage
-    if (rc.state_dim < 2) throw DataError(dir + ": the replay keeps no poses (state_dim " + std::to_string(rc.state_dim) + ")");
+    if (rc.state_dim < 2) throw core::DataError(dir + ": the replay keeps no poses (state_dim " + std::to_string(rc.state_dim) + ")");
     auto env = sim::makeEnv(args.str("world"), sim::EnvOptions{});
     auto* world = dynamic_cast<sim::WorldEnv*>(env.get());
     if (!world) args.fail("--world " + args.str("world") + " has no map (rooms and mazes do)");
-    std::vector<Pose2> visited;
+    std::vector<core::Pose2> visited;
     for (std::uint64_t g = rb.begin(); g < rb.end(); ++g) {
       const float* s = rb.state(g);
-      if (std::isfinite(s[0]) && std::isfinite(s[1])) visited.push_back(Pose2{s[0], s[1], 0});
+      if (std::isfinite(s[0]) && std::isfinite(s[1])) visited.push_back(core::Pose2{s[0], s[1], 0});
     }
     const std::string out = args.str("out", dir);
     std::filesystem::create_directories(out);
@@ -92,4 +92,4 @@ int cmdReplay(const std::vector<std::string>& argv) {
   return 0;
 }
 
-}  // namespace drs
+}  // namespace drs::tool

@@ -6,7 +6,7 @@
 #include "dr_strategy/core/stop_signals.hpp"
 #include "dr_strategy/learn/wm_tools.hpp"
 
-namespace drs {
+namespace drs::tool {
 
 int cmdTrainWm(const std::vector<std::string>& args) {
   const std::string usage =
@@ -25,10 +25,10 @@ int cmdTrainWm(const std::vector<std::string>& args) {
   o.overrides = a.list("set");
   if (o.updates < 1) a.fail("--updates: expected >= 1");
   // SIGINT / SIGTERM: checkpoint after the current update, then exit 128 + signal.
-  StopSignals signals;
-  o.stop = [] { return StopSignals::requested(); };
+  core::StopSignals signals;
+  o.stop = [] { return core::StopSignals::requested(); };
   const int rc = learn::trainWorldModel(o, std::cout);
-  return StopSignals::requested() ? StopSignals::exitCode() : rc;
+  return core::StopSignals::requested() ? core::StopSignals::exitCode() : rc;
 }
 
-}  // namespace drs
+}  // namespace drs::tool

@@ -4,15 +4,18 @@
 #include <string>
 #include <vector>
 
-namespace drs {
-
-namespace sim {
+namespace drs::core {
+struct Pose2;
+}
+namespace drs::sim {
 class WorldEnv;
 }
-struct Pose2;
+
+namespace drs::tool {
+
 /// Writes DIR/visited.png, the world's map with a dot per visited position, and prints the path
 /// and, for rooms, the steps per room and the rooms reached (drs collect, drs replay --world).
-void writeVisited(const sim::WorldEnv& env, const std::vector<Pose2>& visited, const std::string& dir);
+void writeVisited(const sim::WorldEnv& env, const std::vector<core::Pose2>& visited, const std::string& dir);
 
 // core + sim
 /// drs render --world W --out DIR [--size 64] [--map-size 1024]
@@ -46,4 +49,4 @@ int cmdConfig(const std::vector<std::string>& args);
 /// drs bench agent [--preset P] [--updates N] [--warmup N] [--threads T] [--set a.b=v]...
 int cmdBenchAgent(const std::vector<std::string>& args);
 
-}  // namespace drs
+}  // namespace drs::tool

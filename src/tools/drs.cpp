@@ -63,26 +63,26 @@ struct Command {
   int (*run)(const std::vector<std::string>&);
 };
 const Command kCommands[] = {
-    {"render", drs::cmdRender},
-    {"bench sim", drs::cmdBenchSim},
-    {"replay", drs::cmdReplay},
-    {"plot", drs::cmdPlot},
-    {"collect", drs::cmdCollect},
-    {"train-wm", drs::cmdTrainWm},
-    {"bench wm", drs::cmdBenchWm},
-    {"train", drs::cmdTrain},
-    {"eval", drs::cmdEval},
-    {"train-achiever", drs::cmdTrainAchiever},
-    {"fidelity", drs::cmdFidelity},
-    {"config", drs::cmdConfig},
-    {"bench agent", drs::cmdBenchAgent},
+    {"render", drs::tool::cmdRender},
+    {"bench sim", drs::tool::cmdBenchSim},
+    {"replay", drs::tool::cmdReplay},
+    {"plot", drs::tool::cmdPlot},
+    {"collect", drs::tool::cmdCollect},
+    {"train-wm", drs::tool::cmdTrainWm},
+    {"bench wm", drs::tool::cmdBenchWm},
+    {"train", drs::tool::cmdTrain},
+    {"eval", drs::tool::cmdEval},
+    {"train-achiever", drs::tool::cmdTrainAchiever},
+    {"fidelity", drs::tool::cmdFidelity},
+    {"config", drs::tool::cmdConfig},
+    {"bench agent", drs::tool::cmdBenchAgent},
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  drs::preferPassiveOpenMp(argv);
-  drs::keepFreedHeapMemory();  // no page faults from libtorch's per-update allocations
+  drs::core::preferPassiveOpenMp(argv);
+  drs::core::keepFreedHeapMemory();  // no page faults from libtorch's per-update allocations
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "-h" || args[0] == "--help" || args[0] == "help") {
     std::cout << kUsage;

@@ -27,18 +27,18 @@ namespace {
 std::pair<learn::RunConfig, AgentConfig> tiny(std::vector<std::string> overrides = {}) {
   learn::RunConfig run = learn::loadRunConfig("tiny", overrides);
   run.world_model.action_dim = 2;
-  AgentConfig cfg = parseAgent(YamlField(run.root["agent"], "tiny", "agent"));
+  AgentConfig cfg = parseAgent(core::YamlField(run.root["agent"], "tiny", "agent"));
   return {run, cfg};
 }
 
 // A replay of a smooth synthetic stream: a bright square drifting with the action.
-ReplayBuffer syntheticReplay(int image_size, int steps, unsigned seed) {
-  ReplayConfig rc;
+core::ReplayBuffer syntheticReplay(int image_size, int steps, unsigned seed) {
+  core::ReplayConfig rc;
   rc.image_size = image_size;
   rc.action_dim = 2;
   rc.capacity = steps;
   rc.chunk = steps;
-  ReplayBuffer r(rc);
+  core::ReplayBuffer r(rc);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(-1, 1);
   double x = image_size / 2.0, y = image_size / 2.0;
@@ -46,7 +46,7 @@ ReplayBuffer syntheticReplay(int image_size, int steps, unsigned seed) {
     std::vector<float> a = {u(rng), u(rng)};
     x = std::min(image_size - 3.0, std::max(2.0, x + a[0]));
     y = std::min(image_size - 3.0, std::max(2.0, y + a[1]));
-    Image img(image_size, image_size);
+    core::Image img(image_size, image_size);
     for (int py = 0; py < image_size; ++py)
       for (int px = 0; px < image_size; ++px)
         if (std::abs(px - x) < 2 && std::abs(py - y) < 2) img.at(px, py)[0] = img.at(px, py)[1] = 255;
@@ -95,10 +95,10 @@ TEST(Agent, AchieverRewardOptionsGiveFiniteUpdates) {
       EXPECT_TRUE(std::isfinite(m["achiever/td_own"] + m["achiever/td_goal"])) << r;
     }
   }
-  EXPECT_THROW(tiny({"agent.achiever.reward=distance"}), ConfigError);
-  EXPECT_THROW(tiny({"agent.achiever.reinforce=2"}), ConfigError);
-  EXPECT_THROW(tiny({"agent.achiever.goal_embed=decoder"}), ConfigError);
-  EXPECT_THROW(tiny({"agent.achiever.td_imagined=false"}), ConfigError);  // no pairs left to learn from
+  EXPECT_THROW(tiny({"agent.achiever.reward=distance"}), core::ConfigError);
+  EXPECT_THROW(tiny({"agent.achiever.reinforce=2"}), core::ConfigError);
+  EXPECT_THROW(tiny({"agent.achiever.goal_embed=decoder"}), core::ConfigError);
+  EXPECT_THROW(tiny({"agent.achiever.td_imagined=false"}), core::ConfigError);  // no pairs left to learn from
 }
 
 TEST(Agent, SameSeedSameUpdatesAndActions) {
@@ -111,7 +111,7 @@ TEST(Agent, SameSeedSameUpdatesAndActions) {
     Metrics m;
     for (int i = 0; i < 3; ++i) m = a.update(replay);
     a.beginExplore();
-    Image img(run.world_model.image_size, run.world_model.image_size);
+    core::Image img(run.world_model.image_size, run.world_model.image_size);
     for (int i = 0; i < 20; ++i) actions.push_back(a.act(img, i == 0));
     return m;
   };
@@ -181,7 +181,7 @@ std::vector<std::pair<std::string, double>> tinyRunNumbers() {
     for (const auto& [k, v] : a.update(replay))
       if (k.rfind("time/", 0) != 0) out.emplace_back("update" + std::to_string(i) + "/" + k, v);
   const int S = run.world_model.image_size;
-  Image obs(S, S), goal(S, S);
+  core::Image obs(S, S), goal(S, S);
   for (int p = 0; p < 3; ++p) goal.at(3 + p, 4)[0] = goal.at(3 + p, 4)[1] = 255;
   auto acts = [&](const std::string& what, int steps) {
     for (int i = 0; i < steps; ++i) {
@@ -233,11 +233,11 @@ TEST(Agent, HighwaySwitchesToTheAchieverAtTheThresholdOrAtTL) {
   auto [run, cfg] = tiny();
   cfg.strategy.arrive_mse = 1e9;
   Agent a(run, cfg);
-  Image goal(run.world_model.image_size, run.world_model.image_size);
+  core::Image goal(run.world_model.image_size, run.world_model.image_size);
   a.beginGoal(goal);
-  EXPECT_EQ(a.info().phase, Phase::Highway);
+  EXPECT_EQ(a.info().phase, core::Phase::Highway);
   a.act(goal, true, false);
-  EXPECT_EQ(a.info().phase, Phase::Achiever);
+  EXPECT_EQ(a.info().phase, core::Phase::Achiever);
   EXPECT_EQ(a.info().switch_step, 0);
   EXPECT_TRUE(a.info().highway_arrived);
   // Threshold 0: the highway runs exactly T_L steps.
@@ -247,10 +247,10 @@ TEST(Agent, HighwaySwitchesToTheAchieverAtTheThresholdOrAtTL) {
   const int tl = cfg.strategy.highway_steps_eval;
   for (int i = 0; i < tl; ++i) {
     b.act(goal, i == 0, false);
-    ASSERT_EQ(b.info().phase, Phase::Highway) << i;
+    ASSERT_EQ(b.info().phase, core::Phase::Highway) << i;
   }
   b.act(goal, false, false);
-  EXPECT_EQ(b.info().phase, Phase::Achiever);
+  EXPECT_EQ(b.info().phase, core::Phase::Achiever);
   EXPECT_EQ(b.info().switch_step, tl);
   EXPECT_FALSE(b.info().highway_arrived);
   // Without strategic achievement the achiever drives from the start.
@@ -258,7 +258,7 @@ TEST(Agent, HighwaySwitchesToTheAchieverAtTheThresholdOrAtTL) {
   Agent c(run, cfg);
   c.beginGoal(goal);
   c.act(goal, true, false);
-  EXPECT_EQ(c.info().phase, Phase::Achiever);
+  EXPECT_EQ(c.info().phase, core::Phase::Achiever);
 }
 
 TEST(Agent, ExplorationPicksLandmarksByCuriosityThenExplores) {
@@ -268,9 +268,9 @@ TEST(Agent, ExplorationPicksLandmarksByCuriosityThenExplores) {
   auto replay = syntheticReplay(run.world_model.image_size, 400, 3);
   a.update(replay);
   a.beginExplore();
-  Image img(run.world_model.image_size, run.world_model.image_size);
+  core::Image img(run.world_model.image_size, run.world_model.image_size);
   a.act(img, true);
-  EXPECT_EQ(a.info().phase, Phase::Highway);
+  EXPECT_EQ(a.info().phase, core::Phase::Highway);
   auto c = a.curiosity();
   ASSERT_EQ(static_cast<int>(c.size()), a.numLandmarks());
   double sum = 0;
@@ -280,7 +280,7 @@ TEST(Agent, ExplorationPicksLandmarksByCuriosityThenExplores) {
   }
   EXPECT_NEAR(sum, 1.0, 1e-6);
   for (int i = 0; i < cfg.strategy.highway_steps_train; ++i) a.act(img, false);
-  EXPECT_EQ(a.info().phase, Phase::Explorer);
+  EXPECT_EQ(a.info().phase, core::Phase::Explorer);
 }
 
 TEST(Agent, UnstickHoldsARandomActionAfterStillImagesWhileExploringOnly) {
@@ -289,7 +289,7 @@ TEST(Agent, UnstickHoldsARandomActionAfterStillImagesWhileExploringOnly) {
   cfg.strategy.unstick_steps = 5;
   auto replay = syntheticReplay(run.world_model.image_size, 400, 3);
   const int S = run.world_model.image_size;
-  Image still(S, S), other(S, S);
+  core::Image still(S, S), other(S, S);
   for (int y = 0; y < S; ++y) other.at(y, y)[1] = 200;
   // Exploring in front of an unchanging image: three policy steps, then five of one random action,
   // and as the image still did not change, five of another.
@@ -353,7 +353,7 @@ TEST(Agent, CheckpointRoundTripAndArchitectureCheck) {
   try {
     c.load(path);
     FAIL() << "no throw";
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("landmarks.codes"), std::string::npos) << e.what();
   }
   EXPECT_THROW(b.load("/nonexistent/ckpt.pt"), std::exception);
@@ -367,8 +367,8 @@ learn::WorldModel storedWorldModel(const learn::RunConfig& run, const std::strin
   r.module("world_model", *m);
   return m;
 }
-Image frameOf(const ReplayBuffer& r, std::uint64_t g) {
-  Image img(r.config().image_size, r.config().image_size);
+core::Image frameOf(const core::ReplayBuffer& r, std::uint64_t g) {
+  core::Image img(r.config().image_size, r.config().image_size);
   std::memcpy(img.data.data(), r.frame(g), r.frameBytes());
   return img;
 }
@@ -389,7 +389,7 @@ TEST(Agent, AchieverScopeTrainsTheAchieverAloneOnAFrozenWorldModel) {
   const auto dir = std::filesystem::temp_directory_path();
   const std::string before = (dir / "drs_scope_before.pt").string(), after = (dir / "drs_scope_after.pt").string();
   a.save(before);
-  const Image goal = frameOf(replay, replay.begin() + 50), obs = frameOf(replay, replay.begin() + 40);
+  const core::Image goal = frameOf(replay, replay.begin() + 50), obs = frameOf(replay, replay.begin() + 40);
   auto action = [&] {  // the achiever's mean action from a fresh latent, the posterior's draw fixed
     torch::manual_seed(3);
     a.beginGoal(goal, true);
@@ -425,17 +425,17 @@ TEST(Agent, ReplayCloningLearnsTheActionsThatReachedTheGoals) {
   auto [run, cfg] = tiny({"agent.achiever.replay_bc=10", "agent.achiever.goal_offset=1",
                           "agent.actor_critic.actor_opt.lr=3.0e-3"});
   const int n = run.world_model.image_size;
-  ReplayConfig rc;
+  core::ReplayConfig rc;
   rc.image_size = n;
   rc.action_dim = 2;
   rc.capacity = rc.chunk = 400;
-  ReplayBuffer replay(rc);
+  core::ReplayBuffer replay(rc);
   std::mt19937 rng(6);
   std::uniform_real_distribution<float> u(-1, 1);
   for (int i = 0; i < 400; ++i) {
     const std::vector<float> a = {u(rng), u(rng)};
     const double x = n / 2.0 + a[0] * (n / 2.0 - 3), y = n / 2.0 + a[1] * (n / 2.0 - 3);
-    Image img(n, n);
+    core::Image img(n, n);
     for (int py = 0; py < n; ++py)
       for (int px = 0; px < n; ++px)
         if (std::abs(px - x) < 2 && std::abs(py - y) < 2) img.at(px, py)[0] = img.at(px, py)[1] = 255;
@@ -477,10 +477,10 @@ TEST(Agent, LoadWorldModelTakesATrainWmCheckpointAndRefusesOthers) {
   try {
     c.loadWorldModel(wm_path);
     FAIL() << "no throw";
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("rssm.deter"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(a.loadWorldModel(agent_path), DataError);
+  EXPECT_THROW(a.loadWorldModel(agent_path), core::DataError);
 }
 
 TEST(Agent, RefusesTheTwoFrameEncoderWithTheReason) {
@@ -488,7 +488,7 @@ TEST(Agent, RefusesTheTwoFrameEncoderWithTheReason) {
   try {
     Agent a(run, cfg);
     FAIL() << "no throw";
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("encoder.frames"), std::string::npos) << e.what();
   }
 }
@@ -516,12 +516,12 @@ TEST(AgentConfig, EveryFieldRoundTripsAndUnknownOrBadFieldsAreNamed) {
   c.highway.knn_block = 17;
   c.train.fidelity_every = 123;
   const YAML::Node n = toYaml(c);
-  EXPECT_EQ(YAML::Dump(toYaml(parseAgent(YamlField(n, "t", "agent")))), YAML::Dump(n));
+  EXPECT_EQ(YAML::Dump(toYaml(parseAgent(core::YamlField(n, "t", "agent")))), YAML::Dump(n));
   EXPECT_EQ(n["achiever"]["td_opt"]["lr"].as<double>(), 1.25e-3);
   const auto error = [](const std::string& text) -> std::string {
     try {
-      parseAgent(YamlField(YAML::Load(text), "t", "agent"));
-    } catch (const ConfigError& e) {
+      parseAgent(core::YamlField(YAML::Load(text), "t", "agent"));
+    } catch (const core::ConfigError& e) {
       return e.what();
     }
     return "";
@@ -571,7 +571,7 @@ TEST(LandmarkPoses, MeansSurviveASaveAndBadFilesAreRefused) {
   EXPECT_DOUBLE_EQ(q.mean(0).y, 3.0);
   EXPECT_DOUBLE_EQ(q.mean(2).y, 5.0);
   std::ofstream(path) << "sum_x: [1, 2]\nsum_y: [1]\ncount: [1, 1]\n";
-  EXPECT_THROW(LandmarkPoses::load(path), ConfigError);
+  EXPECT_THROW(LandmarkPoses::load(path), core::ConfigError);
   std::filesystem::remove(path);
 }
 
@@ -584,7 +584,7 @@ TEST(Agent, CuriosityComputedForServingLeavesTheRunUnchanged) {
     if (compute) *curiosity = a.computeCuriosity();
     a.beginExplore();
     std::vector<std::vector<float>> actions;
-    Image img(run.world_model.image_size, run.world_model.image_size);
+    core::Image img(run.world_model.image_size, run.world_model.image_size);
     for (int i = 0; i < 10; ++i) actions.push_back(a.act(img, i == 0));
     return actions;
   };
@@ -609,7 +609,7 @@ TEST(Agent, ACompassModelActsOnTheYawAndThePapersIgnoresIt) {
     Metrics m = a.update(replay);
     EXPECT_TRUE(std::isfinite(m["wm/loss"]));
     a.beginExplore();
-    Image img(run.world_model.image_size, run.world_model.image_size);
+    core::Image img(run.world_model.image_size, run.world_model.image_size);
     torch::manual_seed(5);  // the posterior is sampled
     return a.act(img, true, false, yaw);
   };
@@ -627,10 +627,10 @@ TEST(Agent, ThePlannersActTowardsTheGoalTheyWereGiven) {
     auto replay = syntheticReplay(run.world_model.image_size, 400, 1);
     a.update(replay);
     const int S = run.world_model.image_size;
-    Image obs(S, S), dark(S, S), bright(S, S);
+    core::Image obs(S, S), dark(S, S), bright(S, S);
     for (auto& v : bright.data) v = 250;
     for (std::size_t i = 0; i < dark.data.size(); i += 3) dark.data[i] = 200;  // red
-    auto planned = [&](const Image& goal) {
+    auto planned = [&](const core::Image& goal) {
       a.beginGoal(goal, /*achiever_only=*/true);
       torch::manual_seed(7);
       return a.act(obs, true, false);
@@ -640,7 +640,7 @@ TEST(Agent, ThePlannersActTowardsTheGoalTheyWereGiven) {
     for (float v : to_bright) EXPECT_TRUE(v >= -1.0f && v <= 1.0f) << v;
     EXPECT_NE(to_bright, to_dark);
     EXPECT_EQ(planned(bright), to_bright);  // the same goal and seed: the same plan
-    EXPECT_EQ(a.info().phase, Phase::Achiever);
+    EXPECT_EQ(a.info().phase, core::Phase::Achiever);
   }
 }
 
@@ -650,13 +650,13 @@ TEST(Agent, OverARouteGraphGoalsNeedTheGraphWhichLeavesLearningAsItWas) {
   auto [run, cfg] = tiny(graph);
   const int S = run.world_model.image_size;
   auto replay = syntheticReplay(S, 400, 1);
-  Image obs(S, S), goal(S, S);
+  core::Image obs(S, S), goal(S, S);
   for (auto& v : goal.data) v = 250;
   auto twoUpdates = [&](bool routes_between) {
     Agent a(run, cfg);
     a.update(replay);
     if (routes_between) {
-      EXPECT_THROW(a.beginGoal(goal), InvalidInput);  // no graph yet: the error says what to call
+      EXPECT_THROW(a.beginGoal(goal), core::InvalidInput);  // no graph yet: the error says what to call
       std::ostringstream log;
       a.buildRoutes(replay, log);
       EXPECT_NE(log.str().find("route graph: 8 nodes"), std::string::npos) << log.str();
@@ -676,7 +676,7 @@ TEST(Agent, OverARouteGraphGoalsNeedTheGraphWhichLeavesLearningAsItWas) {
     for (int i = 0; i < 3; ++i) {
       auto act = a.act(obs, i == 0, false);
       for (float v : act) EXPECT_TRUE(v >= -1.0f && v <= 1.0f) << v;
-      if (a.info().phase == Phase::Achiever) {
+      if (a.info().phase == core::Phase::Achiever) {
         EXPECT_TRUE(a.info().highway_arrived);  // in the goal's node
       }
     }
@@ -689,7 +689,7 @@ TEST(Agent, OverARouteGraphGoalsNeedTheGraphWhichLeavesLearningAsItWas) {
   const auto path = std::filesystem::temp_directory_path() / "drs_routes_ckpt.pt";
   a.save(path.string());
   a.load(path.string());
-  EXPECT_THROW(a.beginGoal(goal), InvalidInput);
+  EXPECT_THROW(a.beginGoal(goal), core::InvalidInput);
   std::filesystem::remove(path);
   // The paper's highway needs no graph.
   auto [run2, cfg2] = tiny();

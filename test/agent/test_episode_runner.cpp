@@ -17,7 +17,7 @@ namespace {
 std::unique_ptr<Agent> tinyAgent(std::vector<std::string> overrides = {}) {
   learn::RunConfig run = learn::loadRunConfig("tiny", overrides);
   run.world_model.action_dim = 2;
-  return std::make_unique<Agent>(run, parseAgent(YamlField(run.root["agent"], "tiny", "agent")));
+  return std::make_unique<Agent>(run, parseAgent(core::YamlField(run.root["agent"], "tiny", "agent")));
 }
 
 GoalTarget target(FakeEnv& env, int goal, bool truth) {
@@ -55,7 +55,7 @@ TEST(EpisodeRunner, TheWorldsRuleEndsTheTrialBeforeTheAgentActsAgain) {
   FakeEnv env;
   auto agent = tinyAgent();
   // A start within the rule's 0.5 of the goal: success at step 0, no act, no step.
-  const Pose2 g = env.goals()[0].state.pose;
+  const core::Pose2 g = env.goals()[0].state.pose;
   GoalTrace t = reachGoal(env, *agent, target(env, 0, true), env.place({g.x + 0.2, g.y, 0}), GoalLimits{});
   EXPECT_EQ(t.end, GoalEnd::Success);
   EXPECT_TRUE(t.success);
@@ -123,14 +123,14 @@ TEST(EpisodeRunner, TheTraceSeparatesTheHighwayFromTheAchiever) {
     EXPECT_TRUE(t.highway_arrived);
   }
   for (int k = 0; k <= t.steps; ++k)
-    EXPECT_EQ(t.phases[k], k <= t.switch_step ? Phase::Highway : Phase::Achiever) << "state " << k;
+    EXPECT_EQ(t.phases[k], k <= t.switch_step ? core::Phase::Highway : core::Phase::Achiever) << "state " << k;
 
   // Achiever only: the achiever drives from the start, no landmark.
   auto solo = tinyAgent({"agent.strategy.strategic_achieve=false"});
   GoalTrace u = reachGoal(env, *solo, target(env, 1, false), env.reset(0), lim);
   EXPECT_EQ(u.switch_step, 0);
   EXPECT_EQ(u.landmark, -1);
-  for (Phase p : u.phases) EXPECT_EQ(p, Phase::Achiever);
+  for (core::Phase p : u.phases) EXPECT_EQ(p, core::Phase::Achiever);
 }
 
 TEST(EpisodeRunner, SameSeedSameTrace) {
@@ -154,15 +154,15 @@ TEST(EpisodeRunner, SameSeedSameTrace) {
 TEST(HighwayArrivals, CountsEveryEndOfAHighwayPhaseAndItsArrivals) {
   HighwayArrivals h;
   EXPECT_LT(h.rate(), 0);
-  auto info = [](Phase p, bool arrived) {
+  auto info = [](core::Phase p, bool arrived) {
     ActInfo i;
     i.phase = p;
     i.highway_arrived = arrived;
     return i;
   };
-  for (const ActInfo& i : {info(Phase::Explorer, false), info(Phase::Highway, false), info(Phase::Highway, false),
-                           info(Phase::Explorer, true), info(Phase::Explorer, true), info(Phase::Highway, true),
-                           info(Phase::Explorer, false)})
+  for (const ActInfo& i : {info(core::Phase::Explorer, false), info(core::Phase::Highway, false), info(core::Phase::Highway, false),
+                           info(core::Phase::Explorer, true), info(core::Phase::Explorer, true), info(core::Phase::Highway, true),
+                           info(core::Phase::Explorer, false)})
     h.observe(i);
   EXPECT_EQ(h.picks, 2u);
   EXPECT_EQ(h.arrivals, 1u);
@@ -176,7 +176,7 @@ TEST(EpisodeRunner, AchieverOnlyTrialsHandOverAtTheFirstStep) {
   GoalLimits lim;
   lim.max_steps = 4;
   GoalTrace strategic = reachGoal(env, *agent, target(env, 1, false), env.reset(0), lim);
-  EXPECT_EQ(strategic.phases[0], Phase::Highway);
+  EXPECT_EQ(strategic.phases[0], core::Phase::Highway);
   EXPECT_NE(strategic.switch_step, 0);
   EXPECT_GE(strategic.landmark, 0);
   lim.achiever_only = true;
@@ -184,7 +184,7 @@ TEST(EpisodeRunner, AchieverOnlyTrialsHandOverAtTheFirstStep) {
   EXPECT_EQ(t.switch_step, 0);
   EXPECT_EQ(t.landmark, -1);
   EXPECT_FALSE(t.highway_arrived);
-  for (Phase p : t.phases) EXPECT_EQ(p, Phase::Achiever);
+  for (core::Phase p : t.phases) EXPECT_EQ(p, core::Phase::Achiever);
 }
 
 TEST(EpisodeRunner, NearStartEvaluationStartsEveryTrialAtTheRadiusAchieverOnly) {
@@ -196,27 +196,27 @@ TEST(EpisodeRunner, NearStartEvaluationStartsEveryTrialAtTheRadiusAchieverOnly) 
   o.near_radius = 2.0;
   o.max_steps = 6;
   std::ostringstream out;
-  EvalReport r = evaluate(*agent, env, o, "", out);
+  core::EvalReport r = evaluate(*agent, env, o, "", out);
   EXPECT_EQ(r.starts(), "near:2");
   ASSERT_EQ(r.trials().size(), 6u);
   EXPECT_EQ(env.resets(), 6);
   for (size_t i = 0; i < r.trials().size(); ++i) {
-    const TrialRecord& t = r.trials()[i];
-    const Goal& g = env.goals()[i / 3];
+    const core::TrialRecord& t = r.trials()[i];
+    const core::Goal& g = env.goals()[i / 3];
     // The fake's near start: the goal plus radius at angle seed + trial, clamped to the square.
     const double a = static_cast<double>(o.seed + i % 3);
     EXPECT_NEAR(t.states[0].pose.x, std::clamp(g.state.pose.x + 2 * std::cos(a), 0.0, 10.0), 1e-12);
     EXPECT_NEAR(t.states[0].pose.y, std::clamp(g.state.pose.y + 2 * std::sin(a), 0.0, 10.0), 1e-12);
     EXPECT_EQ(t.switch_step, 0);
     EXPECT_LE(t.steps, 6);
-    for (Phase p : t.phases) EXPECT_EQ(p, Phase::Achiever);
+    for (core::Phase p : t.phases) EXPECT_EQ(p, core::Phase::Achiever);
   }
   EXPECT_EQ(r.goals()[0].highway_trials, 0);
   EXPECT_NE(out.str().find("near:2 starts (achiever only)"), std::string::npos) << out.str();
   EXPECT_NE(r.goalLine(0).find("achiever only"), std::string::npos) << r.goalLine(0);
   // From the world's start the same agent begins with the highway.
   o.near_radius = 0;
-  EvalReport w = evaluate(*agent, env, o, "", out);
+  core::EvalReport w = evaluate(*agent, env, o, "", out);
   EXPECT_EQ(w.starts(), "world");
   EXPECT_EQ(w.goals()[0].highway_trials, 3);
   EXPECT_DOUBLE_EQ(w.trials()[0].states[0].pose.x, 5);

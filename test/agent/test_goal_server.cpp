@@ -18,7 +18,7 @@ namespace {
 std::unique_ptr<Agent> tinyAgent() {
   learn::RunConfig run = learn::loadRunConfig("tiny");
   run.world_model.action_dim = 2;
-  return std::make_unique<Agent>(run, parseAgent(YamlField(run.root["agent"], "tiny", "agent")));
+  return std::make_unique<Agent>(run, parseAgent(core::YamlField(run.root["agent"], "tiny", "agent")));
 }
 
 // A gate a running goal's observer waits at until the test opens it.
@@ -155,8 +155,8 @@ TEST(GoalServer, ACheckpointAnnouncedDuringAGoalLoadsBeforeTheNextGoal) {
 TEST(GoalServer, AFailingTrialFreesTheServer) {
   Fixture f;
   EXPECT_THROW(f.server.serve(GoalCaller::Service, f.goal, f.limits(5), {},
-                              [](const GoalStep& s) -> bool { throw InvalidInput("refused action"); }),
-               InvalidInput);
+                              [](const GoalStep& s) -> bool { throw core::InvalidInput("refused action"); }),
+               core::InvalidInput);
   EXPECT_FALSE(f.server.busy());
   EXPECT_TRUE(f.server.serve(GoalCaller::Service, f.goal, f.limits(1)).accepted);
 }

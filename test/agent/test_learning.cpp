@@ -28,7 +28,7 @@ using namespace drs::agent;
 namespace fs = std::filesystem;
 
 namespace {
-EvalReport evalRun(const std::string& run_dir, const std::string& world) {
+core::EvalReport evalRun(const std::string& run_dir, const std::string& world) {
   auto agent = loadRun(run_dir, 1);
   EnvOptions eo;
   eo.image_size = agent->imageSize();
@@ -56,10 +56,10 @@ TEST(Learning, DISABLED_AchieverGetsCloserToNearbyGoalsAfterTraining) {
   std::ostringstream log;
   o.frames = 200;  // the seed frames: no update yet
   ASSERT_EQ(train(o, log), 0) << log.str();
-  EvalReport before = evalRun(o.out, o.world);
+  core::EvalReport before = evalRun(o.out, o.world);
   o.frames = 12000;  // resumes the same run: 1,180 updates
   ASSERT_EQ(train(o, log), 0) << log.str();
-  EvalReport after = evalRun(o.out, o.world);
+  core::EvalReport after = evalRun(o.out, o.world);
   // Start: 1.5 (the four axis goals) to 2.0 (the diagonal ones) from every goal.
   EXPECT_LT(after.meanClosest(), before.meanClosest() - 0.2)
       << "closest approach before " << before.meanClosest() << ", after " << after.meanClosest();

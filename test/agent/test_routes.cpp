@@ -139,11 +139,11 @@ TEST(RouteGraph, RefusesTooFewStatesAndMisshapenInputAndTakesAStillReplay) {
   RouteConfig c = cfg12();
   std::vector<float> d(2 * 10, 0.0f);
   std::vector<std::uint8_t> f(10, 0);
-  EXPECT_THROW(g.build(d, f, 1, 10, 2, c, 1), InvalidInput);  // 10 states for 13 nodes
-  EXPECT_THROW(g.build(d, f, 2, 10, 2, c, 1), InvalidInput);  // not B * T * D
+  EXPECT_THROW(g.build(d, f, 1, 10, 2, c, 1), core::InvalidInput);  // 10 states for 13 nodes
+  EXPECT_THROW(g.build(d, f, 2, 10, 2, c, 1), core::InvalidInput);  // not B * T * D
   Walks w = uWalks();
   c.warmup = w.T;
-  EXPECT_THROW(g.build(w.deters, w.first, w.B, w.T, 2, c, 1), InvalidInput);  // nothing left after the warm-up
+  EXPECT_THROW(g.build(w.deters, w.first, w.B, w.T, 2, c, 1), core::InvalidInput);  // nothing left after the warm-up
   // An agent that never moved: every state the same. A graph of copies, no edges, no crash.
   std::vector<float> still(2 * 40 * 2, 1.0f);
   std::vector<std::uint8_t> f2(2 * 40, 0);

@@ -44,13 +44,13 @@ TEST(Strategy, GoalModeHandsOverAtArrivalOrAtTheEvalLimit) {
     Script sc{{1.0, 1.0, 0.01}};
     s.beginGoal(3);
     auto in = sc.inputs();
-    std::vector<Phase> phases;
+    std::vector<core::Phase> phases;
     for (int k = 0; k < 5; ++k) {
       phases.push_back(s.next(in, rng, lexa));
       s.acted();
     }
-    EXPECT_EQ(phases, (std::vector<Phase>{Phase::Highway, Phase::Highway, Phase::Achiever, Phase::Achiever,
-                                          Phase::Achiever}));
+    EXPECT_EQ(phases, (std::vector<core::Phase>{core::Phase::Highway, core::Phase::Highway, core::Phase::Achiever, core::Phase::Achiever,
+                                          core::Phase::Achiever}));
     EXPECT_EQ(s.info().switch_step, 2);
     EXPECT_TRUE(s.info().highway_arrived);
     EXPECT_EQ(s.info().landmark, 3);
@@ -62,10 +62,10 @@ TEST(Strategy, GoalModeHandsOverAtArrivalOrAtTheEvalLimit) {
     s.beginGoal(1);
     auto in = sc.inputs();
     for (int k = 0; k < 6; ++k) {
-      EXPECT_EQ(s.next(in, rng, lexa), Phase::Highway) << k;
+      EXPECT_EQ(s.next(in, rng, lexa), core::Phase::Highway) << k;
       s.acted();
     }
-    EXPECT_EQ(s.next(in, rng, lexa), Phase::Achiever);
+    EXPECT_EQ(s.next(in, rng, lexa), core::Phase::Achiever);
     EXPECT_EQ(s.info().switch_step, 6);
     EXPECT_FALSE(s.info().highway_arrived);
   }
@@ -80,13 +80,13 @@ TEST(Strategy, OverARouteGraphArrivalIsTheGoalsNodeNotTheLandmarkTest) {
   auto in = sc.inputs();
   int step = 0;
   in.arrived = [&](int l) { return l == 3 && step >= 4; };  // in the goal's node from step 4
-  std::vector<Phase> phases;
+  std::vector<core::Phase> phases;
   for (; step < 6; ++step) {
     phases.push_back(s.next(in, rng, lexa));
     s.acted();
   }
-  EXPECT_EQ(phases, (std::vector<Phase>{Phase::Highway, Phase::Highway, Phase::Highway, Phase::Highway,
-                                        Phase::Achiever, Phase::Achiever}));
+  EXPECT_EQ(phases, (std::vector<core::Phase>{core::Phase::Highway, core::Phase::Highway, core::Phase::Highway, core::Phase::Highway,
+                                        core::Phase::Achiever, core::Phase::Achiever}));
   EXPECT_EQ(s.info().switch_step, 4);
   EXPECT_TRUE(s.info().highway_arrived);
   // Exploring over the graph: the picked landmark's node decides, not the landmark test.
@@ -95,10 +95,10 @@ TEST(Strategy, OverARouteGraphArrivalIsTheGoalsNodeNotTheLandmarkTest) {
   auto in2 = ex.inputs();
   bool there = false;
   in2.arrived = [&](int l) { return l == 2 && there; };
-  EXPECT_EQ(s.next(in2, rng, lexa), Phase::Highway);  // picked landmark 2, not there yet
+  EXPECT_EQ(s.next(in2, rng, lexa), core::Phase::Highway);  // picked landmark 2, not there yet
   s.acted();
   there = true;
-  EXPECT_EQ(s.next(in2, rng, lexa), Phase::Explorer);
+  EXPECT_EQ(s.next(in2, rng, lexa), core::Phase::Explorer);
 }
 
 TEST(Strategy, WithoutStrategicAchievementTheAchieverDrivesFromTheStart) {
@@ -110,7 +110,7 @@ TEST(Strategy, WithoutStrategicAchievementTheAchieverDrivesFromTheStart) {
   Script sc{{1.0}};
   s.beginGoal(0);
   auto in = sc.inputs();
-  EXPECT_EQ(s.next(in, rng, lexa), Phase::Achiever);
+  EXPECT_EQ(s.next(in, rng, lexa), core::Phase::Achiever);
   EXPECT_EQ(s.info().switch_step, 0);
   EXPECT_EQ(sc.calls, 0u);
 }
@@ -122,7 +122,7 @@ TEST(Strategy, ExplorationPicksACuriousLandmarkEveryTFSteps) {
   Script sc{{1.0}};  // never arrives: T_L (4 steps) ends the highway
   s.beginExplore();
   auto in = sc.inputs();
-  std::vector<Phase> phases;
+  std::vector<core::Phase> phases;
   for (int k = 0; k < 12; ++k) {
     phases.push_back(s.next(in, rng, lexa));
     s.acted();
@@ -132,7 +132,7 @@ TEST(Strategy, ExplorationPicksACuriousLandmarkEveryTFSteps) {
   EXPECT_EQ(s.curiosity(), (std::vector<double>{0, 0, 1, 0}));
   for (int k = 0; k < 12; ++k) {
     const bool highway = k < 4 || k >= 10;
-    EXPECT_EQ(phases[k], highway ? Phase::Highway : Phase::Explorer) << k;
+    EXPECT_EQ(phases[k], highway ? core::Phase::Highway : core::Phase::Explorer) << k;
   }
   EXPECT_EQ(lexa, -1);
 }
@@ -147,15 +147,15 @@ TEST(Strategy, LexaExploreDrivesTheAchieverToADrawnReplayGoal) {
   Script sc{{1.0}};
   s.beginExplore();
   auto in = sc.inputs();
-  EXPECT_EQ(s.next(in, rng, lexa), Phase::Achiever);
+  EXPECT_EQ(s.next(in, rng, lexa), core::Phase::Achiever);
   EXPECT_GE(lexa, 0);
   EXPECT_LT(lexa, 5);
   s.acted();
   for (int k = 1; k < 4; ++k) {
-    EXPECT_EQ(s.next(in, rng, lexa), Phase::Achiever);
+    EXPECT_EQ(s.next(in, rng, lexa), core::Phase::Achiever);
     EXPECT_EQ(lexa, -1);
     s.acted();
   }
-  EXPECT_EQ(s.next(in, rng, lexa), Phase::Explorer);
+  EXPECT_EQ(s.next(in, rng, lexa), core::Phase::Explorer);
   EXPECT_EQ(sc.curiosity_calls, 0);
 }

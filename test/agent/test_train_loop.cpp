@@ -21,8 +21,8 @@ namespace {
 class EpisodicFake : public test::FakeEnv {
  public:
   explicit EpisodicFake(int period) : FakeEnv(16), period_(period) {}
-  Observation step(const std::vector<float>& a) override {
-    Observation o = FakeEnv::step(a);
+  core::Observation step(const std::vector<float>& a) override {
+    core::Observation o = FakeEnv::step(a);
     o.is_first = steps() % period_ == 0;
     return o;
   }
@@ -97,9 +97,9 @@ TEST(Actor, ActsWithoutLearningAndTakesModelsOnlyAtEpisodeStarts) {
   EXPECT_EQ(loadRun(actor, 1, {"agent.achiever.planner=gradient"})->config().achiever.planner, "gradient");
   EXPECT_EQ(loadRun(actor, 1)->config().achiever.planner, "policy");
   // A route graph needs the run's replay, and this actor kept none.
-  EXPECT_THROW(loadRun(actor, 1, {"agent.route.mode=graph"}), DataError);
-  EXPECT_THROW(loadRun(actor, 1, {"world_model.rssm.deter=8"}), ConfigError);
-  EXPECT_THROW(loadRun(actor, 1, {"agent.achiever.planner=dijkstra"}), ConfigError);
+  EXPECT_THROW(loadRun(actor, 1, {"agent.route.mode=graph"}), core::DataError);
+  EXPECT_THROW(loadRun(actor, 1, {"world_model.rssm.deter=8"}), core::ConfigError);
+  EXPECT_THROW(loadRun(actor, 1, {"agent.achiever.planner=dijkstra"}), core::ConfigError);
   fs::remove_all(dir);
 }
 
@@ -116,7 +116,7 @@ TEST(Learner, ExploresOverARouteGraphRebuiltFromItsReplay) {
   int routed = 0, highway = 0;
   std::ostringstream hops;
   h.on_step = [&](Agent& a, const TrainStep& s) {
-    if (!s.acting || a.info().phase != Phase::Highway) return;
+    if (!s.acting || a.info().phase != core::Phase::Highway) return;
     ++highway;
     hops << a.info().route_hops << " ";
     routed += a.info().route_node >= 0;  // driven over the graph towards the curious landmark's node

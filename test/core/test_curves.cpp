@@ -24,9 +24,9 @@ std::string tempRun(const std::string& name) {
   return d.string();
 }
 
-bool hasColour(const Image& im, int k) {
+bool hasColour(const core::Image& im, int k) {
   std::uint8_t c[3];
-  paletteColour(k, c);
+  core::paletteColour(k, c);
   for (int y = 0; y < im.height; ++y)
     for (int x = 0; x < im.width; ++x)
       if (im.at(x, y)[0] == c[0] && im.at(x, y)[1] == c[1] && im.at(x, y)[2] == c[2]) return true;
@@ -37,14 +37,14 @@ bool hasColour(const Image& im, int k) {
 
 TEST(Curves, EvaluationsAndFidelityPointsComeBackFromTheRunsLogs) {
   const std::string run = tempRun("a");
-  EvalReport early("w"), late("w"), near("w", "near:3");
-  early.add("g", Pose2{3, 0, 0}, test::straightTrial(2, 1.1, false, false));  // closest 0.8: within 1.0 only
-  early.add("g", Pose2{3, 0, 0}, test::straightTrial(1, 1.0, false, true));   // closest 2
-  late.add("g", Pose2{3, 0, 0}, test::straightTrial(3, 1.0, true, true));     // reaches it
-  near.add("g", Pose2{3, 0, 0}, test::straightTrial(3, 1.0, true, false));
-  appendEvalPoint(run, 10000, 600, early);
-  appendEvalPoint(run, 20000, 1500, near);  // another rung: not on the run's curves
-  appendEvalPoint(run, 20000, 1200, late);
+  core::EvalReport early("w"), late("w"), near("w", "near:3");
+  early.add("g", core::Pose2{3, 0, 0}, test::straightTrial(2, 1.1, false, false));  // closest 0.8: within 1.0 only
+  early.add("g", core::Pose2{3, 0, 0}, test::straightTrial(1, 1.0, false, true));   // closest 2
+  late.add("g", core::Pose2{3, 0, 0}, test::straightTrial(3, 1.0, true, true));     // reaches it
+  near.add("g", core::Pose2{3, 0, 0}, test::straightTrial(3, 1.0, true, false));
+  core::appendEvalPoint(run, 10000, 600, early);
+  core::appendEvalPoint(run, 20000, 1500, near);  // another rung: not on the run's curves
+  core::appendEvalPoint(run, 20000, 1200, late);
   {
     std::ofstream m(run + "/metrics.jsonl");
     m << "{\"frames\": 5000, \"updates\": 40, \"wall_s\": 300, \"wm/loss\": 3.5}\n";
@@ -54,7 +54,7 @@ TEST(Curves, EvaluationsAndFidelityPointsComeBackFromTheRunsLogs) {
          "\"fidelity/pos_k15\": 3.0}\n";
     m << "{\"frames\": 10050, \"upd";  // killed while writing
   }
-  const RunCurves c = loadCurves(run);
+  const core::RunCurves c = core::loadCurves(run);
   EXPECT_EQ(c.label, "a");
   ASSERT_EQ(c.evals.size(), 2u);
   EXPECT_DOUBLE_EQ(c.evals[0].frames, 10000);
@@ -76,25 +76,25 @@ TEST(Curves, EvaluationsAndFidelityPointsComeBackFromTheRunsLogs) {
 
 TEST(Curves, APictureHoldsEachRunInItsColourAndARunWithoutLogsIsEmpty) {
   const std::string a = tempRun("a"), b = tempRun("b");
-  EvalReport r("w");
-  r.add("g", Pose2{3, 0, 0}, test::straightTrial(2, 1.1, false, true));
-  appendEvalPoint(a, 1000, 60, r);
-  appendEvalPoint(a, 2000, 120, r);
-  const RunCurves empty = loadCurves(b);
+  core::EvalReport r("w");
+  r.add("g", core::Pose2{3, 0, 0}, test::straightTrial(2, 1.1, false, true));
+  core::appendEvalPoint(a, 1000, 60, r);
+  core::appendEvalPoint(a, 2000, 120, r);
+  const core::RunCurves empty = core::loadCurves(b);
   EXPECT_TRUE(empty.evals.empty());
   EXPECT_TRUE(empty.fidelity.empty());
-  const Image one = drawCurves({loadCurves(a)});
+  const core::Image one = core::drawCurves({core::loadCurves(a)});
   for (int measure : {0, 1, 2}) EXPECT_TRUE(hasColour(one, measure)) << measure;  // rule, 0.5, 1.0
   EXPECT_GT(one.width, 4 * 400);   // four charts in a row
   EXPECT_GT(one.height, 2 * 300);  // against frames, then against minutes
-  RunCurves second = loadCurves(a);
+  core::RunCurves second = core::loadCurves(a);
   second.label = "b";
   for (auto& p : second.evals) p.closest += 1;
-  const Image two = drawCurves({loadCurves(a), second});
+  const core::Image two = core::drawCurves({core::loadCurves(a), second});
   ASSERT_EQ(two.width, one.width);
   EXPECT_NE(two.data, one.data);  // the second run's lines
-  writeCurves({loadCurves(a)}, a + "/curves.png");
+  core::writeCurves({core::loadCurves(a)}, a + "/curves.png");
   EXPECT_TRUE(fs::exists(a + "/curves.png"));
-  EXPECT_THROW(loadCurves(a + "/missing"), InvalidInput);
+  EXPECT_THROW(core::loadCurves(a + "/missing"), core::InvalidInput);
   fs::remove_all(fs::path(a).parent_path());
 }

@@ -12,13 +12,13 @@
 using namespace drs;
 
 TEST(EvalReport, RowsCountTrialsSuccessesClosestApproachAndRadii) {
-  EvalReport r("w");
-  const Pose2 a{3, 0, 0}, b{0, 4, 0};
+  core::EvalReport r("w");
+  const core::Pose2 a{3, 0, 0}, b{0, 4, 0};
   r.add("a", a, test::straightTrial(3, 1.0, true, true));   // reaches x = 3: closest 0
   r.add("a", a, test::straightTrial(2, 1.1, false));        // ends at 2.2: closest 0.8
   r.add("b", b, test::straightTrial(2, 1.0, false, true));  // closest |dx| + |dy| from (0, 0) = 4
   ASSERT_EQ(r.goals().size(), 2u);
-  const GoalResult& g = r.goals()[0];
+  const core::GoalResult& g = r.goals()[0];
   EXPECT_EQ(g.trials, 2);
   EXPECT_EQ(g.successes, 1);
   EXPECT_DOUBLE_EQ(g.mean_steps, 3);
@@ -36,9 +36,9 @@ TEST(EvalReport, RowsCountTrialsSuccessesClosestApproachAndRadii) {
 }
 
 TEST(EvalReport, JsonHasTheWorldTheRatesAndEveryGoal) {
-  EvalReport r("four_rooms");
-  r.add("a", Pose2{3, 0, 0}, test::straightTrial(3, 1.0, true));
-  r.add("b", Pose2{0, 4, 0}, test::straightTrial(1, 1.0, false));
+  core::EvalReport r("four_rooms");
+  r.add("a", core::Pose2{3, 0, 0}, test::straightTrial(3, 1.0, true));
+  r.add("b", core::Pose2{0, 4, 0}, test::straightTrial(1, 1.0, false));
   auto j = nlohmann::json::parse(r.json());
   EXPECT_EQ(j["world"], "four_rooms");
   EXPECT_DOUBLE_EQ(j["success_rate"].get<double>(), 0.5);
@@ -52,10 +52,10 @@ TEST(EvalReport, JsonHasTheWorldTheRatesAndEveryGoal) {
 }
 
 TEST(EvalReport, TrajectoriesAreDrawnByPhaseWithTheEndBySuccess) {
-  EvalReport r("w");
-  r.add("a", Pose2{3, 0, 0}, test::straightTrial(3, 1.0, true));
-  Image map(40, 10);
-  r.drawTrajectories(map, [](const Pose2& p) { return std::make_pair(5 + 10 * p.x, 5.0); });
+  core::EvalReport r("w");
+  r.add("a", core::Pose2{3, 0, 0}, test::straightTrial(3, 1.0, true));
+  core::Image map(40, 10);
+  r.drawTrajectories(map, [](const core::Pose2& p) { return std::make_pair(5 + 10 * p.x, 5.0); });
   auto px = [&](int x) { return std::vector<int>{map.at(x, 5)[0], map.at(x, 5)[1], map.at(x, 5)[2]}; };
   EXPECT_EQ(px(10), (std::vector<int>{40, 120, 255}));  // the highway's step (0 -> 1)
   EXPECT_EQ(px(22), (std::vector<int>{255, 150, 0}));   // the achiever's (1 -> 3)
@@ -63,15 +63,15 @@ TEST(EvalReport, TrajectoriesAreDrawnByPhaseWithTheEndBySuccess) {
 }
 
 TEST(EvalReport, TheHighwaysArrivalIsSplitFromTheAchieversResultAfterTheHandOver) {
-  EvalReport r("w");
-  const Pose2 a{3, 0, 0};
+  core::EvalReport r("w");
+  const core::Pose2 a{3, 0, 0};
   // Arrived and succeeded; arrived and failed, ending at 2.2 (achiever closest 0.8); never handed over.
   r.add("a", a, test::straightTrial(3, 1.0, true, true));
   r.add("a", a, test::straightTrial(2, 1.1, false, true));
-  TrialRecord never = test::straightTrial(2, 0.5, false);
+  core::TrialRecord never = test::straightTrial(2, 0.5, false);
   never.switch_step = -1;
   r.add("a", a, never);
-  const GoalResult& g = r.goals()[0];
+  const core::GoalResult& g = r.goals()[0];
   EXPECT_EQ(g.highway_trials, 3);
   EXPECT_EQ(g.arrived, 2);
   EXPECT_EQ(g.arrived_successes, 1);
@@ -87,10 +87,10 @@ TEST(EvalReport, TheHighwaysArrivalIsSplitFromTheAchieversResultAfterTheHandOver
 }
 
 TEST(EvalReport, AchieverOnlyTrialsFromNearStartsHaveNoHighwayColumn) {
-  EvalReport r("w", "near:3");
-  TrialRecord t = test::straightTrial(3, 0.5, false);  // ends at x = 1.5
+  core::EvalReport r("w", "near:3");
+  core::TrialRecord t = test::straightTrial(3, 0.5, false);  // ends at x = 1.5
   t.switch_step = 0;
-  r.add("a", Pose2{3, 0, 0}, t);
+  r.add("a", core::Pose2{3, 0, 0}, t);
   EXPECT_EQ(r.goals()[0].highway_trials, 0);
   EXPECT_NEAR(r.goals()[0].mean_achiever_closest, 1.5, 1e-12);  // every state from step 0 on
   EXPECT_NE(r.goalLine(0).find("achiever only"), std::string::npos) << r.goalLine(0);
@@ -98,36 +98,36 @@ TEST(EvalReport, AchieverOnlyTrialsFromNearStartsHaveNoHighwayColumn) {
   auto j = nlohmann::json::parse(r.json());
   EXPECT_EQ(j["starts"], "near:3");
   // A row without hand-overs has no achiever result: null in JSON, not NaN.
-  EvalReport none("w");
-  TrialRecord n = test::straightTrial(1, 1.0, false);
+  core::EvalReport none("w");
+  core::TrialRecord n = test::straightTrial(1, 1.0, false);
   n.switch_step = -1;
-  none.add("a", Pose2{3, 0, 0}, n);
+  none.add("a", core::Pose2{3, 0, 0}, n);
   EXPECT_TRUE(std::isnan(none.goals()[0].mean_achiever_closest));
   EXPECT_TRUE(nlohmann::json::parse(none.json())["goals"][0]["achiever_closest"].is_null());
 }
 
 TEST(EvalReport, StartsParseWorldAndNearRadiiAndRefuseTheRest) {
-  EXPECT_EQ(parseStarts("world"), 0);
-  EXPECT_DOUBLE_EQ(parseStarts("near:3"), 3);
-  EXPECT_DOUBLE_EQ(parseStarts("near:0.5"), 0.5);
-  EXPECT_EQ(startsText(0), "world");
-  EXPECT_EQ(startsText(3), "near:3");
+  EXPECT_EQ(core::parseStarts("world"), 0);
+  EXPECT_DOUBLE_EQ(core::parseStarts("near:3"), 3);
+  EXPECT_DOUBLE_EQ(core::parseStarts("near:0.5"), 0.5);
+  EXPECT_EQ(core::startsText(0), "world");
+  EXPECT_EQ(core::startsText(3), "near:3");
   for (const char* bad : {"near:", "near:0", "near:-1", "near:3x", "near:nan", "far:3", "", "3"})
-    EXPECT_THROW(parseStarts(bad), InvalidInput) << bad;
+    EXPECT_THROW(core::parseStarts(bad), core::InvalidInput) << bad;
 }
 
 TEST(EvalReport, AHighwayThatArrivesAtOnceCountsAsAnArrivedHighwayTrial) {
-  EvalReport r("w");
-  TrialRecord at_once = test::straightTrial(2, 1.0, false, true);
+  core::EvalReport r("w");
+  core::TrialRecord at_once = test::straightTrial(2, 1.0, false, true);
   at_once.switch_step = 0;  // already at the goal's landmark when the goal came
-  TrialRecord achiever_only = test::straightTrial(2, 1.0, false, false);
+  core::TrialRecord achiever_only = test::straightTrial(2, 1.0, false, false);
   achiever_only.switch_step = 0;
-  r.add("a", Pose2{3, 0, 0}, at_once);
-  r.add("a", Pose2{3, 0, 0}, achiever_only);
+  r.add("a", core::Pose2{3, 0, 0}, at_once);
+  r.add("a", core::Pose2{3, 0, 0}, achiever_only);
   EXPECT_EQ(r.goals()[0].highway_trials, 1);
   EXPECT_EQ(r.goals()[0].arrived, 1);
   EXPECT_DOUBLE_EQ(r.highwayArrivalShare(), 1.0);
-  EvalReport near("w", "near:3");
-  near.add("a", Pose2{3, 0, 0}, achiever_only);
+  core::EvalReport near("w", "near:3");
+  near.add("a", core::Pose2{3, 0, 0}, achiever_only);
   EXPECT_TRUE(std::isnan(near.highwayArrivalShare()));
 }

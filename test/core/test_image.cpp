@@ -8,8 +8,8 @@
 using namespace drs;
 
 namespace {
-Image gradient(int w, int h) {
-  Image img(w, h);
+core::Image gradient(int w, int h) {
+  core::Image img(w, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       img.at(x, y)[0] = static_cast<std::uint8_t>(x * 255 / (w - 1));
@@ -21,10 +21,10 @@ Image gradient(int w, int h) {
 }  // namespace
 
 TEST(Image, PngRoundTripIsExactAndKeepsChannelOrder) {
-  Image img = gradient(16, 8);
+  core::Image img = gradient(16, 8);
   auto path = (std::filesystem::temp_directory_path() / "drs_test_roundtrip.png").string();
-  savePng(img, path);
-  Image back = loadImage(path);
+  core::savePng(img, path);
+  core::Image back = core::loadImage(path);
   ASSERT_EQ(back.width, 16);
   ASSERT_EQ(back.height, 8);
   EXPECT_EQ(back.data, img.data);
@@ -34,25 +34,25 @@ TEST(Image, PngRoundTripIsExactAndKeepsChannelOrder) {
 
 TEST(Image, LoadMissingFileNamesThePath) {
   try {
-    loadImage("/nonexistent/dir/x.png");
+    core::loadImage("/nonexistent/dir/x.png");
     FAIL() << "no throw";
-  } catch (const DataError& e) {
+  } catch (const core::DataError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/x.png"), std::string::npos);
   }
 }
 
 TEST(Image, ResizeAveragesAndTileLaysOut) {
-  Image img(4, 4);
+  core::Image img(4, 4);
   for (int y = 0; y < 4; ++y)
     for (int x = 0; x < 4; ++x) img.at(x, y)[0] = (x < 2) ? 0 : 200;
-  Image small = resize(img, 2, 2);
+  core::Image small = core::resize(img, 2, 2);
   EXPECT_EQ(small.at(0, 0)[0], 0);
   EXPECT_EQ(small.at(1, 1)[0], 200);
-  Image t = tile({img, img, img}, 2, 1);
+  core::Image t = core::tile({img, img, img}, 2, 1);
   EXPECT_EQ(t.width, 2 * 4 + 3);
   EXPECT_EQ(t.height, 2 * 4 + 3);
-  EXPECT_EQ(upscaleNearest(img, 3).width, 12);
-  EXPECT_DOUBLE_EQ(meanSquaredError(img, img), 0.0);
-  EXPECT_GT(meanSquaredError(img, Image(4, 4)), 0.0);
-  EXPECT_THROW(meanSquaredError(img, Image(2, 2)), InvalidInput);
+  EXPECT_EQ(core::upscaleNearest(img, 3).width, 12);
+  EXPECT_DOUBLE_EQ(core::meanSquaredError(img, img), 0.0);
+  EXPECT_GT(core::meanSquaredError(img, core::Image(4, 4)), 0.0);
+  EXPECT_THROW(core::meanSquaredError(img, core::Image(2, 2)), core::InvalidInput);
 }

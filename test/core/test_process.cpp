@@ -31,7 +31,7 @@ long faultsOfOneBlock() {
 // keeps its freed memory, the second block reuses the first one's pages (6,144 pages of 4 KiB
 // fault in on the first use; glibc's defaults fault them in again on every use).
 TEST(Process, AFreedLargeBlockIsReusedWithoutNewPageFaults) {
-  drs::keepFreedHeapMemory();
+  drs::core::keepFreedHeapMemory();
   EXPECT_GT(faultsOfOneBlock(), 3000);
   EXPECT_LT(faultsOfOneBlock(), 300);
   EXPECT_LT(faultsOfOneBlock(), 300);

@@ -19,7 +19,7 @@ double lastRate(const std::string& text) {
 
 TEST(Progress, RateFollowsRecentWorkAfterAFastStart) {
   std::ostringstream out;
-  Progress p("train", 1000000, out, 0.0);
+  core::Progress p("train", 1000000, out, 0.0);
   p.update(100000);  // a burst (seed frames) at once: the first line shows the overall rate
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   p.update(100010);  // then 10 units in 0.2 s: about 50/s, far below the burst's
@@ -31,7 +31,7 @@ TEST(Progress, RateFollowsRecentWorkAfterAFastStart) {
 
 TEST(Progress, AResumedCountShowsButDoesNotCountInTheRate) {
   std::ostringstream out;
-  Progress p("train", 100000, out, 0.0, /*start=*/50000);
+  core::Progress p("train", 100000, out, 0.0, /*start=*/50000);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   p.update(50010);  // 10 units in 0.2 s, not 50,010
   EXPECT_NE(out.str().find("train 50010/100000 (50%)"), std::string::npos) << out.str();

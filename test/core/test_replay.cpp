@@ -13,20 +13,19 @@
 #include "dr_strategy/core/replay.hpp"
 
 namespace fs = std::filesystem;
-using drs::ReplayBuffer;
-using drs::ReplayConfig;
+using namespace drs;
 
 namespace {
 
 // A frame whose every byte encodes the step, so samples can be checked against their index.
-drs::Image frameFor(std::uint64_t g, int size) {
-  drs::Image im(size, size);
+drs::core::Image frameFor(std::uint64_t g, int size) {
+  drs::core::Image im(size, size);
   for (std::size_t i = 0; i < im.data.size(); ++i) im.data[i] = static_cast<std::uint8_t>((g * 7 + i) % 251);
   return im;
 }
 
-ReplayConfig smallConfig(std::uint64_t capacity = 100, std::uint64_t chunk = 10) {
-  ReplayConfig c;
+core::ReplayConfig smallConfig(std::uint64_t capacity = 100, std::uint64_t chunk = 10) {
+  core::ReplayConfig c;
   c.capacity = capacity;
   c.image_size = 4;
   c.action_dim = 2;
@@ -34,7 +33,7 @@ ReplayConfig smallConfig(std::uint64_t capacity = 100, std::uint64_t chunk = 10)
   return c;
 }
 
-void fill(ReplayBuffer& rb, std::uint64_t n, std::uint64_t offset = 0) {
+void fill(core::ReplayBuffer& rb, std::uint64_t n, std::uint64_t offset = 0) {
   for (std::uint64_t g = offset; g < offset + n; ++g)
     rb.add(frameFor(g, rb.config().image_size), {static_cast<float>(g), -static_cast<float>(g)},
            g % 25 == 0, g % 25 == 24);
@@ -58,26 +57,26 @@ std::uint64_t stepOf(const std::uint8_t* f, std::uint64_t lo, std::uint64_t hi, 
 TEST(Replay, RejectsBadConfigAndInputs) {
   auto c = smallConfig();
   c.chunk = 200;
-  EXPECT_THROW(ReplayBuffer{c}, drs::ConfigError);
+  EXPECT_THROW(core::ReplayBuffer{c}, drs::core::ConfigError);
   c = smallConfig();
   c.capacity = 0;
-  EXPECT_THROW(ReplayBuffer{c}, drs::ConfigError);
-  ReplayBuffer rb(smallConfig());
-  EXPECT_THROW(rb.add(frameFor(0, 5), {0.f, 0.f}, true, false), drs::InvalidInput);
-  EXPECT_THROW(rb.add(frameFor(0, 4), {0.f}, true, false), drs::InvalidInput);
-  EXPECT_THROW(rb.add(frameFor(0, 4), {0.f, NAN}, true, false), drs::InvalidInput);
+  EXPECT_THROW(core::ReplayBuffer{c}, drs::core::ConfigError);
+  core::ReplayBuffer rb(smallConfig());
+  EXPECT_THROW(rb.add(frameFor(0, 5), {0.f, 0.f}, true, false), drs::core::InvalidInput);
+  EXPECT_THROW(rb.add(frameFor(0, 4), {0.f}, true, false), drs::core::InvalidInput);
+  EXPECT_THROW(rb.add(frameFor(0, 4), {0.f, NAN}, true, false), drs::core::InvalidInput);
   EXPECT_EQ(rb.size(), 0u);
   std::mt19937_64 rng(1);
-  EXPECT_THROW(rb.sample(2, 3, rng), drs::InvalidInput);
+  EXPECT_THROW(rb.sample(2, 3, rng), drs::core::InvalidInput);
 }
 
 TEST(Replay, CapacityDropsOldestFirst) {
-  ReplayBuffer rb(smallConfig(100));
+  core::ReplayBuffer rb(smallConfig(100));
   fill(rb, 250);
   EXPECT_EQ(rb.size(), 100u);
   EXPECT_EQ(rb.begin(), 150u);
   EXPECT_EQ(rb.end(), 250u);
-  EXPECT_THROW(rb.frame(149), drs::InvalidInput);
+  EXPECT_THROW(rb.frame(149), drs::core::InvalidInput);
   for (std::uint64_t g = 150; g < 250; ++g) {
     EXPECT_TRUE(std::equal(rb.frame(g), rb.frame(g) + rb.frameBytes(), frameFor(g, 4).data.begin()));
     EXPECT_EQ(rb.action(g)[0], static_cast<float>(g));
@@ -87,7 +86,7 @@ TEST(Replay, CapacityDropsOldestFirst) {
 }
 
 TEST(Replay, SequencesAreContiguousAndInBounds) {
-  ReplayBuffer rb(smallConfig(100));
+  core::ReplayBuffer rb(smallConfig(100));
   fill(rb, 237);
   std::mt19937_64 rng(3);
   std::set<std::uint64_t> starts;
@@ -113,7 +112,7 @@ TEST(Replay, SequencesAreContiguousAndInBounds) {
 }
 
 TEST(Replay, PairsStayInBoundsWithRequestedGap) {
-  ReplayBuffer rb(smallConfig(100));
+  core::ReplayBuffer rb(smallConfig(100));
   fill(rb, 180);
   std::mt19937_64 rng(5);
   auto pairs = rb.samplePairs(2000, 0, 15, rng);
@@ -125,13 +124,13 @@ TEST(Replay, PairsStayInBoundsWithRequestedGap) {
     ks.insert(static_cast<int>(b - a));
   }
   EXPECT_EQ(ks.size(), 16u);
-  EXPECT_THROW(rb.samplePairs(1, 0, 100, rng), drs::InvalidInput);
+  EXPECT_THROW(rb.samplePairs(1, 0, 100, rng), drs::core::InvalidInput);
 }
 
 TEST(Replay, SaveLoadRoundTripsBitForBit) {
   const std::string dir = tempDir("roundtrip");
   {
-    ReplayBuffer rb(smallConfig(1000, 10));
+    core::ReplayBuffer rb(smallConfig(1000, 10));
     rb.setSaveDir(dir);
     fill(rb, 47);
     // 4 completed chunks are on disk before any flush; the open one only after flush().
@@ -140,9 +139,9 @@ TEST(Replay, SaveLoadRoundTripsBitForBit) {
     EXPECT_EQ(files, 4);
     rb.flush();
   }
-  ReplayBuffer a(smallConfig(1000, 10));
+  core::ReplayBuffer a(smallConfig(1000, 10));
   fill(a, 47);
-  ReplayBuffer b(smallConfig(1000, 10));
+  core::ReplayBuffer b(smallConfig(1000, 10));
   auto rep = b.load(dir);
   EXPECT_EQ(rep.chunks_loaded, 5);
   EXPECT_EQ(rep.chunks_skipped, 0);
@@ -160,19 +159,19 @@ TEST(Replay, SaveLoadRoundTripsBitForBit) {
 TEST(Replay, CorruptAndTruncatedChunksAreSkippedAndCounted) {
   const std::string dir = tempDir("corrupt");
   {
-    ReplayBuffer rb(smallConfig(1000, 10));
+    core::ReplayBuffer rb(smallConfig(1000, 10));
     rb.setSaveDir(dir);
     fill(rb, 50);
   }
   {  // flip one byte in chunk 1, truncate chunk 3
-    std::fstream f(fs::path(dir) / ReplayBuffer::chunkName(1), std::ios::in | std::ios::out | std::ios::binary);
+    std::fstream f(fs::path(dir) / core::ReplayBuffer::chunkName(1), std::ios::in | std::ios::out | std::ios::binary);
     f.seekp(100);
     char c = 0x5a;
     f.write(&c, 1);
   }
-  fs::resize_file(fs::path(dir) / ReplayBuffer::chunkName(3), 77);
+  fs::resize_file(fs::path(dir) / core::ReplayBuffer::chunkName(3), 77);
   std::ofstream(fs::path(dir) / "chunk_000000004.drsr.tmp") << "leftover temp file is ignored";
-  ReplayBuffer b(smallConfig(1000, 10));
+  core::ReplayBuffer b(smallConfig(1000, 10));
   auto rep = b.load(dir);
   EXPECT_EQ(rep.chunks_loaded, 3);
   EXPECT_EQ(rep.chunks_skipped, 2);
@@ -192,17 +191,17 @@ TEST(Replay, CorruptAndTruncatedChunksAreSkippedAndCounted) {
 TEST(Replay, MismatchedChunkThrowsNamingFile) {
   const std::string dir = tempDir("mismatch");
   {
-    ReplayBuffer rb(smallConfig(1000, 10));
+    core::ReplayBuffer rb(smallConfig(1000, 10));
     rb.setSaveDir(dir);
     fill(rb, 10);
   }
   auto c = smallConfig(1000, 10);
   c.action_dim = 3;
-  ReplayBuffer b(c);
+  core::ReplayBuffer b(c);
   try {
     b.load(dir);
     FAIL() << "expected DataError";
-  } catch (const drs::DataError& e) {
+  } catch (const drs::core::DataError& e) {
     EXPECT_NE(std::string(e.what()).find("chunk_000000000.drsr"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("action_dim 2"), std::string::npos) << e.what();
   }
@@ -212,18 +211,18 @@ TEST(Replay, MismatchedChunkThrowsNamingFile) {
 TEST(Replay, ContinuesNumberingInAnExistingDirectory) {
   const std::string dir = tempDir("append");
   {
-    ReplayBuffer rb(smallConfig(1000, 10));
+    core::ReplayBuffer rb(smallConfig(1000, 10));
     rb.setSaveDir(dir);
     fill(rb, 20);
   }
   {
-    ReplayBuffer rb(smallConfig(1000, 10));
+    core::ReplayBuffer rb(smallConfig(1000, 10));
     rb.load(dir);
     rb.setSaveDir(dir);
     fill(rb, 15, 20);
     rb.flush();
   }
-  ReplayBuffer b(smallConfig(1000, 10));
+  core::ReplayBuffer b(smallConfig(1000, 10));
   auto rep = b.load(dir);
   EXPECT_EQ(rep.chunks_loaded, 4);
   ASSERT_EQ(b.size(), 35u);
@@ -235,11 +234,11 @@ TEST(Replay, ContinuesNumberingInAnExistingDirectory) {
 TEST(Replay, LoadBeyondCapacityKeepsNewest) {
   const std::string dir = tempDir("cap");
   {
-    ReplayBuffer rb(smallConfig(1000, 10));
+    core::ReplayBuffer rb(smallConfig(1000, 10));
     rb.setSaveDir(dir);
     fill(rb, 60);
   }
-  ReplayBuffer b(smallConfig(25, 10));
+  core::ReplayBuffer b(smallConfig(25, 10));
   b.load(dir);
   EXPECT_EQ(b.size(), 25u);
   EXPECT_EQ(0, std::memcmp(b.frame(b.begin()), frameFor(35, 4).data.data(), 48));
@@ -271,7 +270,7 @@ TEST(Replay, GroundTruthSurvivesSaveLoadAndTruncatedChunks) {
   auto c = smallConfig(100, 10);
   c.state_dim = 3;
   {
-    ReplayBuffer rb(c);
+    core::ReplayBuffer rb(c);
     rb.setSaveDir(dir);
     for (std::uint64_t g = 0; g < 30; ++g)
       rb.add(frameFor(g, 4), {0.f, 0.f}, g == 0, false, g == 7 ? std::vector<float>{} : truthFor(g));
@@ -281,12 +280,12 @@ TEST(Replay, GroundTruthSurvivesSaveLoadAndTruncatedChunks) {
     EXPECT_TRUE(std::isnan(b.state[2 * 3 + 1])) << "step 7 was added without ground truth";
   }
   // Cut the middle chunk short: its steps are skipped, the others keep their own truth.
-  const fs::path mid = fs::path(dir) / ReplayBuffer::chunkName(1);
+  const fs::path mid = fs::path(dir) / core::ReplayBuffer::chunkName(1);
   fs::resize_file(mid, fs::file_size(mid) - 9);
   int S = 0, A = 0, D = -1;
-  ASSERT_TRUE(ReplayBuffer::probe(dir, &S, &A, &D));
+  ASSERT_TRUE(core::ReplayBuffer::probe(dir, &S, &A, &D));
   EXPECT_EQ(D, 3);
-  ReplayBuffer back(c);
+  core::ReplayBuffer back(c);
   auto rep = back.load(dir);
   EXPECT_EQ(rep.chunks_skipped, 1);
   ASSERT_EQ(back.size(), 20u);
@@ -305,8 +304,8 @@ TEST(Replay, GroundTruthSurvivesSaveLoadAndTruncatedChunks) {
   // A buffer that keeps a different number of values refuses the chunks, naming the file.
   auto other = c;
   other.state_dim = 5;
-  ReplayBuffer wrong(other);
-  EXPECT_THROW(wrong.load(dir), drs::DataError);
+  core::ReplayBuffer wrong(other);
+  EXPECT_THROW(wrong.load(dir), drs::core::DataError);
   fs::remove_all(dir);
 }
 
@@ -343,15 +342,15 @@ TEST(Replay, VersionOneChunksLoadWithoutGroundTruth) {
   const std::uint32_t crc = crc32Ref(d);
   put(&crc, 4);
   {
-    std::ofstream f(fs::path(dir) / ReplayBuffer::chunkName(0), std::ios::binary);
+    std::ofstream f(fs::path(dir) / core::ReplayBuffer::chunkName(0), std::ios::binary);
     f.write(reinterpret_cast<const char*>(d.data()), static_cast<std::streamsize>(d.size()));
   }
   int S = 0, A = 0, D = -1;
-  ASSERT_TRUE(ReplayBuffer::probe(dir, &S, &A, &D));
+  ASSERT_TRUE(core::ReplayBuffer::probe(dir, &S, &A, &D));
   EXPECT_EQ(D, 0);
   auto c = smallConfig(100, 10);
   c.state_dim = 3;
-  ReplayBuffer rb(c);
+  core::ReplayBuffer rb(c);
   auto rep = rb.load(dir);
   EXPECT_EQ(rep.chunks_loaded, 1);
   ASSERT_EQ(rb.size(), n);
@@ -359,10 +358,10 @@ TEST(Replay, VersionOneChunksLoadWithoutGroundTruth) {
   EXPECT_FLOAT_EQ(rb.action(3)[0], 3.f);
   EXPECT_TRUE(std::isnan(rb.state(3)[0]));
   EXPECT_EQ(rb.streams(), std::vector<std::uint32_t>{0});  // written before streams: one stream, 0
-  ReplayBuffer plain(smallConfig(100, 10));
+  core::ReplayBuffer plain(smallConfig(100, 10));
   plain.load(dir);
   EXPECT_EQ(plain.size(), n);
-  EXPECT_THROW(plain.state(0), drs::InvalidInput);
+  EXPECT_THROW(plain.state(0), drs::core::InvalidInput);
   fs::remove_all(dir);
 }
 
@@ -371,7 +370,7 @@ namespace {
 // Steps of `streams` senders interleaved one by one, as a trainer receives them from several
 // actors: step k of stream s has action {k, s} and a frame that encodes (s, k). No step is
 // marked is_first by its sender.
-void fillInterleaved(ReplayBuffer& rb, int streams, std::uint64_t per_stream) {
+void fillInterleaved(core::ReplayBuffer& rb, int streams, std::uint64_t per_stream) {
   for (std::uint64_t k = 0; k < per_stream; ++k)
     for (int s = 0; s < streams; ++s)
       rb.add(frameFor(1000 * s + k, rb.config().image_size), {static_cast<float>(k), static_cast<float>(s)}, false,
@@ -380,7 +379,7 @@ void fillInterleaved(ReplayBuffer& rb, int streams, std::uint64_t per_stream) {
 
 // Every sequence of `b` is consecutive steps of one stream (actions {k, s}: k counts up by one,
 // s is constant and matches the batch's stream ids).
-void expectWithinStreams(const drs::ReplayBatch& b) {
+void expectWithinStreams(const drs::core::ReplayBatch& b) {
   for (int i = 0; i < b.batch; ++i) {
     const std::size_t j0 = static_cast<std::size_t>(i) * b.length;
     const float s = b.actions[j0 * 2 + 1], k0 = b.actions[j0 * 2];
@@ -402,7 +401,7 @@ void expectWithinStreams(const drs::ReplayBatch& b) {
 // (with one stream for all, almost every window of 8 would), every sender's first step starts an
 // episode, and sampling covers every stream.
 TEST(ReplayStreams, SampledSequencesNeverCrossStreams) {
-  ReplayBuffer rb(smallConfig(1000, 10));
+  core::ReplayBuffer rb(smallConfig(1000, 10));
   fillInterleaved(rb, 3, 40);
   EXPECT_EQ(rb.streams(), (std::vector<std::uint32_t>{10, 11, 12}));
   EXPECT_EQ(rb.streamSize(11), 40u);
@@ -424,7 +423,7 @@ TEST(ReplayStreams, SampledSequencesNeverCrossStreams) {
   // gather follows the start's stream; a start too close to its stream's end is refused.
   const std::uint64_t g5 = 3 * 5 + 1;  // step 5 of stream 11
   expectWithinStreams(rb.gather({g5}, 8));
-  EXPECT_THROW(rb.gather({3 * 35 + 1}, 8), drs::InvalidInput);
+  EXPECT_THROW(rb.gather({3 * 35 + 1}, 8), drs::core::InvalidInput);
   // Pairs lie in one stream, k steps apart in it.
   for (auto [a, b] : rb.samplePairs(500, 0, 15, rng)) {
     ASSERT_EQ(rb.stream(a), rb.stream(b));
@@ -434,14 +433,14 @@ TEST(ReplayStreams, SampledSequencesNeverCrossStreams) {
 
 // A stream shorter than a sequence is never sampled from; none long enough is an error that says so.
 TEST(ReplayStreams, ShortStreamsAreNotSampled) {
-  ReplayBuffer rb(smallConfig(1000, 10));
+  core::ReplayBuffer rb(smallConfig(1000, 10));
   fillInterleaved(rb, 2, 5);
   EXPECT_EQ(rb.windows(8), 0u);
   std::mt19937_64 rng(1);
   try {
     rb.sample(2, 8, rng);
     FAIL() << "sampled 8 steps from streams of 5";
-  } catch (const drs::InvalidInput& e) {
+  } catch (const drs::core::InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("no stream holds 8 steps (10 steps in 2 streams)"), std::string::npos) << e.what();
   }
   for (int k = 0; k < 20; ++k)
@@ -456,7 +455,7 @@ TEST(ReplayStreams, ShortStreamsAreNotSampled) {
 // One stream samples exactly as replay did before streams: a uniform start in [begin, end - T]
 // from the same draws (runs stay bit-for-bit reproducible across the change).
 TEST(ReplayStreams, OneStreamDrawsTheSameStartsAsBefore) {
-  ReplayBuffer rb(smallConfig(100));
+  core::ReplayBuffer rb(smallConfig(100));
   fill(rb, 237);
   std::mt19937_64 a(11), b(11);
   std::uniform_int_distribution<std::uint64_t> before(rb.begin(), rb.end() - 20);
@@ -468,7 +467,7 @@ TEST(ReplayStreams, OneStreamDrawsTheSameStartsAsBefore) {
 
 // The ring drops the oldest steps whatever their stream; what stays is still sampled per stream.
 TEST(ReplayStreams, CapacityDropsOldestAcrossStreams) {
-  ReplayBuffer rb(smallConfig(50, 10));
+  core::ReplayBuffer rb(smallConfig(50, 10));
   fillInterleaved(rb, 3, 40);  // 120 steps: the newest 50 stay
   EXPECT_EQ(rb.size(), 50u);
   std::uint64_t held = 0;
@@ -487,12 +486,12 @@ TEST(ReplayStreams, CapacityDropsOldestAcrossStreams) {
 TEST(ReplayStreams, StreamsSurviveSaveLoadAndGapsStartEpisodesInEach) {
   const auto dir = tempDir("streams");
   {
-    ReplayBuffer rb(smallConfig(1000, 10));
+    core::ReplayBuffer rb(smallConfig(1000, 10));
     rb.setSaveDir(dir);
     fillInterleaved(rb, 3, 40);  // 12 chunks of 10 steps
   }
   {
-    ReplayBuffer b(smallConfig(1000, 10));
+    core::ReplayBuffer b(smallConfig(1000, 10));
     b.load(dir);
     ASSERT_EQ(b.size(), 120u);
     EXPECT_EQ(b.streams(), (std::vector<std::uint32_t>{10, 11, 12}));
@@ -503,8 +502,8 @@ TEST(ReplayStreams, StreamsSurviveSaveLoadAndGapsStartEpisodesInEach) {
     std::mt19937_64 rng(5);
     for (int rep = 0; rep < 20; ++rep) expectWithinStreams(b.sample(8, 8, rng));
   }
-  fs::remove(fs::path(dir) / ReplayBuffer::chunkName(5));  // steps 50..59
-  ReplayBuffer c(smallConfig(1000, 10));
+  fs::remove(fs::path(dir) / core::ReplayBuffer::chunkName(5));  // steps 50..59
+  core::ReplayBuffer c(smallConfig(1000, 10));
   c.load(dir);
   ASSERT_EQ(c.size(), 110u);
   for (std::uint64_t g = 50; g < 53; ++g) EXPECT_TRUE(c.isFirst(g)) << g;  // each stream's step after the gap

@@ -23,8 +23,8 @@ std::string tempRun(const std::string& name) {
   return p.string();
 }
 
-ReplayConfig config() {
-  ReplayConfig c;
+core::ReplayConfig config() {
+  core::ReplayConfig c;
   c.capacity = 1000;
   c.image_size = 4;
   c.action_dim = 2;
@@ -33,15 +33,15 @@ ReplayConfig config() {
 }
 
 // Adds steps [from, to): every frame byte and both action values encode the step.
-void addSteps(ReplayBuffer& rb, std::uint64_t from, std::uint64_t to) {
+void addSteps(core::ReplayBuffer& rb, std::uint64_t from, std::uint64_t to) {
   for (std::uint64_t g = from; g < to; ++g) {
-    Image im(4, 4);
+    core::Image im(4, 4);
     std::fill(im.data.begin(), im.data.end(), static_cast<std::uint8_t>(g % 251));
     rb.add(im, {static_cast<float>(g), 0.5f}, g == 0, false);
   }
 }
 
-void checkSteps(const ReplayBuffer& rb, std::uint64_t n) {
+void checkSteps(const core::ReplayBuffer& rb, std::uint64_t n) {
   ASSERT_EQ(rb.size(), n);
   for (std::uint64_t g = 0; g < n; ++g) {
     EXPECT_EQ(rb.action(g)[0], static_cast<float>(g)) << g;
@@ -53,13 +53,13 @@ int chunkFiles(const std::string& dir) {
   int n = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
     std::uint64_t k;
-    n += ReplayBuffer::parseChunkName(e.path().filename().string(), &k);
+    n += core::ReplayBuffer::parseChunkName(e.path().filename().string(), &k);
   }
   return n;
 }
 
-RunState identity() {
-  RunState s;
+core::RunState identity() {
+  core::RunState s;
   s.world = "four_rooms";
   s.kind = "drstrategy";
   s.seed = 3;
@@ -67,7 +67,7 @@ RunState identity() {
 }
 
 // Commits a checkpoint (a small file stands in for the agent's) at `frames`.
-void commit(const RunDirectory& d, RunState& st, ReplayBuffer& rb, std::uint64_t frames) {
+void commit(const core::RunDirectory& d, core::RunState& st, core::ReplayBuffer& rb, std::uint64_t frames) {
   st.frames = frames;
   st.updates = static_cast<std::int64_t>(frames / 10);
   d.commit(st, &rb, [&](const std::string& path) { std::ofstream(path) << "checkpoint at " << frames; });
@@ -77,25 +77,25 @@ void commit(const RunDirectory& d, RunState& st, ReplayBuffer& rb, std::uint64_t
 
 TEST(RunDirectory, AResumeDropsReplayWrittenAfterTheCheckpoint) {
   const std::string dir = tempRun("after_kill");
-  RunDirectory d(dir);
+  core::RunDirectory d(dir);
   d.create();
   d.writeConfig("x: 1\n");
-  RunState st = identity();
+  core::RunState st = identity();
   {
-    ReplayBuffer rb(config());
+    core::ReplayBuffer rb(config());
     rb.setSaveDir(d.replayDir());
     addSteps(rb, 0, 37);
     commit(d, st, rb, 36);
     addSteps(rb, 37, 64);  // chunks 3..5 written after the checkpoint; then a kill -9
   }
   ASSERT_TRUE(d.resumable());
-  RunState back = d.resumeCheck(identity());
+  core::RunState back = d.resumeCheck(identity());
   EXPECT_EQ(back.frames, 36u);
   EXPECT_EQ(back.updates, 3);
   EXPECT_EQ(back.replay_steps, 37u);
   {
-    ReplayBuffer rb(config());
-    ReplayLoadReport rep = d.resumeReplay(rb, back);
+    core::ReplayBuffer rb(config());
+    core::ReplayLoadReport rep = d.resumeReplay(rb, back);
     EXPECT_EQ(rep.steps, 37u);
     EXPECT_EQ(rep.steps_dropped, 60u - 37u);  // chunk files on disk held 60 steps (the open 4 never written)
     checkSteps(rb, 37);
@@ -104,9 +104,9 @@ TEST(RunDirectory, AResumeDropsReplayWrittenAfterTheCheckpoint) {
     addSteps(rb, 37, 55);
     commit(d, back, rb, 54);
   }
-  RunState again = d.readState();
-  ReplayBuffer rb(config());
-  ReplayLoadReport rep = d.resumeReplay(rb, again);
+  core::RunState again = d.readState();
+  core::ReplayBuffer rb(config());
+  core::ReplayLoadReport rep = d.resumeReplay(rb, again);
   EXPECT_EQ(rep.steps_dropped, 0u);
   EXPECT_EQ(rep.chunks_skipped, 0);
   checkSteps(rb, 55);
@@ -116,20 +116,20 @@ TEST(RunDirectory, AResumeDropsReplayWrittenAfterTheCheckpoint) {
 
 TEST(RunDirectory, AResumeOfAnotherRunIsRefusedNamingBothValues) {
   const std::string dir = tempRun("refuse");
-  RunDirectory d(dir);
+  core::RunDirectory d(dir);
   d.create();
-  RunState st = identity();
-  ReplayBuffer rb(config());
+  core::RunState st = identity();
+  core::ReplayBuffer rb(config());
   rb.setSaveDir(d.replayDir());
   addSteps(rb, 0, 5);
   d.writeConfig("x: 1\n");
   commit(d, st, rb, 4);
-  RunState other = identity();
+  core::RunState other = identity();
   other.seed = 4;
   try {
     d.resumeCheck(other);
     ADD_FAILURE() << "resumed a run of another seed";
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find(dir), std::string::npos) << m;
     EXPECT_NE(m.find("seed=3"), std::string::npos) << m;
@@ -139,10 +139,10 @@ TEST(RunDirectory, AResumeOfAnotherRunIsRefusedNamingBothValues) {
 
 TEST(RunDirectory, AFreshStartClearsADeadRunsChunks) {
   const std::string dir = tempRun("fresh");
-  RunDirectory d(dir);
+  core::RunDirectory d(dir);
   d.create();
   {
-    ReplayBuffer rb(config());
+    core::ReplayBuffer rb(config());
     rb.setSaveDir(d.replayDir());
     addSteps(rb, 0, 25);  // killed before the first checkpoint: two chunks, no state
   }
@@ -156,11 +156,11 @@ TEST(RunDirectory, AFreshStartClearsADeadRunsChunks) {
 
 TEST(RunDirectory, TempFilesOfAnInterruptedWriteAreRemovedAndReported) {
   const std::string dir = tempRun("tmp");
-  RunDirectory d(dir);
+  core::RunDirectory d(dir);
   d.create();
   fs::create_directories(d.replayDir());
   std::ofstream(d.checkpointPath() + ".tmp") << "half a checkpoint";
-  std::ofstream(d.replayDir() + "/" + ReplayBuffer::chunkName(2) + ".tmp") << "half a chunk";
+  std::ofstream(d.replayDir() + "/" + core::ReplayBuffer::chunkName(2) + ".tmp") << "half a chunk";
   std::ofstream(d.checkpointPath()) << "the old checkpoint";
   std::ostringstream log;
   auto removed = d.removeTemps(log);
@@ -177,19 +177,19 @@ TEST(RunDirectory, TempFilesOfAnInterruptedWriteAreRemovedAndReported) {
 
 TEST(RunDirectory, AnOlderStateWithoutAReplayMarkLoadsEveryChunk) {
   const std::string dir = tempRun("older");
-  RunDirectory d(dir);
+  core::RunDirectory d(dir);
   d.create();
   {
-    ReplayBuffer rb(config());
+    core::ReplayBuffer rb(config());
     rb.setSaveDir(d.replayDir());
     addSteps(rb, 0, 23);
     rb.flush();
   }
   std::ofstream(d.statePath()) << "world: four_rooms\nkind: drstrategy\nseed: 3\nframes: 22\n";
-  RunState st = d.readState();
+  core::RunState st = d.readState();
   EXPECT_FALSE(st.has_replay);
   EXPECT_EQ(st.updates, -1);
-  ReplayBuffer rb(config());
+  core::ReplayBuffer rb(config());
   EXPECT_EQ(d.resumeReplay(rb, st).steps, 23u);
   checkSteps(rb, 23);
   fs::remove_all(dir);

@@ -9,7 +9,7 @@ namespace {
 std::string errorOf(const std::function<void()>& f) {
   try {
     f();
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     return e.what();
   }
   return "";
@@ -17,7 +17,7 @@ std::string errorOf(const std::function<void()>& f) {
 }  // namespace
 
 TEST(YamlField, MissingFieldNamesFileAndPath) {
-  auto root = YamlField::parse("a: {b: 1}", "cfg.yaml");
+  auto root = core::YamlField::parse("a: {b: 1}", "cfg.yaml");
   std::string msg = errorOf([&] { root["a"]["c"].as<int>(); });
   EXPECT_NE(msg.find("cfg.yaml"), std::string::npos) << msg;
   EXPECT_NE(msg.find("a.c"), std::string::npos) << msg;
@@ -25,7 +25,7 @@ TEST(YamlField, MissingFieldNamesFileAndPath) {
 }
 
 TEST(YamlField, WrongTypeNamesTheValue) {
-  auto root = YamlField::parse("a: {b: hello, v: [1, x]}", "cfg.yaml");
+  auto root = core::YamlField::parse("a: {b: hello, v: [1, x]}", "cfg.yaml");
   std::string msg = errorOf([&] { root["a"]["b"].as<double>(); });
   EXPECT_NE(msg.find("a.b"), std::string::npos) << msg;
   EXPECT_NE(msg.find("hello"), std::string::npos) << msg;
@@ -34,25 +34,25 @@ TEST(YamlField, WrongTypeNamesTheValue) {
 }
 
 TEST(YamlField, ValuesAndFallbacks) {
-  auto root = YamlField::parse("n: 3\nx: 2.5\nflag: true\nl: [1, 2]\n", "t");
+  auto root = core::YamlField::parse("n: 3\nx: 2.5\nflag: true\nl: [1, 2]\n", "t");
   EXPECT_EQ(root["n"].as<int>(), 3);
   EXPECT_DOUBLE_EQ(root["x"].as<double>(), 2.5);
   EXPECT_TRUE(root["flag"].as<bool>());
   EXPECT_EQ(root["l"].as<std::vector<int>>(), (std::vector<int>{1, 2}));
   EXPECT_EQ(root.get<int>("absent", 7), 7);
-  EXPECT_THROW(root.get<int>("x", 7), ConfigError);  // present but not an int
-  EXPECT_THROW(YamlField::parse("a: [1, 2", "bad.yaml"), ConfigError);
-  EXPECT_THROW(YamlField::loadFile("/nonexistent.yaml"), ConfigError);
+  EXPECT_THROW(root.get<int>("x", 7), core::ConfigError);  // present but not an int
+  EXPECT_THROW(core::YamlField::parse("a: [1, 2", "bad.yaml"), core::ConfigError);
+  EXPECT_THROW(core::YamlField::loadFile("/nonexistent.yaml"), core::ConfigError);
 }
 
 TEST(YamlPath, FindsDottedFieldsWithoutInsertingThem) {
-  EXPECT_EQ(splitDotted("agent.achiever.reward"), (std::vector<std::string>{"agent", "achiever", "reward"}));
-  EXPECT_EQ(joinDotted({"a", "b"}), "a.b");
+  EXPECT_EQ(core::splitDotted("agent.achiever.reward"), (std::vector<std::string>{"agent", "achiever", "reward"}));
+  EXPECT_EQ(core::joinDotted({"a", "b"}), "a.b");
   YAML::Node doc = YAML::Load("a: {b: {c: 3}, s: [1]}");
   const std::string before = YAML::Dump(doc);
-  EXPECT_EQ(findPath(doc, splitDotted("a.b.c")).as<int>(), 3);
-  EXPECT_FALSE(findPath(doc, splitDotted("a.b.x")).IsDefined());
-  EXPECT_FALSE(findPath(doc, splitDotted("a.s.x")).IsDefined());  // a sequence has no keys
-  EXPECT_FALSE(findPath(doc, splitDotted("a.b.c.d")).IsDefined());
+  EXPECT_EQ(core::findPath(doc, core::splitDotted("a.b.c")).as<int>(), 3);
+  EXPECT_FALSE(core::findPath(doc, core::splitDotted("a.b.x")).IsDefined());
+  EXPECT_FALSE(core::findPath(doc, core::splitDotted("a.s.x")).IsDefined());  // a sequence has no keys
+  EXPECT_FALSE(core::findPath(doc, core::splitDotted("a.b.c.d")).IsDefined());
   EXPECT_EQ(YAML::Dump(doc), before);  // looking inserted nothing
 }

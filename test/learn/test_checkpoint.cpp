@@ -12,8 +12,8 @@ using namespace drs::learn;
 namespace fs = std::filesystem;
 
 namespace {
-ReplayBuffer spriteReplay() {
-  ReplayBuffer rb(test::replayConfig(16, 10000));
+core::ReplayBuffer spriteReplay() {
+  core::ReplayBuffer rb(test::replayConfig(16, 10000));
   test::fillSpriteWorld(rb, 600, 7);
   return rb;
 }
@@ -79,7 +79,7 @@ TEST(Checkpoint, OtherArchitectureIsRefusedNamingTheFields) {
   try {
     b.load(path);
     FAIL() << "expected ConfigError";
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("world_model.rssm.deter: 64 vs 32"), std::string::npos) << m;
     EXPECT_NE(m.find("world_model.embed_head.units: 64 vs 32"), std::string::npos) << m;
@@ -95,6 +95,6 @@ TEST(Checkpoint, CorruptOrMissingFileIsADataError) {
   WorldModelTrainer a(cfg);
   const auto path = tmpPath("corrupt.pt");
   std::ofstream(path) << "not a checkpoint";
-  EXPECT_THROW(a.load(path), DataError);
-  EXPECT_THROW(a.load(tmpPath("missing.pt")), DataError);
+  EXPECT_THROW(a.load(path), core::DataError);
+  EXPECT_THROW(a.load(tmpPath("missing.pt")), core::DataError);
 }

@@ -75,12 +75,12 @@ TEST(Config, OverridesApplyAndTyposAreRefused) {
   auto c = loadRunConfig(test::presetPath("tiny"), {"world_model.rssm.deter=48", "threads=1"});
   EXPECT_EQ(c.world_model.rssm.deter, 48);
   EXPECT_EQ(c.threads, 1);
-  EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {"world_model.rssm.detr=48"}), ConfigError);
-  EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {"nonsense"}), ConfigError);
+  EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {"world_model.rssm.detr=48"}), core::ConfigError);
+  EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {"nonsense"}), core::ConfigError);
   try {
     loadRunConfig(test::presetPath("tiny"), {"world_model.rssm.deter=-3"});
     FAIL();
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("tiny.yaml"), std::string::npos) << m;
     EXPECT_NE(m.find("world_model.rssm.deter"), std::string::npos) << m;
@@ -98,14 +98,14 @@ TEST(Config, DefaultsFillFieldsAStoredConfigLacks) {
     std::ofstream f(path);
     f << YAML::Dump(doc);
   }
-  EXPECT_THROW(loadRunConfig(path, {"world_model.embed_head.grad=true"}), ConfigError);
+  EXPECT_THROW(loadRunConfig(path, {"world_model.embed_head.grad=true"}), core::ConfigError);
   YAML::Node defaults;
   defaults["world_model"]["embed_head"]["grad"] = false;
   defaults["world_model"]["rssm"]["deter"] = 999;  // present in the file: the file wins
   auto c = loadRunConfig(path, {"world_model.embed_head.grad=true"}, defaults);
   EXPECT_TRUE(c.world_model.embed_head_grad);
   EXPECT_EQ(c.world_model.rssm.deter, loadRunConfig(test::presetPath("tiny")).world_model.rssm.deter);
-  EXPECT_THROW(loadRunConfig(path, {"world_model.embed_head.gard=true"}, defaults), ConfigError);
+  EXPECT_THROW(loadRunConfig(path, {"world_model.embed_head.gard=true"}, defaults), core::ConfigError);
 }
 
 TEST(Config, OldReplayChunkFieldLoadsAsReplayChunk) {
@@ -139,7 +139,7 @@ TEST(Config, OldReplayChunkFieldLoadsAsReplayChunk) {
   try {
     loadRunConfig(path);
     ADD_FAILURE() << "disagreeing replay chunk fields were accepted";
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("agent.train.replay_chunk (250)"), std::string::npos) << m;
     EXPECT_NE(m.find("replay.chunk (500)"), std::string::npos) << m;
@@ -148,23 +148,23 @@ TEST(Config, OldReplayChunkFieldLoadsAsReplayChunk) {
   try {
     loadRunConfig(test::presetPath("tiny"), {"agent.train.replay_chunk=20"});
     ADD_FAILURE() << "the old field was accepted as an override";
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("--set replay.chunk=20"), std::string::npos) << e.what();
   }
 }
 
 TEST(Config, DecoderThatDoesNotFitTheImageIsRefused) {
-  EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {"world_model.decoder.kernels=[5, 6]"}), ConfigError);
-  EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {"world_model.decoder.kind=deconv"}), ConfigError);
+  EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {"world_model.decoder.kernels=[5, 6]"}), core::ConfigError);
+  EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {"world_model.decoder.kind=deconv"}), core::ConfigError);
   // Channel counts: one per layer but the last, positive.
   const int n = static_cast<int>(loadRunConfig(test::presetPath("tiny")).world_model.decoder.kernels.size());
   std::string ok = "world_model.decoder.channels=[", short_list = "world_model.decoder.channels=[8]";
   for (int i = 0; i + 1 < n; ++i) ok += (i ? ", " : "") + std::to_string(8 * (i + 1));
   ok += "]";
   EXPECT_EQ(loadRunConfig(test::presetPath("tiny"), {ok}).world_model.decoder.channels.size(), static_cast<size_t>(n - 1));
-  if (n != 2) EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {short_list}), ConfigError);
-  EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {"world_model.decoder.channels=[0, 8, 8, 8, 8]"}), ConfigError);
-  EXPECT_THROW(resolvePresetPath("no_such_preset_xyz"), ConfigError);
+  if (n != 2) EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {short_list}), core::ConfigError);
+  EXPECT_THROW(loadRunConfig(test::presetPath("tiny"), {"world_model.decoder.channels=[0, 8, 8, 8, 8]"}), core::ConfigError);
+  EXPECT_THROW(resolvePresetPath("no_such_preset_xyz"), core::ConfigError);
 }
 
 TEST(Config, ArchitectureDiffNamesFields) {
@@ -185,7 +185,7 @@ TEST(Config, DumpRoundTrips) {
   auto c = loadRunConfig(test::presetPath("cpu"));
   c.world_model.action_dim = 3;
   auto text = dumpRunConfig(c);
-  auto f = YamlField::parse(text, "dump");
+  auto f = core::YamlField::parse(text, "dump");
   auto w = parseWorldModel(f["world_model"]);
   EXPECT_TRUE(architectureDiff(w, c.world_model).empty());
   EXPECT_EQ(w.action_dim, 3);

@@ -47,7 +47,7 @@ FidelityResult rowsFor(std::vector<int> ks) {
 }
 
 // Replay for 16 px sprite walks with their poses (test::fillSpriteWorld).
-ReplayConfig spriteConfig(std::uint64_t capacity) { return test::replayConfig(16, capacity, 1000, 3); }
+core::ReplayConfig spriteConfig(std::uint64_t capacity) { return test::replayConfig(16, capacity, 1000, 3); }
 
 // A small measurement of a tiny model: 8 windows of 3 + 5 steps, a k-NN probe of 500 states.
 FidelitySpec smallSpec() {
@@ -63,7 +63,7 @@ FidelitySpec smallSpec() {
 // A fresh tiny model and 1,200 steps of the sprite world (the first 1,000 to probe, the rest held out).
 struct TinyModelAndData {
   RunConfig cfg = test::tinyConfig();
-  ReplayBuffer data{spriteConfig(10000)};
+  core::ReplayBuffer data{spriteConfig(10000)};
   WorldModelTrainer tr{cfg};
   TinyModelAndData() { test::fillSpriteWorld(data, 1200, 5); }
 };
@@ -137,8 +137,8 @@ TEST(Fidelity, UnknownPosesAreLeftOut) {
 
 // Held-out windows never contain an episode start after their first step.
 TEST(Fidelity, StartsAvoidEpisodeBoundaries) {
-  ReplayBuffer rb(test::replayConfig(4, 1000, 100));
-  Image im(4, 4);
+  core::ReplayBuffer rb(test::replayConfig(4, 1000, 100));
+  core::Image im(4, 4);
   for (int g = 0; g < 100; ++g) rb.add(im, {0.f, 0.f}, g % 25 == 0, false);
   auto starts = fidelityStarts({&rb, rb.begin(), rb.end()}, 10, 50);
   ASSERT_FALSE(starts.empty());
@@ -181,9 +181,9 @@ TEST(Fidelity, MeasuresATinyModelWithAndWithoutPoses) {
   EXPECT_DOUBLE_EQ(r1.floor_pos, r.floor_pos);  // the same windows and probe
   EXPECT_NE(r1.goal_pos, r.goal_pos);            // but the goal's latent took fewer steps
 
-  ReplayConfig rc = spriteConfig(10000);
+  core::ReplayConfig rc = spriteConfig(10000);
   rc.state_dim = 0;
-  ReplayBuffer blind(rc);
+  core::ReplayBuffer blind(rc);
   test::fillSpriteWorld(blind, 300, 6);
   auto r2 = measureFidelity(*tr.model(), {&blind, 0, 200}, {&blind, 200, 300}, spec);
   EXPECT_FALSE(r2.has_pose);
@@ -213,15 +213,15 @@ TEST(Fidelity, TheEncodersViewReadsFramesNotTheLatent) {
   auto pixels = measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, spec);
   EXPECT_TRUE(std::isfinite(pixels.floor_pos));
   spec.probe_input = "voxels";
-  EXPECT_THROW(measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, spec), InvalidInput);
+  EXPECT_THROW(measureFidelity(*tr.model(), {&data, 0, 1000}, {&data, 1000, 1200}, spec), core::InvalidInput);
 }
 
 // After a short training the tiny model's imagined positions beat "nothing moves" (the copy-last
 // error) on held-out sprite walks, 5 steps ahead, by a margin.
 TEST(Fidelity, TrainingMakesImaginedPositionsBeatCopyingTheLastOne) {
   auto cfg = test::tinyConfig();
-  ReplayConfig rc = spriteConfig(100000);
-  ReplayBuffer train(rc), held(rc);
+  core::ReplayConfig rc = spriteConfig(100000);
+  core::ReplayBuffer train(rc), held(rc);
   test::fillSpriteWorld(train, 4000, 11);
   test::fillSpriteWorld(held, 800, 12345);
   WorldModelTrainer tr(cfg);

@@ -24,8 +24,8 @@ inline learn::RunConfig tinyConfig(const std::vector<std::string>& overrides = {
 
 /// A replay config of `image_size` frames and two-float actions; `state_dim` floats of ground
 /// truth per step (0: none).
-inline ReplayConfig replayConfig(int image_size, std::uint64_t capacity, std::uint64_t chunk = 1000, int state_dim = 0) {
-  ReplayConfig rc;
+inline core::ReplayConfig replayConfig(int image_size, std::uint64_t capacity, std::uint64_t chunk = 1000, int state_dim = 0) {
+  core::ReplayConfig rc;
   rc.image_size = image_size;
   rc.action_dim = 2;
   rc.capacity = capacity;
@@ -37,7 +37,7 @@ inline ReplayConfig replayConfig(int image_size, std::uint64_t capacity, std::ui
 /// A 16x16 world: a bright 3x3 square on a dark gradient, moved by round(1.5 * action) pixels
 /// per step (clamped to the frame). Random-walk actions, held for 3 steps. With state_dim >= 3
 /// the square's pixel position is kept as the ground truth (x, y, yaw 0).
-inline void fillSpriteWorld(ReplayBuffer& rb, int steps, std::uint64_t seed) {
+inline void fillSpriteWorld(core::ReplayBuffer& rb, int steps, std::uint64_t seed) {
   const int S = rb.config().image_size;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<float> u(-1.f, 1.f);
@@ -53,7 +53,7 @@ inline void fillSpriteWorld(ReplayBuffer& rb, int steps, std::uint64_t seed) {
       x = std::clamp(x + static_cast<int>(std::lround(1.5f * a[0])), 1, S - 2);
       y = std::clamp(y + static_cast<int>(std::lround(1.5f * a[1])), 1, S - 2);
     }
-    Image im(S, S);
+    core::Image im(S, S);
     for (int r = 0; r < S; ++r)
       for (int c = 0; c < S; ++c) {
         auto* p = im.at(c, r);

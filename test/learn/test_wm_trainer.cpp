@@ -12,8 +12,8 @@ using namespace drs::learn;
 // imagined 10-step rollouts beat copying the last observed frame on held-out sequences.
 TEST(WmTrainer, TinyModelLearnsSpriteDynamics) {
   auto cfg = test::tinyConfig();
-  const ReplayConfig rc = test::replayConfig(16, 100000);
-  ReplayBuffer train(rc), held(rc);
+  const core::ReplayConfig rc = test::replayConfig(16, 100000);
+  core::ReplayBuffer train(rc), held(rc);
   test::fillSpriteWorld(train, 4000, 11);
   test::fillSpriteWorld(held, 600, 12345);  // another random walk: never trained on
 

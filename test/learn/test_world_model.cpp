@@ -11,8 +11,8 @@ using namespace drs;
 using namespace drs::learn;
 
 namespace {
-ReplayBuffer spriteReplay(int steps, std::uint64_t seed, int size = 16) {
-  ReplayBuffer rb(test::replayConfig(size, 100000));
+core::ReplayBuffer spriteReplay(int steps, std::uint64_t seed, int size = 16) {
+  core::ReplayBuffer rb(test::replayConfig(size, 100000));
   test::fillSpriteWorld(rb, steps, seed);
   return rb;
 }
@@ -333,7 +333,7 @@ TEST(WorldModel, OvershootingTrainsTheMultiStepPriorAndMasksRolloutsAcrossEpisod
   EXPECT_EQ(every(2).item<double>(), 0.0);
   EXPECT_GT(every(3).item<double>(), 0.0);
   auto cfg = test::tinyConfig();
-  EXPECT_THROW(test::tinyConfig({"world_model.kl.overshoot=" + std::to_string(cfg.world_model.length)}), ConfigError);
+  EXPECT_THROW(test::tinyConfig({"world_model.kl.overshoot=" + std::to_string(cfg.world_model.length)}), core::ConfigError);
 }
 
 TEST(WorldModel, InverseDynamicsLossReadsTheActionBetweenTwoStatesAndShapesThem) {
@@ -382,10 +382,10 @@ TEST(WorldModel, InverseDynamicsLossReadsTheActionBetweenTwoStatesAndShapesThem)
 
 TEST(WorldModel, CompassGoesIntoThePosteriorAndIsDecodedFromTheState) {
   // toInputs: cos, sin of the recorded yaw; an unknown (NaN) yaw is zeros and not known.
-  ReplayBuffer rb(test::replayConfig(16, 100, 100, 3));
+  core::ReplayBuffer rb(test::replayConfig(16, 100, 100, 3));
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (int t = 0; t < 8; ++t)
-    rb.add(Image(16, 16), {0.f, 0.f}, t == 0, false, {0.f, 0.f, t == 3 ? nan : 0.5f * t});
+    rb.add(core::Image(16, 16), {0.f, 0.f}, t == 0, false, {0.f, 0.f, t == 3 ? nan : 0.5f * t});
   auto x = toInputs(rb.gather({0}, 8), torch::kCPU);
   ASSERT_TRUE(x.compass.defined());
   EXPECT_NEAR(x.compass[0][2][0].item<double>(), std::cos(1.0), 1e-6);
@@ -467,6 +467,6 @@ TEST(WorldModel, NonFiniteUpdateIsSkippedAndCounted) {
 TEST(WorldModel, RefusesMissingActionDim) {
   auto cfg = test::tinyConfig();
   cfg.world_model.action_dim = 0;
-  EXPECT_THROW(WorldModel{cfg.world_model}, ConfigError);
-  EXPECT_THROW(parseDevice("gpu7"), ConfigError);
+  EXPECT_THROW(WorldModel{cfg.world_model}, core::ConfigError);
+  EXPECT_THROW(parseDevice("gpu7"), core::ConfigError);
 }

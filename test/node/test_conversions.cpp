@@ -45,14 +45,14 @@ void capMemory() {
 // Either refused with InvalidInput or converted to width x height rgb8 within the pixel limit.
 void expectSafe(const sensor_msgs::Image& m, int size = 0) {
   try {
-    Image img = fromImageMsg(m, size);
+    core::Image img = fromImageMsg(m, size);
     const std::uint64_t w = m.width, h = m.height, row = w * channelsOf(m.encoding);
     EXPECT_LE(w * h, kMaxImagePixels);
     EXPECT_GE(m.step, row);
     EXPECT_EQ(m.data.size(), static_cast<std::size_t>(m.step) * h);
     EXPECT_EQ(img.width, size > 0 ? size : static_cast<int>(w));
     EXPECT_EQ(img.data.size(), static_cast<std::size_t>(img.width) * img.height * 3);
-  } catch (const InvalidInput&) {
+  } catch (const core::InvalidInput&) {
   }
 }
 
@@ -62,16 +62,16 @@ TEST(Conversions, WrappingWidthIsRefusedBeforeAllocating) {
   capMemory();
   // The crafted goal of the issue: rgba8, width 2^30 + 1, step 4, 4 bytes (width x 4 wraps to 4).
   auto m = message((1u << 30) + 1, 1, 4, "rgba8", 4);
-  EXPECT_THROW(fromImageMsg(m, 64), InvalidInput);
+  EXPECT_THROW(fromImageMsg(m, 64), core::InvalidInput);
   // Every channel count with a width whose row wraps round to a small step.
   for (const char* enc : {"rgb8", "bgr8", "rgba8", "bgra8", "mono8"}) {
     const std::uint32_t ch = static_cast<std::uint32_t>(channelsOf(enc));
     const std::uint32_t w = static_cast<std::uint32_t>((1ull << 32) / ch + 1);
-    EXPECT_THROW(fromImageMsg(message(w, 1, w * ch, enc, 16), 64), InvalidInput) << enc;
-    EXPECT_THROW(fromImageMsg(message(1, w, ch, enc, 16), 64), InvalidInput) << enc;
+    EXPECT_THROW(fromImageMsg(message(w, 1, w * ch, enc, 16), 64), core::InvalidInput) << enc;
+    EXPECT_THROW(fromImageMsg(message(1, w, ch, enc, 16), 64), core::InvalidInput) << enc;
   }
   // step x height wraps round in 32 bits.
-  EXPECT_THROW(fromImageMsg(message(1, 1u << 20, 1u << 12, "mono8", 0x1000), 64), InvalidInput);
+  EXPECT_THROW(fromImageMsg(message(1, 1u << 20, 1u << 12, "mono8", 0x1000), 64), core::InvalidInput);
 }
 
 TEST(Conversions, ImagesAboveThePixelLimitAreRefused) {
@@ -80,7 +80,7 @@ TEST(Conversions, ImagesAboveThePixelLimitAreRefused) {
   try {
     fromImageMsg(m, 64);
     ADD_FAILURE() << "accepted " << side << "x" << side;
-  } catch (const InvalidInput& e) {
+  } catch (const core::InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("limit"), std::string::npos) << e.what();
   }
   EXPECT_NO_THROW(fromImageMsg(message(4096, 4096, 4096, "mono8", 4096ull * 4096), 64));
@@ -90,14 +90,14 @@ TEST(Conversions, PaddedRowsAreReadAndOtherLengthsRefused) {
   // 2x2 rgb8 with 2 bytes of padding per row: pixel (1, 1) is at 8 + 3.
   auto m = message(2, 2, 8, "rgb8", 16);
   for (int i = 0; i < 16; ++i) m.data[i] = static_cast<std::uint8_t>(i);
-  Image img = fromImageMsg(m);
+  core::Image img = fromImageMsg(m);
   ASSERT_EQ(img.width, 2);
   EXPECT_EQ(img.at(1, 1)[0], 11);
   EXPECT_EQ(img.at(0, 1)[2], 10);
   // 32x32 rgb8 with 4000 bytes (the issue's case: more than step x height) and with fewer.
-  EXPECT_THROW(fromImageMsg(message(32, 32, 96, "rgb8", 4000)), InvalidInput);
-  EXPECT_THROW(fromImageMsg(message(32, 32, 96, "rgb8", 3071)), InvalidInput);
-  EXPECT_THROW(fromImageMsg(message(32, 32, 95, "rgb8", 95 * 32)), InvalidInput);
+  EXPECT_THROW(fromImageMsg(message(32, 32, 96, "rgb8", 4000)), core::InvalidInput);
+  EXPECT_THROW(fromImageMsg(message(32, 32, 96, "rgb8", 3071)), core::InvalidInput);
+  EXPECT_THROW(fromImageMsg(message(32, 32, 95, "rgb8", 95 * 32)), core::InvalidInput);
   EXPECT_NO_THROW(fromImageMsg(message(32, 32, 96, "rgb8", 3072)));
   EXPECT_NO_THROW(fromImageMsg(message(32, 32, 100, "rgb8", 3200)));
 }
@@ -142,7 +142,7 @@ TEST(Conversions, RandomAndAdversarialMessagesNeverCrash) {
     try {
       fromImageMsg(m, 16);
       ++accepted;
-    } catch (const InvalidInput&) {
+    } catch (const core::InvalidInput&) {
     }
   }
   EXPECT_GT(accepted, 50);  // the generator also produces valid images, which are converted

@@ -47,16 +47,16 @@ class Script {
   // orientation) or `max_steps` pass; returns false on timeout.
   bool moveTo(const Eigen::Vector3d& p, double yaw = 0.0, double gripper = 1.0, double tol = 0.006,
               int max_steps = 60) {
-    return moveWith([&](const WorldState&) { return p; }, [&](const WorldState&) { return yaw; }, gripper,
-                    [&](const WorldState& s) { return (env_.tcpPose(s).translation() - p).norm() < tol; },
+    return moveWith([&](const core::WorldState&) { return p; }, [&](const core::WorldState&) { return yaw; }, gripper,
+                    [&](const core::WorldState& s) { return (env_.tcpPose(s).translation() - p).norm() < tol; },
                     max_steps);
   }
   // General form: target and yaw computed from the state each step, until `done`.
-  bool moveWith(const std::function<Eigen::Vector3d(const WorldState&)>& target,
-                const std::function<double(const WorldState&)>& yaw, double gripper,
-                const std::function<bool(const WorldState&)>& done, int max_steps) {
+  bool moveWith(const std::function<Eigen::Vector3d(const core::WorldState&)>& target,
+                const std::function<double(const core::WorldState&)>& yaw, double gripper,
+                const std::function<bool(const core::WorldState&)>& done, int max_steps) {
     for (int i = 0; i < max_steps; ++i) {
-      const WorldState s = env_.state();
+      const core::WorldState s = env_.state();
       if (done(s)) return true;
       const Eigen::Isometry3d tcp = env_.tcpPose(s);
       const Eigen::Vector3d e = target(s) - tcp.translation();
@@ -88,7 +88,7 @@ class Script {
 
 Eigen::Vector3d v3(double x, double y, double z) { return Eigen::Vector3d(x, y, z); }
 
-int goalIndex(const Env& env, const std::string& name) {
+int goalIndex(const core::Env& env, const std::string& name) {
   for (size_t i = 0; i < env.goals().size(); ++i)
     if (env.goals()[i].name == name) return static_cast<int>(i);
   ADD_FAILURE() << "no goal " << name;
@@ -96,7 +96,7 @@ int goalIndex(const Env& env, const std::string& name) {
 }
 
 // The values of every object but `except`, to check that a script left them alone.
-std::vector<double> otherObjects(const KitchenEnv& env, const WorldState& s, const std::string& except) {
+std::vector<double> otherObjects(const KitchenEnv& env, const core::WorldState& s, const std::string& except) {
   std::vector<double> out;
   for (const KitchenObject& o : env.spec().kitchen.objects) {
     if (o.name == except) continue;
@@ -138,7 +138,7 @@ TEST(KitchenUrdf, RefusesBrokenUrdfs) {
   try {
     UrdfModel::parse("<robot name='x'><link name='a'/>", "broken.urdf");
     FAIL() << "accepted malformed XML";
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("broken.urdf"), std::string::npos) << e.what();
   }
   // A joint that names a link the file does not have.
@@ -148,7 +148,7 @@ TEST(KitchenUrdf, RefusesBrokenUrdfs) {
   try {
     UrdfModel::parse(missing, "missing.urdf");
     FAIL() << "accepted a joint to a missing link";
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     const std::string w = e.what();
     EXPECT_NE(w.find("missing.urdf"), std::string::npos) << w;
     EXPECT_NE(w.find("ghost"), std::string::npos) << w;  // urdfdom's reason is passed on
@@ -156,14 +156,14 @@ TEST(KitchenUrdf, RefusesBrokenUrdfs) {
   // Meshes are refused by name.
   const std::string mesh =
       "<robot name='x'><link name='a'><visual><geometry><mesh filename='arm.dae'/></geometry></visual></link></robot>";
-  EXPECT_THROW(UrdfModel::parse(mesh, "mesh.urdf"), ConfigError);
+  EXPECT_THROW(UrdfModel::parse(mesh, "mesh.urdf"), core::ConfigError);
   try {
     UrdfModel::parse(mesh, "mesh.urdf");
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("arm.dae"), std::string::npos) << e.what();
   }
   // A missing file.
-  EXPECT_THROW(UrdfModel::load("/nonexistent/arm.urdf"), ConfigError);
+  EXPECT_THROW(UrdfModel::load("/nonexistent/arm.urdf"), core::ConfigError);
 }
 
 TEST(KitchenUrdf, RefusesAChainToAMissingLink) {
@@ -171,13 +171,13 @@ TEST(KitchenUrdf, RefusesAChainToAMissingLink) {
   try {
     ArmKinematics k(m, "panda_link0", "panda_gripper_tip", "kitchen.yaml: kitchen.tip_link");
     FAIL() << "accepted a missing tip link";
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     const std::string w = e.what();
     EXPECT_NE(w.find("kitchen.tip_link"), std::string::npos) << w;
     EXPECT_NE(w.find("panda_gripper_tip"), std::string::npos) << w;
     EXPECT_NE(w.find("panda_hand"), std::string::npos) << w;  // lists the links there are
   }
-  EXPECT_THROW(ArmKinematics(m, "panda_hand", "panda_link3", "x"), ConfigError);  // not a descendant
+  EXPECT_THROW(ArmKinematics(m, "panda_hand", "panda_link3", "x"), core::ConfigError);  // not a descendant
 }
 
 TEST(KitchenUrdf, WorldFileErrorsNameFieldAndValue) {
@@ -203,7 +203,7 @@ TEST(KitchenUrdf, WorldFileErrorsNameFieldAndValue) {
     try {
       build(yaml);
       ADD_FAILURE() << "accepted a world with a bad " << field;
-    } catch (const ConfigError& e) {
+    } catch (const core::ConfigError& e) {
       const std::string w = e.what();
       EXPECT_NE(w.find(field), std::string::npos) << w;
       EXPECT_NE(w.find(value), std::string::npos) << w;
@@ -291,8 +291,8 @@ TEST(KitchenEnv, ActionsMoveTheTcpThroughTheIkAndMotors) {
     EXPECT_LE(env->state().joints[env->armOffset() + i], k.upper()[i] + 0.05) << i;
   }
   EXPECT_EQ(env->physicsResets(), 0);
-  EXPECT_THROW(env->step({0, 0, 0, 0, 0, 0}), InvalidInput);
-  EXPECT_THROW(env->step({0, 0, 2, 0, 0, 0, 0}), InvalidInput);
+  EXPECT_THROW(env->step({0, 0, 0, 0, 0, 0}), core::InvalidInput);
+  EXPECT_THROW(env->step({0, 0, 2, 0, 0, 0, 0}), core::InvalidInput);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -306,8 +306,8 @@ class KitchenTask : public ::testing::Test {
   }
   // Checks the goal is met, the others untouched, and prints the steps used.
   void expectDone(const std::string& goal, const std::string& object, Script& s) {
-    const WorldState st = env->state();
-    const Goal& g = env->goals()[goalIndex(*env, goal)];
+    const core::WorldState st = env->state();
+    const core::Goal& g = env->goals()[goalIndex(*env, goal)];
     EXPECT_TRUE(env->success(g, st)) << goal << ": " << object << " = " << st.joints[env->objectOffset(object)];
     EXPECT_EQ(otherObjects(*env, st, object).size(), before.size());
     const std::vector<double> after = otherObjects(*env, st, object);
@@ -368,9 +368,9 @@ void openDoor(KitchenEnv& env, Script& s, const std::string& object, const Eigen
   ASSERT_TRUE(s.moveTo(hookAt(0) + v3(0, 0, 0.08), 0, 1, 0.006, 60));
   ASSERT_TRUE(s.moveTo(hookAt(0), 0, 1, 0.004, 30));
   const double dir = goal > 0 ? 1 : -1;
-  s.moveWith([&](const WorldState& st) { return hookAt(st.joints[off] + dir * 0.12); },
-             [&](const WorldState& st) { return axis_sign * st.joints[off]; }, 1,
-             [&](const WorldState& st) { return dir * (st.joints[off] - goal) > -0.02; }, 60);
+  s.moveWith([&](const core::WorldState& st) { return hookAt(st.joints[off] + dir * 0.12); },
+             [&](const core::WorldState& st) { return axis_sign * st.joints[off]; }, 1,
+             [&](const core::WorldState& st) { return dir * (st.joints[off] - goal) > -0.02; }, 60);
   const double a = env.state().joints[off];
   s.moveTo(hookAt(a) + v3(0, 0, 0.1), axis_sign * a, 1, 0.01, 30);
 }
@@ -408,17 +408,17 @@ TEST_F(KitchenTask, Kettle) {
 
 TEST(KitchenSuccess, AllObjectsMustMatch) {
   auto env = kitchen(32);
-  const WorldState start = env->reset(0).state;
+  const core::WorldState start = env->reset(0).state;
   const int mw = env->objectOffset("microwave"), ls = env->objectOffset("light_switch");
   const int kt = env->objectOffset("kettle"), sc = env->objectOffset("slide_cabinet");
-  const Goal& micro = env->goals()[goalIndex(*env, "microwave")];
-  const Goal& light_slide = env->goals()[goalIndex(*env, "light_slide")];
+  const core::Goal& micro = env->goals()[goalIndex(*env, "microwave")];
+  const core::Goal& light_slide = env->goals()[goalIndex(*env, "light_slide")];
   EXPECT_EQ(env->goals().size(), 12u);
-  for (const Goal& g : env->goals()) {
+  for (const core::Goal& g : env->goals()) {
     EXPECT_TRUE(env->success(g, g.state)) << g.name;
     EXPECT_FALSE(env->success(g, start)) << g.name << " is met at the start";
   }
-  WorldState s = start;
+  core::WorldState s = start;
   s.joints[mw] = -0.62;  // within 0.2 of -0.75
   EXPECT_TRUE(env->success(micro, s));
   s.joints[mw] = -0.5;
@@ -434,7 +434,7 @@ TEST(KitchenSuccess, AllObjectsMustMatch) {
   s.joints[ls] = 0.03;
   EXPECT_FALSE(env->success(light_slide, s));
   // Kettle: planar distance.
-  const Goal& kettle = env->goals()[goalIndex(*env, "kettle")];
+  const core::Goal& kettle = env->goals()[goalIndex(*env, "kettle")];
   s = start;
   s.joints[kt] = -0.40;
   s.joints[kt + 1] = 0.5;
@@ -450,16 +450,16 @@ TEST(KitchenSuccess, AllObjectsMustMatch) {
 TEST(KitchenEnv, GoalImagesDifferAndRenderingIsPure) {
   auto env = kitchen(64);
   env->reset(0);
-  const WorldState s0 = env->state();
-  const Image start = env->renderState(s0);
-  for (const Goal& g : env->goals()) {
-    const Image img = env->renderState(g.state);
+  const core::WorldState s0 = env->state();
+  const core::Image start = env->renderState(s0);
+  for (const core::Goal& g : env->goals()) {
+    const core::Image img = env->renderState(g.state);
     int differing = 0;
     for (size_t i = 0; i < img.data.size(); ++i) differing += img.data[i] != start.data[i];
     EXPECT_GT(differing, 15) << g.name << " looks like the start";
   }
   EXPECT_EQ(env->state().joints, s0.joints);  // rendering goals did not move anything
-  EXPECT_THROW(env->renderState(WorldState{}), InvalidInput);
+  EXPECT_THROW(env->renderState(core::WorldState{}), core::InvalidInput);
 }
 
 TEST(KitchenEnv, DeterministicAndEpisodic) {
@@ -469,7 +469,7 @@ TEST(KitchenEnv, DeterministicAndEpisodic) {
     env.reset(0);
     std::mt19937 rng(static_cast<unsigned>(seed));
     std::uniform_real_distribution<float> u(-1, 1);
-    std::vector<Observation> obs;
+    std::vector<core::Observation> obs;
     for (int i = 0; i < 80; ++i) obs.push_back(env.step({u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng)}));
     return obs;
   };
@@ -493,7 +493,7 @@ TEST(KitchenEnv, NearStartsAreRefusedWithTheReason) {
   try {
     env->resetNear(env->goals()[0], 3.0, 0);
     ADD_FAILURE() << "the kitchen placed an agent near a goal";
-  } catch (const InvalidInput& e) {
+  } catch (const core::InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("no poses"), std::string::npos) << e.what();
   }
 }

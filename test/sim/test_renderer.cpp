@@ -25,7 +25,7 @@ TEST(Renderer, TopDownPutsKnownColoursAtKnownPlaces) {
                                  box(0, -1, -0.1, 1, 1, 0, kBlue, BoxKind::Floor),
                                  box(0.5, 0.5, 0, 1, 1, 0.5, kGreen, BoxKind::Wall)};
   Renderer r(32, 32, boxes, Color{0, 0, 0}, FloorStyle{});
-  Image img = r.topDown(0, 0, 1, 1);
+  core::Image img = r.topDown(0, 0, 1, 1);
   ASSERT_EQ(img.width, 32);
   EXPECT_EQ(img.at(4, 16)[0], 255);   // left: red
   EXPECT_EQ(img.at(4, 16)[2], 0);
@@ -33,14 +33,14 @@ TEST(Renderer, TopDownPutsKnownColoursAtKnownPlaces) {
   EXPECT_EQ(img.at(28, 3)[1], 255);   // right, top (+y is up): green box drawn over the floor
   EXPECT_EQ(img.at(28, 3)[2], 0);
   // A window outside the scene shows the clear colour.
-  Image away = r.topDown(10, 10, 1, 1);
+  core::Image away = r.topDown(10, 10, 1, 1);
   EXPECT_EQ(away.at(16, 16)[0] + away.at(16, 16)[1] + away.at(16, 16)[2], 0);
 }
 
 TEST(Renderer, CheckerFloorAlternatesByTile) {
   std::vector<SceneBox> boxes = {box(0, 0, -0.1, 4, 4, 0, Color{1, 1, 1}, BoxKind::Floor)};
   Renderer r(40, 40, boxes, Color{0, 0, 0}, FloorStyle{1.0, 0.5});
-  Image img = r.topDown(2, 2, 2, 2);  // 10 pixels per tile
+  core::Image img = r.topDown(2, 2, 2, 2);  // 10 pixels per tile
   int a = img.at(5, 35)[0], b = img.at(15, 35)[0], c = img.at(15, 25)[0];
   EXPECT_NE(a, b);
   EXPECT_EQ(a, c);
@@ -53,10 +53,10 @@ TEST(Renderer, FirstPersonLooksAlongYaw) {
   std::vector<SceneBox> boxes = {box(2, -5, 0, 3, 5, 2, kRed, BoxKind::Wall),
                                  box(-5, 2, 0, 5, 3, 2, kBlue, BoxKind::Wall)};
   Renderer r(32, 32, boxes, Color{0, 0, 0}, FloorStyle{});
-  Image east = r.firstPerson(0, 0, 0.5, 0.0, 60);
+  core::Image east = r.firstPerson(0, 0, 0.5, 0.0, 60);
   EXPECT_GT(east.at(16, 16)[0], 150);
   EXPECT_EQ(east.at(16, 16)[2], 0);
-  Image north = r.firstPerson(0, 0, 0.5, M_PI / 2, 60);
+  core::Image north = r.firstPerson(0, 0, 0.5, M_PI / 2, 60);
   EXPECT_GT(north.at(16, 16)[2], 150);
   EXPECT_EQ(north.at(16, 16)[0], 0);
   // Two renderers (two GL contexts) interleave without disturbing each other.
@@ -71,7 +71,7 @@ TEST(Renderer, SupersamplingShowsMovesSmallerThanAPixel) {
                                  box(0, -5, -0.1, 5, 5, 0, kBlue, BoxKind::Floor)};
   auto edgeColumns = [&](int k, double cx) {
     Renderer r(16, 16, boxes, Color{0, 0, 0}, FloorStyle{}, k);
-    Image img = r.topDown(cx, 0, 1, 1);
+    core::Image img = r.topDown(cx, 0, 1, 1);
     EXPECT_EQ(img.width, 16);
     EXPECT_EQ(img.height, 16);
     std::vector<int> red;

@@ -17,18 +17,18 @@ std::unique_ptr<RoomsEnv> rooms(const std::string& name = "four_rooms", int size
   return std::make_unique<RoomsEnv>(WorldSpec::load(resolveWorldPath(name)), size);
 }
 // Turns to face `yaw` exactly (15 degree steps) with zero forward motion.
-void face(Env& env, double yaw) {
+void face(core::Env& env, double yaw) {
   for (int i = 0; i < 30; ++i) {
-    double d = wrapAngle(yaw - env.state().pose.yaw);
+    double d = core::wrapAngle(yaw - env.state().pose.yaw);
     if (std::abs(d) < 1e-9) return;
     float a = static_cast<float>(std::max(-1.0, std::min(1.0, d / (15.0 * M_PI / 180.0))));
     env.step({0.0f, a});
   }
 }
 // Walks towards (x, y) in straight moves of at most 1 unit; returns the final pose.
-Pose2 walkTo(Env& env, double x, double y, int max_steps = 200) {
+core::Pose2 walkTo(core::Env& env, double x, double y, int max_steps = 200) {
   for (int i = 0; i < max_steps; ++i) {
-    Pose2 p = env.state().pose;
+    core::Pose2 p = env.state().pose;
     double dx = x - p.x, dy = y - p.y, d = std::hypot(dx, dy);
     if (d < 1e-6) break;
     face(env, std::atan2(dy, dx));
@@ -40,7 +40,7 @@ Pose2 walkTo(Env& env, double x, double y, int max_steps = 200) {
 
 TEST(RoomsEnv, ObservationIsTheRequestedSizeAndRgb) {
   auto env = rooms("four_rooms", 32);
-  Observation o = env->reset(0);
+  core::Observation o = env->reset(0);
   EXPECT_EQ(o.image.width, 32);
   EXPECT_EQ(o.image.height, 32);
   EXPECT_EQ(o.image.data.size(), 32u * 32u * 3u);
@@ -65,7 +65,7 @@ TEST(RoomsEnv, WallsStopTheAgentAndTheMoveIsRejected) {
   env->reset(0);
   // Walk east along y = 2.5: the wall between rooms 0 and 1 starts at x = 14.25.
   for (int i = 0; i < 40; ++i) env->step({1.0f, 0.0f});
-  Pose2 p = env->state().pose;
+  core::Pose2 p = env->state().pose;
   EXPECT_LT(p.x, 14.25 - 0.25 + 1e-9);
   EXPECT_GT(p.x, 12.0);  // it did walk up to the wall
   // The rejected move leaves the pose exactly where it was.
@@ -77,7 +77,7 @@ TEST(RoomsEnv, WallsStopTheAgentAndTheMoveIsRejected) {
   EXPECT_DOUBLE_EQ(env->state().pose.yaw, p.yaw);
   // Turning in place still works against the wall.
   env->step({0.0f, 1.0f});
-  EXPECT_NEAR(env->state().pose.yaw, wrapAngle(p.yaw + M_PI / 12), 1e-9);
+  EXPECT_NEAR(env->state().pose.yaw, core::wrapAngle(p.yaw + M_PI / 12), 1e-9);
   // Walk south into the outer wall.
   face(*env, -M_PI / 2);
   for (int i = 0; i < 10; ++i) env->step({1.0f, 0.0f});
@@ -89,14 +89,14 @@ TEST(RoomsEnv, DoorsLetTheAgentThrough) {
   env->reset(0);
   // Door between rooms 0 and 1 is centred at y = 7.125 on the wall x in [14.25, 15].
   walkTo(*env, 12.0, 7.125);
-  Pose2 p = walkTo(*env, 18.0, 7.125);
+  core::Pose2 p = walkTo(*env, 18.0, 7.125);
   EXPECT_NEAR(p.x, 18.0, 1e-6);
   // And the door between rooms 1 and 3 (x = 22.125, wall y in [14.25, 15]).
   walkTo(*env, 22.125, 12.0);
   p = walkTo(*env, 22.125, 18.0);
   EXPECT_NEAR(p.y, 18.0, 1e-6);
   // Reach a goal: room 3's centre goal, and the success rule accepts it.
-  const Goal& g = env->goals()[6];
+  const core::Goal& g = env->goals()[6];
   walkTo(*env, g.state.pose.x, g.state.pose.y);
   EXPECT_TRUE(env->success(g, env->state()));
 }
@@ -124,7 +124,7 @@ TEST(RoomsEnv, SameSeedAndActionsGiveTheSamePixels) {
   std::uniform_real_distribution<float> u(-1, 1);
   std::vector<std::vector<float>> actions(300);
   for (auto& act : actions) act = {u(rng), u(rng)};
-  Observation oa = a->reset(5), ob = b->reset(5);
+  core::Observation oa = a->reset(5), ob = b->reset(5);
   EXPECT_EQ(oa.image.data, ob.image.data);
   bool moved = false;
   for (auto& act : actions) {
@@ -142,7 +142,7 @@ TEST(RoomsEnv, SameSeedAndActionsGiveTheSamePixels) {
 TEST(RoomsEnv, EpisodesEndButTheAgentStays) {
   auto env = rooms();
   env->reset(0);
-  Observation o;
+  core::Observation o;
   for (int i = 0; i < env->episodeLength(); ++i) {
     o = env->step({0.3f, 0.2f});
     if (i + 1 < env->episodeLength()) {
@@ -150,8 +150,8 @@ TEST(RoomsEnv, EpisodesEndButTheAgentStays) {
     }
   }
   EXPECT_TRUE(o.is_last);
-  Pose2 before = env->state().pose;
-  Observation next = env->step({0.0f, 0.0f});
+  core::Pose2 before = env->state().pose;
+  core::Observation next = env->step({0.0f, 0.0f});
   EXPECT_TRUE(next.is_first);
   EXPECT_FALSE(next.is_last);
   EXPECT_DOUBLE_EQ(next.state.pose.x, before.x);  // no teleport to the start
@@ -161,21 +161,21 @@ TEST(RoomsEnv, BadActionsAreRefusedAndChangeNothing) {
   auto env = rooms();
   env->reset(0);
   env->step({1.0f, 0.3f});
-  WorldState s = env->state();
-  EXPECT_THROW(env->step({1.0f}), InvalidInput);
-  EXPECT_THROW(env->step({1.0f, 0.0f, 0.0f}), InvalidInput);
-  EXPECT_THROW(env->step({NAN, 0.0f}), InvalidInput);
-  EXPECT_THROW(env->step({0.0f, 1.5f}), InvalidInput);
+  core::WorldState s = env->state();
+  EXPECT_THROW(env->step({1.0f}), core::InvalidInput);
+  EXPECT_THROW(env->step({1.0f, 0.0f, 0.0f}), core::InvalidInput);
+  EXPECT_THROW(env->step({NAN, 0.0f}), core::InvalidInput);
+  EXPECT_THROW(env->step({0.0f, 1.5f}), core::InvalidInput);
   EXPECT_DOUBLE_EQ(env->state().pose.x, s.pose.x);
   EXPECT_DOUBLE_EQ(env->state().pose.yaw, s.pose.yaw);
-  Observation o = env->step({0.0f, 0.0f});
+  core::Observation o = env->step({0.0f, 0.0f});
   EXPECT_EQ(o.step, 2u);  // the refused actions did not count as steps
 }
 
 TEST(RoomsEnv, SuccessRuleIsL1Distance) {
   auto env = rooms();
-  const Goal& g = env->goals()[0];
-  WorldState s = g.state;
+  const core::Goal& g = env->goals()[0];
+  core::WorldState s = g.state;
   EXPECT_TRUE(env->success(g, s));
   s.pose.x += 0.05;
   s.pose.y += 0.04;
@@ -191,9 +191,9 @@ TEST(RoomsEnv, ViewIsAWorldAlignedFiveUnitWindowAroundTheAgent) {
   // Room 0's centre box (index 4) sits at (7.4, 7.4), side 2, as in the official rooms: seen
   // from its centre it fills the middle, 2 / 5 * 64 = 25.6 pixels wide.
   ASSERT_DOUBLE_EQ(w.rooms.box_size, 2.0);
-  WorldState s;
-  s.pose = Pose2{7.4, 7.4, 0.0};
-  Image img = env->renderState(s);
+  core::WorldState s;
+  s.pose = core::Pose2{7.4, 7.4, 0.0};
+  core::Image img = env->renderState(s);
   const Color c = w.rooms.box_colors[0][4];
   auto near = [](std::uint8_t v, float f) { return std::abs(v - f * 255.0f) <= 2.0f; };
   const std::uint8_t* mid = img.at(32, 32);
@@ -209,26 +209,26 @@ TEST(RoomsEnv, ViewIsAWorldAlignedFiveUnitWindowAroundTheAgent) {
   EXPECT_EQ(env->renderState(s).data, img.data);
   // Shift the agent 2 units west: the box moves right by 2 / 5 * 64 = 25.6 pixels.
   s.pose.x -= 2.0;
-  Image shifted = env->renderState(s);
+  core::Image shifted = env->renderState(s);
   const std::uint8_t* q = shifted.at(32 + 26, 32);
   EXPECT_TRUE(near(q[0], c.r) && near(q[1], c.g) && near(q[2], c.b));
   // Outer wall: from (0.5, 7) the left part of the window shows the dark wall then black.
-  s.pose = Pose2{0.5, 7.0, 0.0};
-  Image edge = env->renderState(s);
+  s.pose = core::Pose2{0.5, 7.0, 0.0};
+  core::Image edge = env->renderState(s);
   EXPECT_LT(edge.at(1, 32)[0] + edge.at(1, 32)[1], 20);  // outside the world: black
 }
 
 TEST(RoomsEnv, TheMarkedVariantDrawsTheAgentPointingAlongItsHeading) {
   auto env = rooms("four_rooms_marked", 32);
-  WorldState s;
-  s.pose = Pose2{4.0, 10.0, 0.0};  // open floor
-  Image east = env->renderState(s);
+  core::WorldState s;
+  s.pose = core::Pose2{4.0, 10.0, 0.0};  // open floor
+  core::Image east = env->renderState(s);
   s.pose.yaw = M_PI / 2;
-  Image north = env->renderState(s);
+  core::Image north = env->renderState(s);
   EXPECT_NE(east.data, north.data);
   // A white dart at the centre, its tip ahead: the 2x2 pixels 1-3 pixels ahead of the centre
   // are much brighter than those 1-3 pixels behind it (the notch), along either heading.
-  auto block = [](const Image& img, int x0, int y0) {
+  auto block = [](const core::Image& img, int x0, int y0) {
     int sum = 0;
     for (int y = y0; y < y0 + 2; ++y)
       for (int x = x0; x < x0 + 2; ++x) sum += img.at(x, y)[0] + img.at(x, y)[1] + img.at(x, y)[2];
@@ -239,7 +239,7 @@ TEST(RoomsEnv, TheMarkedVariantDrawsTheAgentPointingAlongItsHeading) {
   EXPECT_LT(std::abs(block(east, 15, 13) - block(east, 15, 17)), 20.0);  // symmetric across
   // Outside the dart the view is the unmarked world's.
   auto plain = rooms("four_rooms", 32);
-  Image bare = plain->renderState(s);
+  core::Image bare = plain->renderState(s);
   int differ = 0;
   for (int y = 0; y < 32; ++y)
     for (int x = 0; x < 32; ++x)
@@ -250,16 +250,16 @@ TEST(RoomsEnv, TheMarkedVariantDrawsTheAgentPointingAlongItsHeading) {
 TEST(RoomsEnv, TheEgoVariantTurnsTheViewSoThatTheHeadingPointsUp) {
   auto ego = rooms("four_rooms_ego", 32);
   auto plain = rooms("four_rooms", 32);
-  WorldState s;
-  s.pose = Pose2{5.0, 5.0, 0.0};  // a box and the checker in view
-  const Image world = plain->renderState(s);
+  core::WorldState s;
+  s.pose = core::Pose2{5.0, 5.0, 0.0};  // a box and the checker in view
+  const core::Image world = plain->renderState(s);
   // Heading north: up is +y in both views.
   s.pose.yaw = M_PI / 2;
-  const Image north = ego->renderState(s);
+  const core::Image north = ego->renderState(s);
   // Heading east: +x is up, so the ego pixel (c, r) shows what the world-aligned pixel
   // (31 - r, c) shows (a quarter turn of the image).
   s.pose.yaw = 0.0;
-  const Image east = ego->renderState(s);
+  const core::Image east = ego->renderState(s);
   EXPECT_NE(east.data, world.data);
   int north_off = 0, east_off = 0;
   for (int r = 0; r < 32; ++r)
@@ -273,11 +273,11 @@ TEST(RoomsEnv, TheEgoVariantTurnsTheViewSoThatTheHeadingPointsUp) {
   // Moving forward, what was ahead comes down the view: 2.5 units ahead (16 pixels at 5 units
   // per 32) the top half of the view is the bottom half, whichever way the agent heads.
   for (double yaw : {0.0, 2.0}) {
-    s.pose = Pose2{5.0, 5.0, yaw};
-    const Image here = ego->renderState(s);
+    s.pose = core::Pose2{5.0, 5.0, yaw};
+    const core::Image here = ego->renderState(s);
     s.pose.x += 2.5 * std::cos(yaw);
     s.pose.y += 2.5 * std::sin(yaw);
-    const Image ahead = ego->renderState(s);
+    const core::Image ahead = ego->renderState(s);
     int off = 0;
     for (int r = 16; r < 32; ++r)
       for (int c = 0; c < 32; ++c)
@@ -288,33 +288,33 @@ TEST(RoomsEnv, TheEgoVariantTurnsTheViewSoThatTheHeadingPointsUp) {
 
 TEST(RoomsEnv, CheckStateRefusesPosesInsideWallsOrOutsideTheWorld) {
   auto env = rooms();
-  WorldState free_pose;
+  core::WorldState free_pose;
   free_pose.pose = {2.5, 2.5, 0.0};
   EXPECT_NO_THROW(env->checkState(free_pose));
-  for (Pose2 bad : {Pose2{15.0, 2.5, 0.0}, Pose2{-3.0, 2.5, 0.0}, Pose2{2.5, 100.0, 0.0}, Pose2{NAN, 2.5, 0.0},
-                    Pose2{2.5, 2.5, INFINITY}}) {
-    WorldState s;
+  for (core::Pose2 bad : {core::Pose2{15.0, 2.5, 0.0}, core::Pose2{-3.0, 2.5, 0.0}, core::Pose2{2.5, 100.0, 0.0}, core::Pose2{NAN, 2.5, 0.0},
+                    core::Pose2{2.5, 2.5, INFINITY}}) {
+    core::WorldState s;
     s.pose = bad;
     try {
       env->checkState(s);
       ADD_FAILURE() << "accepted x=" << bad.x << " y=" << bad.y << " yaw=" << bad.yaw;
-    } catch (const InvalidInput& e) {
+    } catch (const core::InvalidInput& e) {
       const std::string m = e.what();
       EXPECT_TRUE(m.find("wall") != std::string::npos || m.find("not finite") != std::string::npos) << m;
     }
   }
-  for (const Goal& g : env->goals()) EXPECT_NO_THROW(env->checkState(g.state)) << g.name;
+  for (const core::Goal& g : env->goals()) EXPECT_NO_THROW(env->checkState(g.state)) << g.name;
 }
 
 TEST(RoomsEnv, NearStartsAreFreePlacesAtTheRadiusWithAClearLineToTheGoal) {
   auto env = rooms("four_rooms", 16);
   const double R = 3.0, r = env->spec().rooms.agent_radius;
-  for (const Goal& g : env->goals()) {
-    std::vector<Pose2> seen;
+  for (const core::Goal& g : env->goals()) {
+    std::vector<core::Pose2> seen;
     for (std::uint64_t seed = 0; seed < 6; ++seed) {
       env->step({1.0f, 0.0f});  // the start does not depend on where the agent was
-      const Observation o = env->resetNear(g, R, seed);
-      const Pose2 p = o.state.pose;
+      const core::Observation o = env->resetNear(g, R, seed);
+      const core::Pose2 p = o.state.pose;
       EXPECT_TRUE(o.is_first);
       EXPECT_NEAR(std::hypot(p.x - g.state.pose.x, p.y - g.state.pose.y), R, 1e-9) << g.name;
       EXPECT_NO_THROW(env->checkState(o.state)) << g.name;
@@ -326,7 +326,7 @@ TEST(RoomsEnv, NearStartsAreFreePlacesAtTheRadiusWithAClearLineToTheGoal) {
       EXPECT_DOUBLE_EQ(env->state().pose.x, p.x);
       // The same seed gives the same place, bit for bit; another seed another place.
       EXPECT_EQ(env->resetNear(g, R, seed).image.data, o.image.data);
-      for (const Pose2& q : seen) EXPECT_FALSE(q.x == p.x && q.y == p.y);
+      for (const core::Pose2& q : seen) EXPECT_FALSE(q.x == p.x && q.y == p.y);
       seen.push_back(p);
     }
   }
@@ -334,8 +334,8 @@ TEST(RoomsEnv, NearStartsAreFreePlacesAtTheRadiusWithAClearLineToTheGoal) {
   try {
     env->resetNear(env->goals()[0], 40.0, 0);
     ADD_FAILURE() << "a 40-unit near start was found in a 14.25-unit room";
-  } catch (const InvalidInput& e) {
+  } catch (const core::InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("clear line"), std::string::npos) << e.what();
   }
-  for (double bad : {0.0, -1.0, std::nan("")}) EXPECT_THROW(env->resetNear(env->goals()[0], bad, 0), InvalidInput) << bad;
+  for (double bad : {0.0, -1.0, std::nan("")}) EXPECT_THROW(env->resetNear(env->goals()[0], bad, 0), core::InvalidInput) << bad;
 }

@@ -20,7 +20,7 @@ std::string readWorld(const std::string& name) {
 std::string parseError(const std::string& text) {
   try {
     WorldSpec::parse(text, "bad.yaml");
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     return e.what();
   }
   return "";
@@ -70,7 +70,7 @@ TEST(WorldSpec, AllWorldsLoadWithThePapersNumbers) {
 TEST(WorldSpec, MazeGoalsAreAtDeadEndsOrFacingAWall) {
   for (const char* name : {"maze_7x7", "maze_15x15"}) {
     WorldSpec w = WorldSpec::load(resolveWorldPath(name));
-    for (const Goal& g : w.goals) {
+    for (const core::Goal& g : w.goals) {
       const double c = w.maze.cell;
       int col = static_cast<int>(g.state.pose.x / c);
       int row = w.maze.rows() - 1 - static_cast<int>(g.state.pose.y / c);
@@ -128,7 +128,7 @@ TEST(WorldSpec, UnknownWorldListsTheKnownOnes) {
   try {
     resolveWorldPath("atlantis");
     FAIL();
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     std::string m = e.what();
     EXPECT_NE(m.find("atlantis"), std::string::npos) << m;
     EXPECT_NE(m.find("four_rooms"), std::string::npos) << m;
@@ -158,7 +158,7 @@ TEST(WorldSpec, AMissingOrCyclicBaseIsNamed) {
   auto error = [](const std::string& path) -> std::string {
     try {
       WorldSpec::load(path);
-    } catch (const ConfigError& e) {
+    } catch (const core::ConfigError& e) {
       return e.what();
     }
     return "";

@@ -16,12 +16,12 @@ namespace {
 fs::path writeReplay(const std::string& name, const std::vector<float>& xs) {
   const fs::path dir = fs::temp_directory_path() / (name + std::to_string(::getpid()));
   fs::remove_all(dir);
-  drs::ReplayConfig c;
+  drs::core::ReplayConfig c;
   c.capacity = 100;
   c.chunk = 10;
   c.image_size = 4;
   c.state_dim = 3;
-  drs::ReplayBuffer rb(c);
+  drs::core::ReplayBuffer rb(c);
   rb.setSaveDir(dir.string());
   std::vector<std::uint8_t> frame(4 * 4 * 3, 0);
   const float action[2] = {0.f, 0.f};
@@ -37,7 +37,7 @@ std::pair<int, std::string> runReplay(const fs::path& dir, std::vector<std::stri
   args.insert(args.begin(), {"--data", dir.string()});
   std::ostringstream out;
   auto* old = std::cout.rdbuf(out.rdbuf());
-  const int rc = drs::cmdReplay(args);
+  const int rc = drs::tool::cmdReplay(args);
   std::cout.rdbuf(old);
   return {rc, out.str()};
 }

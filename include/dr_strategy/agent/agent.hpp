@@ -19,12 +19,12 @@
 namespace drs::agent {
 
 /// Which policy is driving (core's Phase, used by the evaluation report too).
-using drs::Phase;
-using drs::phaseName;
+using drs::core::Phase;
+using drs::core::phaseName;
 
 /// What the agent is doing, after the last act().
 struct ActInfo {
-  Phase phase = Phase::Explorer;
+  core::Phase phase = core::Phase::Explorer;
   int landmark = -1;            ///< target landmark of the highway (or the goal's landmark)
   double landmark_mse = 0.0;    ///< MSE(deter, landmark deter) at this step
   int phase_steps = 0;          ///< steps spent in the current phase
@@ -60,7 +60,7 @@ class Agent {
   /// One update of every module on one batch sampled from `replay` (world model, landmarks,
   /// ensemble, highway, explorer, temporal distance, achiever), or of the achiever alone
   /// (UpdateScope::Achiever: the batch's posterior is computed without training the world model).
-  Metrics update(const ReplayBuffer& replay, UpdateScope scope = UpdateScope::All);
+  Metrics update(const core::ReplayBuffer& replay, UpdateScope scope = UpdateScope::All);
   /// Updates done.
   std::int64_t updates() const;
   /// Records the next update with torch's autograd profiler into a chrome trace at `path`.
@@ -71,18 +71,18 @@ class Agent {
   /// Goal mode: reach `goal` (rgb8, resized to the model's image size): G-landmark -> highway ->
   /// achiever (or achiever only, per config or `achiever_only`: near-start evaluation). Throws
   /// InvalidInput for an empty image.
-  void beginGoal(const Image& goal, bool achiever_only = false);
+  void beginGoal(const core::Image& goal, bool achiever_only = false);
   /// agent.route.mode graph: builds the route graph from `replay` (the world model's posterior
   /// deters of agent.route.sequences windows; its own random numbers, so training is unchanged)
   /// and prints one line on `out`. Needed before beginGoal(); a no-op for the highway.
-  void buildRoutes(const ReplayBuffer& replay, std::ostream& out);
+  void buildRoutes(const core::ReplayBuffer& replay, std::ostream& out);
   /// True if goals need buildRoutes() first.
   bool needsRoutes() const;
   /// Feeds the observation that followed the previous action (`is_first` at a stream start)
   /// and returns the next action. `sample` = false takes the policies' means (evaluation); the
   /// latent state is sampled from the posterior either way. `yaw`: the robot's heading from
   /// odometry (radians), read only by a world model with compass on (NaN: unknown).
-  std::vector<float> act(const Image& obs, bool is_first, bool sample = true,
+  std::vector<float> act(const core::Image& obs, bool is_first, bool sample = true,
                          double yaw = std::numeric_limits<double>::quiet_NaN());
   /// State of the strategy after the last act().
   const ActInfo& info() const;
@@ -93,7 +93,7 @@ class Agent {
   /// explored, e.g. when serving); draws from its own generator, so nothing else changes.
   std::vector<double> computeCuriosity();
   /// Decoded images of every landmark (rgb8, the model's image size).
-  std::vector<Image> landmarkImages();
+  std::vector<core::Image> landmarkImages();
   /// Landmark index of the current latent state (-1 before the first act()).
   int currentLandmark() const;
   /// Number of landmarks.

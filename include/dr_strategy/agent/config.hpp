@@ -184,7 +184,7 @@ struct AgentConfig {
 };
 
 /// Parses the `agent:` section (every field optional; unknown fields throw ConfigError).
-AgentConfig parseAgent(const YamlField& node);
+AgentConfig parseAgent(const core::YamlField& node);
 /// Applies a baseline or ablation by name (see AgentConfig::kind); throws ConfigError if unknown.
 void applyKind(AgentConfig& c, const std::string& kind);
 /// The section as YAML, for the saved run config.

@@ -16,8 +16,8 @@ namespace drs::agent {
 
 /// What a trial is to reach.
 struct GoalTarget {
-  Image image;                ///< the goal image shown to the agent (beginGoal)
-  std::optional<Goal> truth;  ///< ground truth: when set, the world's rule (Env::success) ends the trial
+  core::Image image;                ///< the goal image shown to the agent (beginGoal)
+  std::optional<core::Goal> truth;  ///< ground truth: when set, the world's rule (Env::success) ends the trial
 };
 
 /// The trial's limits (the stop rule's thresholds).
@@ -39,7 +39,7 @@ enum class GoalEnd {
 /// A trial's trace. TrialRecord's ground truth (start first), plus what the agent did: the
 /// highway's part (landmark, arrival, hand-over step) is separate from the achiever's (the states
 /// from states[switch_step] on), so either can be judged on its own.
-struct GoalTrace : TrialRecord {
+struct GoalTrace : core::TrialRecord {
   /// The agent's predicted distance to the goal at each act, in order (one per step taken, plus
   /// one when the trial ended by Reached).
   std::vector<double> distances;
@@ -54,7 +54,7 @@ struct GoalTrace : TrialRecord {
 /// What the observer sees: the start (step 0, before any act) and the observation after each step.
 struct GoalStep {
   int step;                ///< steps taken so far
-  const Observation& obs;  ///< the current observation (the start at step 0)
+  const core::Observation& obs;  ///< the current observation (the start at step 0)
   const ActInfo& info;     ///< the agent's strategy state after its last act
 };
 
@@ -70,7 +70,7 @@ using GoalObserver = std::function<bool(const GoalStep&)>;
 /// act: the predicted distance is below `reach_distance` (if > 0). The agent acts on exactly the
 /// observations it steps from (plus the last one when Reached), so a trial consumes the agent's
 /// random numbers the same way whoever calls it.
-GoalTrace reachGoal(Env& env, Agent& agent, const GoalTarget& goal, const Observation& start,
+GoalTrace reachGoal(core::Env& env, Agent& agent, const GoalTarget& goal, const core::Observation& start,
                     const GoalLimits& limits, const GoalObserver& observer = {});
 
 /// Counts the highway's arrivals at the hand-overs of a stream of acts (training's explore phases):
@@ -83,7 +83,7 @@ struct HighwayArrivals {
   double rate() const { return picks ? static_cast<double>(arrivals) / picks : -1; }
 
  private:
-  Phase prev_ = Phase::Explorer;
+  core::Phase prev_ = core::Phase::Explorer;
 };
 
 }  // namespace drs::agent

@@ -33,12 +33,12 @@ struct ServeResult {
 class GoalServer {
  public:
   /// The start of every goal: the env's current observation (the node: RosEnv::observe()).
-  using Observe = std::function<Observation()>;
+  using Observe = std::function<core::Observation()>;
   /// Loads a checkpoint into the agent; reports its own errors (keeps the old weights), never throws.
   using Loader = std::function<void(const std::string& path)>;
 
   /// Serves goals for `agent` on `env`; none of them is owned.
-  GoalServer(Env& env, Agent& agent, Observe observe, Loader load);
+  GoalServer(core::Env& env, Agent& agent, Observe observe, Loader load);
 
   /// Runs `goal` under the rules. `stop` (a cancel, shutdown) is polled before every act;
   /// `observer` sees every step. What reachGoal throws (a refused action) is passed on, the
@@ -54,7 +54,7 @@ class GoalServer {
  private:
   void release();
 
-  Env& env_;
+  core::Env& env_;
   Agent& agent_;
   Observe observe_;
   Loader load_;

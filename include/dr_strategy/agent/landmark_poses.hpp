@@ -17,7 +17,7 @@ class LandmarkPoses {
   /// Forgets every pose; `n` landmarks.
   void reset(int n);
   /// Adds a pose to `landmark` (ignored if out of range, e.g. -1 before the first act()).
-  void add(int landmark, const Pose2& pose);
+  void add(int landmark, const core::Pose2& pose);
   /// Number of landmarks.
   int size() const { return static_cast<int>(count_.size()); }
   /// Poses assigned to landmark `l`.
@@ -27,7 +27,7 @@ class LandmarkPoses {
   /// Landmarks with at least one pose.
   int inUse() const;
   /// Mean position of landmark `l` (yaw 0); only meaningful if count(l) > 0.
-  Pose2 mean(int l) const;
+  core::Pose2 mean(int l) const;
   /// Writes the sums as YAML, atomically.
   void save(const std::string& path) const;
   /// Reads a file written by save(); throws ConfigError naming the file and field if malformed.

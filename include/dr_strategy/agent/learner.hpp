@@ -31,6 +31,6 @@ struct EvalOptions {
 /// Every goal of `env`, o.trials times each, each trial a reachGoal with the world's rule from
 /// the world's start or a near start (EvalOptions). Writes eval.json, map.png (trajectories by
 /// phase) and landmarks.png to `out_dir` if not empty. Prints a per-goal table.
-EvalReport evaluate(Agent& agent, Env& env, const EvalOptions& o, const std::string& out_dir, std::ostream& out);
+core::EvalReport evaluate(Agent& agent, core::Env& env, const EvalOptions& o, const std::string& out_dir, std::ostream& out);
 
 }  // namespace drs::agent

@@ -38,7 +38,7 @@ class RunDir {
   RunDir(const std::string& dir, std::ostream& log);
 
   /// The files.
-  const RunDirectory& files() const { return files_; }
+  const core::RunDirectory& files() const { return files_; }
   /// dir/landmark_poses.yaml: where the landmarks lie (LandmarkPoses), for displays.
   static std::string landmarkPosesPath(const std::string& dir) { return dir + "/landmark_poses.yaml"; }
   /// True if the directory holds a checkpoint to resume.
@@ -52,15 +52,15 @@ class RunDir {
   /// run's), loads the agent's checkpoint and the replay it covers (steps written after it are
   /// dropped). Fresh: removes what a dead run left. Either way writes config.yaml from `agent`
   /// and sets `replay` (if any) to save its chunks in replay/. Prints one line on `out`.
-  RunState start(const RunState* identity, Agent& agent, ReplayBuffer* replay, std::ostream& out);
+  core::RunState start(const core::RunState* identity, Agent& agent, core::ReplayBuffer* replay, std::ostream& out);
   /// Writes checkpoint.pt, the replay's open chunk and state.yaml (`state.frames` as the caller
   /// counts them, the agent's updates); resets the timer of checkpointDue().
-  void checkpoint(const Agent& agent, ReplayBuffer* replay, RunState& state);
+  void checkpoint(const Agent& agent, core::ReplayBuffer* replay, core::RunState& state);
   /// True if `seconds` (> 0) of wall time passed since start() or the last checkpoint().
   bool checkpointDue(double seconds) const;
 
  private:
-  RunDirectory files_;
+  core::RunDirectory files_;
   std::chrono::steady_clock::time_point last_checkpoint_;
 };
 

@@ -40,7 +40,7 @@ class Strategy {
   void beginGoal(int goal_landmark, bool achiever_only = false);
   /// Before an act: advances the state machine and returns the phase that acts now. A LEXA-Explore
   /// goal drawn at this step is returned in `lexa_goal` (-1: none).
-  Phase next(const StrategyInputs& in, std::mt19937_64& rng, std::int64_t& lexa_goal);
+  core::Phase next(const StrategyInputs& in, std::mt19937_64& rng, std::int64_t& lexa_goal);
   /// After the act (counts the phase's steps).
   void acted() { ++info_.phase_steps; }
   /// True in goal mode.
@@ -55,7 +55,7 @@ class Strategy {
   void resetSchedule() { steps_since_pick_ = -1; }
 
  private:
-  void setPhase(Phase p);
+  void setPhase(core::Phase p);
   // The highway runs until the latent is within arrive_mse of its landmark or for `limit` steps;
   // true on the step it hands over.
   bool highwayDone(const StrategyInputs& in, int limit);

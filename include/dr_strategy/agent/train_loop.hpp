@@ -34,11 +34,11 @@ struct TrainOptions {
 };
 
 /// The evaluation report (core's, shared with eval_goals).
-using drs::EvalReport;
+using drs::core::EvalReport;
 
 /// What the training loop reports after every env step (and for the first observation).
 struct TrainStep {
-  const Observation& obs;             ///< the observation this step produced
+  const core::Observation& obs;             ///< the observation this step produced
   const std::vector<float>& action;   ///< the action that led to it, as stored (zeros at is_first)
   std::uint64_t frames;               ///< frames of the run after this step
   bool acting;                        ///< false during the seed frames (random actions)
@@ -59,7 +59,7 @@ struct TrainHooks {
   /// (is_first): the place where an actor takes its learner's newest checkpoint.
   std::function<void(Agent&)> on_episode_start;
   /// Periodic (train.eval_every) and final evaluations writing to `dir`; none if empty.
-  std::function<EvalReport(Agent&, const std::string& dir)> evaluate;
+  std::function<core::EvalReport(Agent&, const std::string& dir)> evaluate;
 };
 
 /// The run config of `o` (RunDir::configs of o.out): the run directory's stored config when
@@ -71,7 +71,7 @@ std::pair<learn::RunConfig, AgentConfig> runConfigs(const TrainOptions& o);
 /// by a probe over the rest: "fidelity/pos_k5", "fidelity/share_k15", "fidelity/goal" (the goal
 /// latent's error, with the agent's goal_warmup), ... (pose entries only if
 /// replay keeps ground truth). Empty if replay is too short.
-Metrics replayFidelity(Agent& agent, const ReplayBuffer& replay);
+Metrics replayFidelity(Agent& agent, const core::ReplayBuffer& replay);
 
 /// The paper's loop over any env (an in-process world or the ROS simulator): seed frames of
 /// random actions, then the agent acts and every train_every frames updates every module;
@@ -79,6 +79,6 @@ Metrics replayFidelity(Agent& agent, const ReplayBuffer& replay);
 /// the end or a stop), state.yaml and metrics.jsonl in o.out; resumes a run directory (RunDir).
 /// o.world names the run (kept in state.yaml). With o.learn false it only acts (an actor).
 /// Returns the process exit code.
-int trainOnEnv(const TrainOptions& o, Env& env, std::ostream& out, const TrainHooks& hooks = {});
+int trainOnEnv(const TrainOptions& o, core::Env& env, std::ostream& out, const TrainHooks& hooks = {});
 
 }  // namespace drs::agent

@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <string>
 
-namespace drs {
+namespace drs::core {
 
 /// Writes `size` bytes to `path` via `path.tmp`, fsync and rename (then fsyncs the directory).
 /// Throws DataError naming the file on failure (the old file, if any, is left untouched).
@@ -13,4 +13,4 @@ inline void atomicWriteText(const std::string& path, const std::string& text) {
   atomicWriteFile(path, text.data(), text.size());
 }
 
-}  // namespace drs
+}  // namespace drs::core

@@ -8,7 +8,7 @@
 #include "dr_strategy/core/eval_report.hpp"
 #include "dr_strategy/core/types.hpp"
 
-namespace drs {
+namespace drs::core {
 
 /// One evaluation during a run (a line of RUN/evals.jsonl).
 struct EvalPoint {
@@ -45,4 +45,4 @@ Image drawCurves(const std::vector<RunCurves>& runs);
 /// drawCurves into a PNG at `path` (written whole or not at all).
 void writeCurves(const std::vector<RunCurves>& runs, const std::string& path);
 
-}  // namespace drs
+}  // namespace drs::core

@@ -6,7 +6,7 @@
 
 #include "dr_strategy/core/types.hpp"
 
-namespace drs {
+namespace drs::core {
 
 /// A non-episodic world seen through a camera.
 ///
@@ -58,9 +58,9 @@ class Env {
   virtual int goalTrials() const = 0;
 };
 
-}  // namespace drs
+}  // namespace drs::core
 
-namespace drs {
+namespace drs::core {
 
 /// Throws InvalidInput unless `action` has `dim` finite values in [-1, 1]; names the bad entry.
 void checkAction(const std::vector<float>& action, int dim);
@@ -72,4 +72,4 @@ double wrapAngle(double a);
 /// position_l1 and, if heading_deg > 0, the heading error below heading_deg.
 bool poseSuccess(const Pose2& goal, const Pose2& pose, double position_l1, double heading_deg);
 
-}  // namespace drs
+}  // namespace drs::core

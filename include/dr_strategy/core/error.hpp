@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace drs {
+namespace drs::core {
 
 /// A configuration or world file is missing, malformed, or holds an invalid value.
 class ConfigError : public std::runtime_error {
@@ -28,4 +28,4 @@ class DataError : public std::runtime_error {
   explicit DataError(const std::string& msg) : std::runtime_error(msg) {}
 };
 
-}  // namespace drs
+}  // namespace drs::core

@@ -9,7 +9,7 @@
 
 #include "dr_strategy/core/types.hpp"
 
-namespace drs {
+namespace drs::core {
 
 /// Parses an evaluation's starts: "world" (0: the world's start) or "near:R" (R > 0 world units
 /// from each goal, achiever only); returns R. Throws InvalidInput naming the text otherwise.
@@ -102,4 +102,4 @@ class EvalReport {
   std::vector<int> handovers_;                   // per row
 };
 
-}  // namespace drs
+}  // namespace drs::core

@@ -5,7 +5,7 @@
 
 #include "dr_strategy/core/types.hpp"
 
-namespace drs {
+namespace drs::core {
 
 /// Writes `img` (rgb8) as a PNG; throws DataError naming the path if it cannot be written.
 void savePng(const Image& img, const std::string& path);
@@ -20,13 +20,13 @@ Image tile(const std::vector<Image>& tiles, int cols, int gap = 2);
 /// Mean squared difference over all bytes scaled to [0, 1]; sizes must match.
 double meanSquaredError(const Image& a, const Image& b);
 
-}  // namespace drs
+}  // namespace drs::core
 
-namespace drs {
+namespace drs::core {
 
 /// Draws a line of `width` pixels from (x0, y0) to (x1, y1) (pixel coordinates) in colour rgb.
 void drawLine(Image& img, double x0, double y0, double x1, double y1, const std::uint8_t rgb[3], int width = 1);
 /// Fills a disc of radius r pixels at (x, y).
 void drawDisc(Image& img, double x, double y, double r, const std::uint8_t rgb[3]);
 
-}  // namespace drs
+}  // namespace drs::core

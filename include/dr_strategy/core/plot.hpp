@@ -5,7 +5,7 @@
 
 #include "dr_strategy/core/types.hpp"
 
-namespace drs {
+namespace drs::core {
 
 /// One line of a chart: points (x[i], y[i]); non-finite y values leave a gap.
 struct PlotSeries {
@@ -32,4 +32,4 @@ Image vconcat(const std::vector<Image>& images, int gap = 8);
 /// The k-th colour of a fixed palette of distinguishable colours.
 void paletteColour(int k, std::uint8_t rgb[3]);
 
-}  // namespace drs
+}  // namespace drs::core

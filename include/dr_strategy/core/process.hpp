@@ -1,7 +1,7 @@
 #pragma once
 // Process-level settings that must be in place before libraries initialise.
 
-namespace drs {
+namespace drs::core {
 
 /// If OMP_WAIT_POLICY is unset, sets it to PASSIVE and re-executes the program with the same
 /// arguments (the OpenMP runtime reads it only when it loads). Spinning OpenMP workers otherwise
@@ -17,4 +17,4 @@ void preferPassiveOpenMp(char** argv);
 /// cost about 11,000 minor page faults per agent update (about 20 after). Call early in main().
 void keepFreedHeapMemory();
 
-}  // namespace drs
+}  // namespace drs::core

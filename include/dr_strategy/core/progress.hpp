@@ -5,7 +5,7 @@
 #include <ostream>
 #include <string>
 
-namespace drs {
+namespace drs::core {
 
 /// Prints "label 1200/5000 (24%) 310.2/s ETA 12s | extra" at most every `interval` seconds.
 class Progress {
@@ -33,4 +33,4 @@ class Progress {
   int intervals_ = 0;
 };
 
-}  // namespace drs
+}  // namespace drs::core

@@ -10,7 +10,7 @@
 
 #include "dr_strategy/core/types.hpp"
 
-namespace drs {
+namespace drs::core {
 
 /// Sizes of a replay buffer.
 struct ReplayConfig {
@@ -197,4 +197,4 @@ class ReplayBuffer {
   std::uint64_t last_loaded_chunk_ = 0, last_loaded_steps_ = 0;  ///< the last chunk file load() read
 };
 
-}  // namespace drs
+}  // namespace drs::core

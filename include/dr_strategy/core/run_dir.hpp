@@ -12,7 +12,7 @@
 
 #include "dr_strategy/core/replay.hpp"
 
-namespace drs {
+namespace drs::core {
 
 /// What state.yaml records beside a run's checkpoint.
 struct RunState {
@@ -89,4 +89,4 @@ class RunDirectory {
   std::string dir_;
 };
 
-}  // namespace drs
+}  // namespace drs::core

@@ -3,7 +3,7 @@
 #include <csignal>
 #include <initializer_list>
 
-namespace drs {
+namespace drs::core {
 
 /// While alive, the given signals (default SIGINT and SIGTERM) set a flag instead of ending the
 /// process; a second one of them ends it at once (the default action), for a user who does not
@@ -27,4 +27,4 @@ class StopSignals {
   static int exitCode() { return 128 + signal(); }
 };
 
-}  // namespace drs
+}  // namespace drs::core

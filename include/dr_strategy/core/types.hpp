@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace drs {
+namespace drs::core {
 
 /// An 8-bit RGB image, row-major, top row first, 3 bytes per pixel (ROS encoding rgb8).
 struct Image {
@@ -66,4 +66,4 @@ struct Goal {
   WorldState state;  ///< the state the agent must reach (pose; joints for the kitchen)
 };
 
-}  // namespace drs
+}  // namespace drs::core

@@ -6,7 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-namespace drs {
+namespace drs::core {
 
 /// "a.b.c" -> {"a", "b", "c"}.
 std::vector<std::string> splitDotted(const std::string& dotted);
@@ -16,4 +16,4 @@ std::string joinDotted(const std::vector<std::string>& keys);
 /// inserts a key, as yaml-cpp's non-const operator[] would).
 YAML::Node findPath(const YAML::Node& node, const std::vector<std::string>& keys);
 
-}  // namespace drs
+}  // namespace drs::core

@@ -8,7 +8,7 @@
 
 #include "dr_strategy/core/error.hpp"
 
-namespace drs {
+namespace drs::core {
 
 /// A YAML node together with where it came from ("file.yaml: a.b[2]"), for error messages.
 class YamlField {
@@ -71,4 +71,4 @@ template <> std::vector<int> YamlField::as<std::vector<int>>() const;
 template <> std::vector<double> YamlField::as<std::vector<double>>() const;
 template <> std::vector<std::string> YamlField::as<std::vector<std::string>>() const;
 
-}  // namespace drs
+}  // namespace drs::core

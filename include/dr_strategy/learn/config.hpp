@@ -185,7 +185,7 @@ RunConfig loadRunConfig(const std::string& name_or_path, const std::vector<std::
 /// present and disagree. loadRunConfig applies it before defaults and overrides.
 void moveRenamedFields(YAML::Node root, const std::string& where, std::ostream* log);
 /// Parses the world_model section; unknown fields throw.
-WorldModelConfig parseWorldModel(const YamlField& node);
+WorldModelConfig parseWorldModel(const core::YamlField& node);
 /// The world_model section as YAML (every field, including action_dim).
 YAML::Node toYaml(const WorldModelConfig& c);
 /// The merged document as text, with world_model replaced by `c` (for runs and checkpoints).

@@ -45,7 +45,7 @@ struct FidelitySpec {
 
 /// Steps [begin, end) of a replay buffer.
 struct ReplayRange {
-  const ReplayBuffer* buffer = nullptr;
+  const core::ReplayBuffer* buffer = nullptr;
   std::uint64_t begin = 0, end = 0;
 };
 
@@ -75,7 +75,7 @@ struct FidelityResult {
   /// (how sharply the model draws what it has just seen; the imagined rows cannot beat it)
   double recon_mse = 0;
   std::vector<FidelityRow> rows;
-  std::vector<Image> strip;   ///< per strip sequence two rows (true, model) of strip_cols frames
+  std::vector<core::Image> strip;   ///< per strip sequence two rows (true, model) of strip_cols frames
   int strip_cols = 0;         ///< C + max k
 };
 
@@ -88,7 +88,7 @@ std::string fidelityTable(const FidelityResult& r);
 /// The result as a JSON object (rows, floor, counts).
 std::string fidelityJson(const FidelityResult& r, const std::map<std::string, std::string>& info = {});
 /// Error against k for each measure, with the frame strip below.
-Image fidelityPlot(const FidelityResult& r, const std::string& title);
+core::Image fidelityPlot(const FidelityResult& r, const std::string& title);
 /// Adds "fidelity/pos_k<k>", "fidelity/share_k<k>", "fidelity/mse_k<k>", "fidelity/copy_k<k>"
 /// for the given ks (those measured), "fidelity/floor" and "fidelity/goal" to `m`.
 void addFidelityMetrics(const FidelityResult& r, const std::vector<int>& ks, std::map<std::string, double>& m);

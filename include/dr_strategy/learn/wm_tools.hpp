@@ -33,7 +33,7 @@ int trainWorldModel(const TrainWmOptions& o, std::ostream& out);
 /// DataError if it holds no chunks, ConfigError if its frames are not run.world_model.image_size
 /// (naming both and the collect option); sets run.world_model.action_dim from it; reports the
 /// chunks loaded on `out`.
-ReplayBuffer loadReplayData(RunConfig& run, const std::string& dir, std::ostream& out);
+core::ReplayBuffer loadReplayData(RunConfig& run, const std::string& dir, std::ostream& out);
 
 /// The data a `drs train-wm` run trained on (RUN/train_wm.yaml): its replay directory and the
 /// first held-out global step (the newest steps from there on were never trained on).

@@ -35,7 +35,7 @@ class WorldModelTrainer {
   /// One update on `in`.
   WmUpdate update(const WmInputs& in);
   /// Samples config batch x length from `replay` with the trainer's RNG, then updates.
-  WmUpdate update(const ReplayBuffer& replay);
+  WmUpdate update(const core::ReplayBuffer& replay);
 
   /// Writes model, optimizer, counters, RNG states and config to `path` atomically.
   void save(const std::string& path) const;

@@ -24,7 +24,7 @@ struct WmInputs {
 };
 
 /// Copies a replay batch to tensors on `device`.
-WmInputs toInputs(const ReplayBatch& b, const torch::Device& device);
+WmInputs toInputs(const core::ReplayBatch& b, const torch::Device& device);
 /// The compass observation [N, 2] of yaws (radians; NaN: unknown, zeros) on `device`.
 torch::Tensor compassOf(const std::vector<float>& yaws, const torch::Device& device);
 

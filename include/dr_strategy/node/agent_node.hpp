@@ -81,7 +81,7 @@ class AgentNode {
   /// and diagnostics; throws InvalidInput for a bad goal image.
   agent::ServeResult serveGoal(agent::GoalCaller caller, const sensor_msgs::Image& goal,
                                const agent::GoalLimits& limits, const std::function<bool()>& stop,
-                               const std::function<void(const agent::ActInfo&, int, const Pose2&)>& feedback);
+                               const std::function<void(const agent::ActInfo&, int, const core::Pose2&)>& feedback);
   bool onService(dr_strategy::ReachGoalImage::Request& req, dr_strategy::ReachGoalImage::Response& res);
   void onAction(const dr_strategy::ReachGoalImageGoalConstPtr& goal);
   void onCheckpoint(const std_msgs::StringConstPtr& msg);
@@ -92,7 +92,7 @@ class AgentNode {
   /// keeps the old one on error.
   void loadCheckpoint(const std::string& path);
   /// Converts and checks a goal request; throws InvalidInput with the reason.
-  Image goalImage(const sensor_msgs::Image& msg) const;
+  core::Image goalImage(const sensor_msgs::Image& msg) const;
   /// Train mode's options from the params (the world: ~world, else the simulator's once connected).
   agent::TrainOptions trainOptions() const;
   int trainLoop();

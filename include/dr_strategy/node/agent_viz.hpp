@@ -25,13 +25,13 @@ namespace drs::node {
 struct LandmarkTracks {
   std::vector<double> sx, sy;        ///< per landmark: sums of the assigned poses' x and y
   std::vector<std::uint64_t> count;  ///< per landmark: poses assigned
-  std::deque<Pose2> path;            ///< the trajectory, oldest first
+  std::deque<core::Pose2> path;            ///< the trajectory, oldest first
   size_t path_length = 3000;         ///< poses kept in `path`
 
   /// Forgets every landmark's poses; `landmarks` landmarks from now on.
   void reset(int landmarks);
   /// Adds `p` to the trajectory and, if `landmark` is one, to its poses.
-  void track(int landmark, const Pose2& p);
+  void track(int landmark, const core::Pose2& p);
   /// Landmarks holding at least one pose.
   int inUse() const;
 };
@@ -60,9 +60,9 @@ class AgentViz {
   static visualization_msgs::MarkerArray goal(const LandmarkTracks& t, int landmark, bool active,
                                               const std_msgs::Header& h);
   /// Decoded landmark images, upscaled to about 64 px and tiled 8 wide.
-  static sensor_msgs::Image landmarkImages(std::vector<Image> images, const std_msgs::Header& h);
+  static sensor_msgs::Image landmarkImages(std::vector<core::Image> images, const std_msgs::Header& h);
   /// The goal image as the model sees it, upscaled to about 128 px.
-  static sensor_msgs::Image goalImage(const Image& image, const std_msgs::Header& h);
+  static sensor_msgs::Image goalImage(const core::Image& image, const std_msgs::Header& h);
   /// One OK status named "<node>: <name>" with `message` and the key-value pairs.
   static diagnostic_msgs::DiagnosticArray diagnostics(const std::string& node, const std::string& name,
                                                       const std::string& message,
@@ -89,9 +89,9 @@ class AgentVizPublishers {
   /// Publishes the goal marker (cleared if !active).
   void publishGoal(int landmark, bool active);
   /// Publishes the decoded landmark images (nothing if empty).
-  void publishLandmarkImages(std::vector<Image> images);
+  void publishLandmarkImages(std::vector<core::Image> images);
   /// Publishes the goal image.
-  void publishGoalImage(const Image& image);
+  void publishGoalImage(const core::Image& image);
   /// Publishes one diagnostics status `name`.
   void publishDiagnostics(const std::string& name, const std::string& message,
                           const std::vector<std::pair<std::string, std::string>>& kv);

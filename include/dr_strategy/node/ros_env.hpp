@@ -25,7 +25,7 @@ struct RosEnvParams {
 /// - success() applies the simulator's pose rule (position_l1, heading_deg); joint-based rules
 ///   (the kitchen) are not available through ROS and return false.
 /// Not thread-safe: one caller at a time.
-class RosEnv : public Env {
+class RosEnv : public core::Env {
  public:
   /// Waits for the simulator's services and params; throws DataError if they do not come.
   RosEnv(ros::NodeHandle nh, const RosEnvParams& params);
@@ -36,25 +36,25 @@ class RosEnv : public Env {
   int imageSize() const override { return image_size_; }
   int episodeLength() const override { return episode_length_; }
   double stepSeconds() const override { return step_seconds_; }
-  Observation reset(std::uint64_t seed) override;
+  core::Observation reset(std::uint64_t seed) override;
   /// ~reset with near_radius and the goal's index (by name) in the simulator's goal set.
-  Observation resetNear(const Goal& goal, double radius, std::uint64_t seed) override;
-  Observation step(const std::vector<float>& action) override;
-  WorldState state() const override { return state_; }
-  Image renderState(const WorldState& state) override;
-  const std::vector<Goal>& goals() const override { return goals_; }
-  bool success(const Goal& goal, const WorldState& state) const override;
+  core::Observation resetNear(const core::Goal& goal, double radius, std::uint64_t seed) override;
+  core::Observation step(const std::vector<float>& action) override;
+  core::WorldState state() const override { return state_; }
+  core::Image renderState(const core::WorldState& state) override;
+  const std::vector<core::Goal>& goals() const override { return goals_; }
+  bool success(const core::Goal& goal, const core::WorldState& state) const override;
   int goalStepLimit() const override { return step_limit_; }
   int goalTrials() const override { return trials_; }
 
   /// The simulator's current observation, without stepping (~observe).
-  Observation observe();
+  core::Observation observe();
   /// Goal images as the simulator serves them (same order as goals()).
-  const std::vector<Image>& goalImages() const { return goal_images_; }
+  const std::vector<core::Image>& goalImages() const { return goal_images_; }
 
  private:
   // ~reset with the request's fields; a refusal throws InvalidInput with the simulator's reason.
-  Observation callReset(std::uint64_t seed, double near_radius, int near_goal);
+  core::Observation callReset(std::uint64_t seed, double near_radius, int near_goal);
 
   struct Clients;
   RosEnvParams params_;
@@ -62,9 +62,9 @@ class RosEnv : public Env {
   std::string name_;
   int action_dim_ = 0, image_size_ = 0, episode_length_ = 0, step_limit_ = 0, trials_ = 0;
   double step_seconds_ = 0.0, position_l1_ = 0.0, heading_deg_ = -1.0;
-  std::vector<Goal> goals_;
-  std::vector<Image> goal_images_;
-  WorldState state_;
+  std::vector<core::Goal> goals_;
+  std::vector<core::Image> goal_images_;
+  core::WorldState state_;
 };
 
 }  // namespace drs::node

@@ -43,7 +43,7 @@ class SimulatorNode {
   SimulatorNode(ros::NodeHandle nh, ros::NodeHandle pnh, const SimulatorParams& params);
   ~SimulatorNode();
   /// The env being served.
-  Env& env() { return *env_; }
+  core::Env& env() { return *env_; }
 
  private:
   bool onStep(dr_strategy::Step::Request& req, dr_strategy::Step::Response& res);
@@ -52,14 +52,14 @@ class SimulatorNode {
   bool onRenderGoal(dr_strategy::RenderGoal::Request& req, dr_strategy::RenderGoal::Response& res);
   bool onEvalGoals(dr_strategy::EvalGoals::Request& req, dr_strategy::EvalGoals::Response& res);
   /// Publishes image, camera_info, odom, tf and /clock for `obs` and returns its message.
-  dr_strategy::Observation publish(const Observation& obs);
+  dr_strategy::Observation publish(const core::Observation& obs);
   void publishMarkers();
   /// Kitchen: joint_states and the links' tf for `obs`.
-  void publishKitchen(const Observation& obs, const ros::Time& stamp);
+  void publishKitchen(const core::Observation& obs, const ros::Time& stamp);
 
   SimulatorParams params_;
   ros::NodeHandle nh_, pnh_;
-  std::unique_ptr<Env> env_;
+  std::unique_ptr<core::Env> env_;
   image_transport::ImageTransport it_;
   image_transport::CameraPublisher camera_pub_;  ///< camera/image_raw + camera/camera_info
   ros::Publisher odom_pub_, markers_pub_, clock_pub_;
@@ -69,7 +69,7 @@ class SimulatorNode {
   tf2_ros::StaticTransformBroadcaster static_tf_;
   ros::Publisher joint_pub_;  ///< kitchen only
   std::uint64_t ticks_ = 0;  ///< steps since start (sim time = 1 s + ticks * step seconds)
-  Pose2 last_pose_;
+  core::Pose2 last_pose_;
   bool camera_looks_down_ = false;
 };
 

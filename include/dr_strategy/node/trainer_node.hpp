@@ -83,10 +83,10 @@ class TrainerNode {
   std::mutex queue_mutex_;
   std::deque<std::pair<std::string, dr_strategy::ExperienceConstPtr>> queue_;  ///< (sender, message)
   std::unique_ptr<agent::RunDir> run_dir_;
-  RunState state_;                      ///< frames received (all sessions), bags read, bag budget
+  core::RunState state_;                      ///< frames received (all sessions), bags read, bag budget
   std::uint64_t checkpointed_frames_ = 0;
   std::unique_ptr<agent::Agent> agent_;
-  std::unique_ptr<ReplayBuffer> replay_;
+  std::unique_ptr<core::ReplayBuffer> replay_;
   int image_size_ = 0, train_every_ = 10, length_ = 0;
   double checkpoint_seconds_ = 60;
   std::uint64_t live_frames_ = 0, refused_ = 0;

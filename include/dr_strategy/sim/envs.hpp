@@ -14,7 +14,7 @@ class OdeWalls;
 class OdeBall;
 
 /// What every world shares: spec, goals, the success rule and non-episodic episode flags.
-class WorldEnv : public Env {
+class WorldEnv : public core::Env {
  public:
   /// Takes the (validated) spec; renders images of image_size x image_size.
   WorldEnv(WorldSpec spec, int image_size);
@@ -23,20 +23,20 @@ class WorldEnv : public Env {
   std::string name() const override { return spec_.name; }
   int imageSize() const override { return image_size_; }
   int episodeLength() const override { return spec_.episode_length; }
-  const std::vector<Goal>& goals() const override { return spec_.goals; }
-  bool success(const Goal& goal, const WorldState& state) const override;
+  const std::vector<core::Goal>& goals() const override { return spec_.goals; }
+  bool success(const core::Goal& goal, const core::WorldState& state) const override;
   int goalStepLimit() const override { return spec_.goal_step_limit; }
   int goalTrials() const override { return spec_.goal_trials; }
-  Observation reset(std::uint64_t seed) override;
+  core::Observation reset(std::uint64_t seed) override;
   /// Rooms and mazes: up to 10,000 random directions (from `seed`) at distance `radius`; the line
   /// to the goal is checked every 0.05 units with the agent's radius.
-  Observation resetNear(const Goal& goal, double radius, std::uint64_t seed) override;
-  Observation step(const std::vector<float>& action) override;
-  WorldState state() const override { return state_; }
+  core::Observation resetNear(const core::Goal& goal, double radius, std::uint64_t seed) override;
+  core::Observation step(const std::vector<float>& action) override;
+  core::WorldState state() const override { return state_; }
 
   /// Throws InvalidInput naming the value if the agent cannot be in `state`: rooms and mazes
   /// refuse a pose that is not finite, inside a wall or outside the world (as world files do).
-  virtual void checkState(const WorldState& state) const;
+  virtual void checkState(const core::WorldState& state) const;
   /// The spec this env was made from.
   const WorldSpec& spec() const { return spec_; }
   /// Times the physics produced an invalid state that was reported and undone.
@@ -48,13 +48,13 @@ class WorldEnv : public Env {
   /// Puts the agent at the spec's start (updates state_ and physics).
   virtual void placeAtStart() = 0;
   /// Puts the agent at a free pose (updates state_ and physics); worlds without poses throw.
-  virtual void placeAt(const Pose2& pose);
+  virtual void placeAt(const core::Pose2& pose);
   /// Builds the observation of the current state.
-  Observation observe(bool is_first, bool is_last);
+  core::Observation observe(bool is_first, bool is_last);
 
   WorldSpec spec_;
   int image_size_;
-  WorldState state_;
+  core::WorldState state_;
   std::uint64_t steps_ = 0;
   std::uint64_t seed_ = 0;
   bool next_is_first_ = false;
@@ -71,12 +71,12 @@ class RoomsEnv : public WorldEnv {
   ~RoomsEnv() override;
   int actionDim() const override { return 2; }
   double stepSeconds() const override { return spec_.rooms.step_seconds; }
-  Image renderState(const WorldState& state) override;
+  core::Image renderState(const core::WorldState& state) override;
 
  protected:
   void advance(const std::vector<float>& action) override;
   void placeAtStart() override { placeAt(spec_.start); }
-  void placeAt(const Pose2& pose) override;
+  void placeAt(const core::Pose2& pose) override;
 
  private:
   std::unique_ptr<OdeWalls> walls_;
@@ -91,12 +91,12 @@ class MazeEnv : public WorldEnv {
   ~MazeEnv() override;
   int actionDim() const override { return 2; }
   double stepSeconds() const override { return 1.0 / spec_.maze.control_hz; }
-  Image renderState(const WorldState& state) override;
+  core::Image renderState(const core::WorldState& state) override;
 
  protected:
   void advance(const std::vector<float>& action) override;
   void placeAtStart() override { placeAt(spec_.start); }
-  void placeAt(const Pose2& pose) override;
+  void placeAt(const core::Pose2& pose) override;
 
  private:
   std::unique_ptr<OdeWalls> walls_;

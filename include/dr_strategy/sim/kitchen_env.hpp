@@ -40,12 +40,12 @@ class KitchenEnv : public WorldEnv {
 
   int actionDim() const override { return 7; }
   double stepSeconds() const override;
-  Image renderState(const WorldState& state) override;
+  core::Image renderState(const core::WorldState& state) override;
   /// Throws InvalidInput unless `state` has one finite value per jointNames() entry.
-  void checkState(const WorldState& state) const override;
+  void checkState(const core::WorldState& state) const override;
   /// All objects match the goal (reference.md): thresholds on the same side, tolerances, kettle xy.
-  bool success(const Goal& goal, const WorldState& state) const override;
-  Observation step(const std::vector<float>& action) override;
+  bool success(const core::Goal& goal, const core::WorldState& state) const override;
+  core::Observation step(const std::vector<float>& action) override;
 
   /// The arm's URDF model (its xml() is the robot_description).
   const UrdfModel& armModel() const { return arm_; }
@@ -56,7 +56,7 @@ class KitchenEnv : public WorldEnv {
   /// The arm base pose in the world.
   const Eigen::Isometry3d& armBase() const { return arm_base_; }
   /// The tcp pose in the world for a state.
-  Eigen::Isometry3d tcpPose(const WorldState& s) const;
+  Eigen::Isometry3d tcpPose(const core::WorldState& s) const;
   /// Name of every entry of WorldState::joints (free objects: "<name>.x" ... "<name>.qz").
   const std::vector<std::string>& jointNames() const { return joint_names_; }
   /// Index in WorldState::joints of the first value of object `name`; throws InvalidInput if unknown.
@@ -64,21 +64,21 @@ class KitchenEnv : public WorldEnv {
   /// Index in WorldState::joints of the first arm chain joint.
   int armOffset() const { return arm_offset_; }
   /// Per-link world poses of the arm for a state (link names from armModel()).
-  std::vector<Eigen::Isometry3d> armLinkPoses(const WorldState& s) const;
+  std::vector<Eigen::Isometry3d> armLinkPoses(const core::WorldState& s) const;
   /// Per-link world poses of the kitchen scene for a state (link names from sceneModel()).
-  std::vector<Eigen::Isometry3d> sceneLinkPoses(const WorldState& s) const;
+  std::vector<Eigen::Isometry3d> sceneLinkPoses(const core::WorldState& s) const;
   /// True if object `i` (kitchen.objects index) is "on" in `s` (threshold objects only).
-  bool objectOn(int i, const WorldState& s) const;
+  bool objectOn(int i, const core::WorldState& s) const;
 
  protected:
   void advance(const std::vector<float>& action) override;
   void placeAtStart() override;
 
  private:
-  WorldState readState() const;
-  UrdfModel::Values armValues(const WorldState& s) const;
-  UrdfModel::Values sceneValues(const WorldState& s) const;
-  void setPhysics(const WorldState& s);
+  core::WorldState readState() const;
+  UrdfModel::Values armValues(const core::WorldState& s) const;
+  UrdfModel::Values sceneValues(const core::WorldState& s) const;
+  void setPhysics(const core::WorldState& s);
 
   UrdfModel arm_, scene_;
   std::unique_ptr<ArmKinematics> kin_;
@@ -88,7 +88,7 @@ class KitchenEnv : public WorldEnv {
   std::vector<int> finger_joint_;                   // arm joint index per finger
   int arm_offset_ = 0, state_size_ = 0;
   std::vector<std::string> joint_names_;
-  WorldState start_;
+  core::WorldState start_;
   std::unique_ptr<UrdfPhysics> physics_;
   int arm_id_ = 0, scene_id_ = 0;
   std::unique_ptr<PrimitiveRenderer> view_;

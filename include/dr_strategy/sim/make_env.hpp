@@ -17,6 +17,6 @@ struct EnvOptions {
 std::string resolveWorldPath(const std::string& name_or_path);
 
 /// Loads the world and makes its Env (rooms, maze or kitchen by the file's `type`).
-std::unique_ptr<Env> makeEnv(const std::string& name_or_path, const EnvOptions& options = {});
+std::unique_ptr<core::Env> makeEnv(const std::string& name_or_path, const EnvOptions& options = {});
 
 }  // namespace drs::sim

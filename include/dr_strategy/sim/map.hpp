@@ -7,7 +7,7 @@ namespace drs::sim {
 
 /// A rendered map and the transform from world coordinates to its pixels.
 struct WorldMap {
-  Image image;
+  core::Image image;
   double x0 = 0, y0 = 0;  ///< world coordinates of the map's bottom-left corner
   double scale = 1;       ///< pixels per world unit
   /// Pixel column of world x.

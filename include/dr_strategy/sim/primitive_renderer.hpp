@@ -37,7 +37,7 @@ class PrimitiveRenderer {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   };
   /// Draws the items and returns the image (rgb8, top row first).
-  Image render(const std::vector<Item>& items);
+  core::Image render(const std::vector<Item>& items);
   int width() const;
   int height() const;
 

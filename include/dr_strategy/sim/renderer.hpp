@@ -41,15 +41,15 @@ class Renderer {
   /// [cx - half_w, cx + half_w] x [cy - half_h, cy + half_h].
   /// With `marker`, draws its arrow over the scene. With `up_yaw`, the view turns about its
   /// centre so that the world direction `up_yaw` (radians from +x) points up in the image.
-  Image topDown(double cx, double cy, double half_w, double half_h, const Marker* marker = nullptr,
+  core::Image topDown(double cx, double cy, double half_w, double half_h, const Marker* marker = nullptr,
                 std::optional<double> up_yaw = std::nullopt);
   /// Perspective view from (x, y, z) looking along `yaw` (horizontal), vertical fov in degrees.
-  Image firstPerson(double x, double y, double z, double yaw, double fov_deg);
+  core::Image firstPerson(double x, double y, double z, double yaw, double fov_deg);
   int width() const;
   int height() const;
 
  private:
-  Image readImage();
+  core::Image readImage();
   std::unique_ptr<GlContext> ctx_;
   int width_, height_, supersample_;
   unsigned top_list_ = 0, persp_list_ = 0, texture_ = 0;

@@ -160,12 +160,12 @@ struct WorldSpec {
   std::string name;
   std::string file;  ///< where it was loaded from
   WorldType type = WorldType::Rooms;
-  Pose2 start;
+  core::Pose2 start;
   int episode_length = 1000;
   int goal_step_limit = 1000;
   int goal_trials = 3;
   int supersample = 2;  ///< rooms and mazes render k x k samples per pixel (1 = none)
-  std::vector<Goal> goals;
+  std::vector<core::Goal> goals;
   SuccessRule success;
   RoomsSpec rooms;  ///< valid if type == Rooms
   MazeSpec maze;    ///< valid if type == Maze
