@@ -39,6 +39,7 @@ agent:
     layers: 4
     units: 400
     min_std: 0.1
+    dist: clipped        # or truncated: the Normal truncated to (-1, 1), DreamerV2's and the official code's
     entropy: 1.0e-4
     mean_bound: 0.0      # > 0: penalise pre-tanh action means beyond it (0: off, the paper)
     value_grad: true     # false: actor gradients through the rewards only, not the critic values

@@ -130,7 +130,7 @@ torch::Tensor Achiever::replayCloningLoss(const ImagineBatch& b, learn::WorldMod
   auto goal = deterGoals() ? b.flat.deter.index_select(0, goal_rows) : goalEmbeddings(b, model, goal_rows);
   auto action = actions.index_select(0, rows + 1);  // action t + 1 is taken in state t
   auto [mu, std] = ac_.actor->rawDist(torch::cat({feat, goal.detach()}, -1));
-  return -learn::ActorImpl::logProb(torch::tanh(mu), std, action).mean();
+  return -ac_.actor->logProb(torch::tanh(mu), std, action).mean();
 }
 
 double Achiever::learnTemporalDistance(const torch::Tensor& embed, std::mt19937_64& rng) {

@@ -112,6 +112,7 @@ struct Agent::Impl {
     s.layers = cfg.ac.layers;
     s.units = cfg.ac.units;
     s.min_std = cfg.ac.min_std;
+    s.dist = cfg.ac.dist;
     s.entropy = cfg.ac.entropy;
     s.mean_bound = cfg.ac.mean_bound;
     s.value_grad = cfg.ac.value_grad;

@@ -85,6 +85,7 @@ void fields(V& v, ActorCriticConfig& c) {
   v.pos("layers", c.layers);
   v.pos("units", c.units);
   v.num("min_std", c.min_std, 1e-4, 1);
+  v.choice("dist", c.dist, {"clipped", "truncated"});
   v.num("entropy", c.entropy, 0, 10);
   v.num("mean_bound", c.mean_bound, 0, 100);
   v.any("value_grad", c.value_grad);

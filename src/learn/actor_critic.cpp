@@ -7,7 +7,9 @@
 
 namespace drs::learn {
 
-ActorImpl::ActorImpl(const ActorCriticSpec& s) : min_std_(s.min_std) {
+ActorImpl::ActorImpl(const ActorCriticSpec& s) : min_std_(s.min_std), truncated_(s.dist == "truncated") {
+  if (s.dist != "clipped" && s.dist != "truncated")
+    throw std::invalid_argument("actor distribution '" + s.dist + "': clipped or truncated");
   net_ = register_module("net", Mlp(s.input, 2 * s.action_dim, s.layers, s.units));
 }
 
@@ -29,6 +31,7 @@ torch::Tensor ActorImpl::act(const torch::Tensor& input, bool sample, ActorRecor
   }
   auto mean = torch::tanh(mu);
   if (!sample) return mean;
+  if (truncated_) return truncatedSample(mean, std);
   // A Normal clipped to the action range. The clip's own gradient (zero outside the range) is
   // the exact reparameterised gradient of this distribution, point masses at +-1 included.
   // A straight-through clip instead hides from the std what saturated samples cost, and the std
@@ -40,10 +43,24 @@ torch::Tensor ActorCritic::act(const torch::Tensor& input, ActorRecord& record) 
   return actor->act(input, true, &record);
 }
 
-torch::Tensor ActorImpl::logProb(const torch::Tensor& mean, const torch::Tensor& std, const torch::Tensor& action) {
+torch::Tensor ActorImpl::truncatedSample(const torch::Tensor& mean, const torch::Tensor& std) {
+  // The mean is inside (-1, 1), so the interval's CDF range always holds 0.5: no far-tail loss.
+  auto lo = torch::special::ndtr((-1.0 - mean) / std), hi = torch::special::ndtr((1.0 - mean) / std);
+  auto p = (lo + uniformLike(mean) * (hi - lo)).clamp(1e-6, 1.0 - 1e-6);
+  auto x = mean + std * torch::special::ndtri(p);
+  // Rounding can put a draw on a bound: keep it inside, with the draw's own gradient (DreamerV2).
+  auto inside = x.clamp(-1.0 + 1e-6, 1.0 - 1e-6);
+  return x + (inside - x).detach();
+}
+
+torch::Tensor ActorImpl::logProb(const torch::Tensor& mean, const torch::Tensor& std, const torch::Tensor& action) const {
   constexpr double kHalfLog2Pi = 0.91893853320467274;
   auto z = (action - mean) / std;
   auto inside = -0.5 * z.pow(2) - torch::log(std) - kHalfLog2Pi;
+  if (truncated_) {
+    auto mass = torch::special::ndtr((1.0 - mean) / std) - torch::special::ndtr((-1.0 - mean) / std);
+    return (inside - torch::log(mass.clamp_min(1e-12))).sum(-1);
+  }
   auto upper = torch::special::log_ndtr((mean - 1.0) / std);   // P(sample >= 1)
   auto lower = torch::special::log_ndtr((-1.0 - mean) / std);  // P(sample <= -1)
   auto lp = torch::where(action >= 1.0, upper, torch::where(action <= -1.0, lower, inside));
@@ -109,7 +126,7 @@ std::map<std::string, double> ActorCritic::update(const torch::Tensor& input, co
     if (!action.defined()) throw std::invalid_argument(name_ + ": REINFORCE needs the imagined actions");
     // The baseline is the slow critic's value of the state the action was taken in.
     auto advantage = (ret - value.slice(0, 0, h)).detach();
-    auto logp = ActorImpl::logProb(torch::tanh(mu), std, action.slice(0, 1, h + 1).detach());
+    auto logp = actor->logProb(torch::tanh(mu), std, action.slice(0, 1, h + 1).detach());
     objective = (1 - mix) * ret + mix * logp * advantage;
   }
   auto actor_loss = -(weight * objective).mean() - spec_.entropy * (weight * entropy).mean();

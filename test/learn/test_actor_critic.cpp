@@ -1,4 +1,4 @@
-// Unit tests of src/learn/actor_critic.cpp: lambda returns, the clipped Normal, learning a toy task.
+// Unit tests of src/learn/actor_critic.cpp: lambda returns, both action distributions, a toy task.
 #include <gtest/gtest.h>
 
 #include <torch/torch.h>
@@ -41,29 +41,34 @@ torch::Tensor toyTaskReward(const torch::Tensor& s, const torch::Tensor& next) {
 }
 }  // namespace
 
-TEST(ActorCritic, LearnsAToyTaskInImagination) {
-  torch::manual_seed(0);
-  ActorCritic ac("toy", toyTaskSpec(), torch::kCPU);
-  auto rollout = [&](bool sample) {
-    auto s = torch::randn({256, 2}) * 0.5;
-    auto next = s + ac.act(s, sample);
-    return std::make_pair(torch::stack({s, next}, 0), toyTaskReward(s, next));
-  };
-  double before = 0, after = 0;
-  {
-    torch::NoGradGuard ng;
-    before = rollout(false).second.mean().item<double>();
+TEST(ActorCritic, LearnsAToyTaskInImaginationWithEitherDistribution) {
+  for (const char* dist : {"clipped", "truncated"}) {
+    SCOPED_TRACE(dist);
+    torch::manual_seed(0);
+    ActorCriticSpec spec = toyTaskSpec();
+    spec.dist = dist;
+    ActorCritic ac("toy", spec, torch::kCPU);
+    auto rollout = [&](bool sample) {
+      auto s = torch::randn({256, 2}) * 0.5;
+      auto next = s + ac.act(s, sample);
+      return std::make_pair(torch::stack({s, next}, 0), toyTaskReward(s, next));
+    };
+    double before = 0, after = 0;
+    {
+      torch::NoGradGuard ng;
+      before = rollout(false).second.mean().item<double>();
+    }
+    for (int i = 0; i < 300; ++i) {
+      auto [input, reward] = rollout(true);
+      ac.update(input, reward);
+    }
+    {
+      torch::NoGradGuard ng;
+      after = rollout(false).second.mean().item<double>();
+    }
+    EXPECT_GT(after, before + 0.1) << "before " << before << " after " << after;
+    EXPECT_GT(after, -0.05) << "the policy should nearly solve the toy task";
   }
-  for (int i = 0; i < 300; ++i) {
-    auto [input, reward] = rollout(true);
-    ac.update(input, reward);
-  }
-  {
-    torch::NoGradGuard ng;
-    after = rollout(false).second.mean().item<double>();
-  }
-  EXPECT_GT(after, before + 0.1) << "before " << before << " after " << after;
-  EXPECT_GT(after, -0.05) << "the policy should nearly solve the toy task";
 }
 
 TEST(ActorCritic, ReinforceLearnsTheToyTaskWithoutGradientsThroughTheDynamics) {
@@ -107,7 +112,8 @@ TEST(ActorCritic, LogProbIsTheClippedNormalsDensityAndTailMass) {
   auto mean = torch::tensor({0.5, 0.5, 0.5, -0.2});
   auto std = torch::tensor({0.3, 0.3, 0.3, 0.4});
   auto action = torch::tensor({0.2, 1.0, -1.0, 0.1});
-  auto lp = Actor::ContainedType::logProb(mean.unsqueeze(-1), std.unsqueeze(-1), action.unsqueeze(-1));
+  Actor clipped([] { ActorCriticSpec s; s.input = 1; s.action_dim = 1; return s; }());
+  auto lp = clipped->logProb(mean.unsqueeze(-1), std.unsqueeze(-1), action.unsqueeze(-1));
   auto normalLogDensity = [](double x, double m, double s) {
     return -0.5 * std::pow((x - m) / s, 2) - std::log(s * std::sqrt(2 * M_PI));
   };
@@ -116,6 +122,33 @@ TEST(ActorCritic, LogProbIsTheClippedNormalsDensityAndTailMass) {
   EXPECT_NEAR(lp[1].item<double>(), tail((1.0 - 0.5) / 0.3), 1e-5);
   EXPECT_NEAR(lp[2].item<double>(), tail((0.5 + 1.0) / 0.3), 1e-4);
   EXPECT_NEAR(lp[3].item<double>(), normalLogDensity(0.1, -0.2, 0.4), 1e-5);
+}
+
+TEST(ActorCritic, TruncatedDrawsStayInsideHaveTheTruncatedMeanAndAllCarryGradient) {
+  // DreamerV2's truncated Normal near a bound: every draw inside (-1, 1), their mean the
+  // truncated Normal's, and each draw's gradient with respect to the mean positive (a clipped
+  // Normal's draws beyond the bound, 37% here, would carry none).
+  torch::manual_seed(3);
+  const double m = 0.9, sd = 0.3;
+  auto mean = torch::full({20000, 1}, m).requires_grad_(true);
+  auto std = torch::full({20000, 1}, sd);
+  auto x = ActorImpl::truncatedSample(mean, std);
+  EXPECT_LT(x.max().item<double>(), 1.0);
+  EXPECT_GT(x.min().item<double>(), -1.0);
+  auto pdf = [](double z) { return std::exp(-0.5 * z * z) / std::sqrt(2 * M_PI); };
+  auto cdf = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
+  const double a = (-1 - m) / sd, b = (1 - m) / sd;
+  const double truncated_mean = m + sd * (pdf(a) - pdf(b)) / (cdf(b) - cdf(a));
+  EXPECT_NEAR(x.mean().item<double>(), truncated_mean, 0.005);
+  x.sum().backward();
+  EXPECT_GT(mean.grad().min().item<double>(), 0.0);
+  // Its density integrates to one over (-1, 1).
+  Actor truncated([] { ActorCriticSpec s; s.input = 1; s.action_dim = 1; s.dist = "truncated"; return s; }());
+  auto grid = torch::linspace(-1 + 1e-4, 1 - 1e-4, 20001).unsqueeze(-1);
+  auto density = truncated->logProb(torch::full_like(grid, m), torch::full_like(grid, sd), grid).exp();
+  EXPECT_NEAR(density.mean().item<double>() * 2.0, 1.0, 1e-3);
+  EXPECT_THROW(Actor([] { ActorCriticSpec s; s.input = 1; s.action_dim = 1; s.dist = "beta"; return s; }()),
+               std::invalid_argument);
 }
 
 namespace {

@@ -12,7 +12,8 @@ namespace drs::agent {
 struct ActorCriticConfig {
   int layers = 4;             ///< hidden layers of actor and critic
   int units = 400;            ///< units per hidden layer
-  double min_std = 0.1;       ///< truncated-normal minimum std
+  double min_std = 0.1;       ///< the action distribution's minimum std
+  std::string dist = "clipped";  ///< clipped | truncated Normal actions (learn::ActorCriticSpec::dist)
   double entropy = 1e-4;      ///< actor entropy bonus
   double mean_bound = 0;      ///< > 0: penalise pre-tanh means beyond it (learn::ActorCriticSpec)
   bool value_grad = true;     ///< actor gradient through the critic's values too (learn::ActorCriticSpec)

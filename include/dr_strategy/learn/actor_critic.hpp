@@ -1,7 +1,7 @@
 #pragma once
 // Actor-critic learned in imagination (DreamerV2 style), shared by the highway, explorer and
-// achiever policies. Continuous actions: truncated-normal actor (clipped sample with
-// the clip's own gradient), gradients of the lambda-return through the dynamics.
+// achiever policies. Continuous actions: a Normal clipped to [-1, 1] (the clip's own gradient)
+// or DreamerV2's truncated Normal (spec.dist), gradients of the lambda-return through the dynamics.
 //
 // Shapes: H = horizon, N = imagined trajectories, I = policy input size (feature ++ condition),
 // A = action dimension.
@@ -25,6 +25,11 @@ struct ActorCriticSpec {
   int layers = 4, units = 400;
   double min_std = 0.1;
   double entropy = 1e-4;  ///< entropy bonus weight
+  /// The action distribution around tanh(mu): "clipped", a Normal whose sample is clipped to
+  /// [-1, 1] (point masses at the bounds; a clipped sample carries no gradient), or "truncated",
+  /// the Normal truncated to (-1, 1) as DreamerV2 and the official code (every sample inside,
+  /// drawn by the inverse CDF, so its gradient is the exact reparameterised one).
+  std::string dist = "clipped";
   /// If > 0: the actor loss adds (|mu| - mean_bound)^2 where the pre-tanh mean mu is beyond it.
   /// Without it a mean can run into tanh's flat tail, where no gradient brings it back (0: off).
   double mean_bound = 0;
@@ -48,7 +53,7 @@ struct ActorRecord {
   std::vector<torch::Tensor> mu, std;  ///< one [N, A] each per step, in rollout order
 };
 
-/// Truncated-normal policy: mean = tanh(mu), std = 2 sigmoid(s / 2) + min_std.
+/// Policy: mean = tanh(mu), std = 2 sigmoid(s / 2) + min_std, a clipped or truncated Normal.
 class ActorImpl : public torch::nn::Module {
  public:
   ActorImpl(const ActorCriticSpec& s);
@@ -56,15 +61,20 @@ class ActorImpl : public torch::nn::Module {
   std::pair<torch::Tensor, torch::Tensor> dist(const torch::Tensor& input);
   /// {mu, std}: the mean before the tanh.
   std::pair<torch::Tensor, torch::Tensor> rawDist(const torch::Tensor& input);
-  /// A reparameterised sample clipped to [-1, 1] (the clip's gradient, exact for a clipped Normal), or the mean.
-  /// With `record`, appends the raw distribution {mu, std} at `input` to it.
+  /// A reparameterised sample of the distribution, or the mean. With `record`, appends the raw
+  /// distribution {mu, std} at `input` to it.
   torch::Tensor act(const torch::Tensor& input, bool sample, ActorRecord* record = nullptr);
-  /// Log-likelihood of actions under the clipped Normal of act(): a density inside (-1, 1), the
-  /// mass of the clipped tail at +-1. mean, std, action [N..., A] -> [N...] (summed over A).
-  static torch::Tensor logProb(const torch::Tensor& mean, const torch::Tensor& std, const torch::Tensor& action);
+  /// Log-likelihood of actions under act()'s distribution. Clipped: a density inside (-1, 1),
+  /// the mass of the clipped tail at +-1; truncated: the Normal's density over the mass inside
+  /// (-1, 1). mean, std, action [N..., A] -> [N...] (summed over A).
+  torch::Tensor logProb(const torch::Tensor& mean, const torch::Tensor& std, const torch::Tensor& action) const;
+  /// A draw of the Normal(mean, std) truncated to (-1, 1) by the inverse CDF, differentiable in
+  /// mean and std.
+  static torch::Tensor truncatedSample(const torch::Tensor& mean, const torch::Tensor& std);
  private:
   Mlp net_{nullptr};
   double min_std_;
+  bool truncated_;
 };
 TORCH_MODULE(Actor);
 
