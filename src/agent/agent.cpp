@@ -4,7 +4,6 @@
 #include <chrono>
 #include <future>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <numeric>
 #include <ostream>
@@ -92,7 +91,7 @@ struct Agent::Impl {
   torch::Tensor recent_goals;  // [M, C] goal inputs of the last batch's states (lexa_explore)
   RouteGraph routes;           // agent.route.mode graph: built by buildRoutes()
   int goal_node = -1;          // the goal's node of `routes`
-  std::vector<std::uint8_t> last_obs;  // agent.strategy.unstick: the previous camera image,
+  core::Image last_obs;                // agent.strategy.unstick: the previous camera image,
   int still_steps = 0;                 // the steps in a row it did not change,
   int recover_left = 0;                // the recovery's steps left
   torch::Tensor recover_action;        // and its held random action [1, A]
@@ -391,15 +390,10 @@ struct Agent::Impl {
   }
 
   // agent.strategy.unstick: after `unstick` steps in a row whose image equals the one before
-  // (mean absolute difference below one grey level), one uniform random action for unstick_steps.
+  // (core::sameImage), one uniform random action for unstick_steps.
   torch::Tensor unstick(const core::Image& obs, bool is_first, const torch::Tensor& action) {
-    bool same = !is_first && obs.data.size() == last_obs.size();
-    if (same) {
-      std::uint64_t diff = 0;
-      for (std::size_t i = 0; i < last_obs.size(); ++i) diff += std::abs(int(obs.data[i]) - int(last_obs[i]));
-      same = diff < last_obs.size();
-    }
-    last_obs = obs.data;
+    const bool same = !is_first && core::sameImage(obs, last_obs);
+    last_obs = obs;
     still_steps = same ? still_steps + 1 : 0;
     if (is_first) recover_left = 0;
     if (recover_left == 0 && still_steps >= cfg.strategy.unstick) {

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -16,6 +17,7 @@
 #include "dr_strategy/agent/run_dir.hpp"
 #include "dr_strategy/core/curves.hpp"
 #include "dr_strategy/core/error.hpp"
+#include "dr_strategy/core/image.hpp"
 #include "dr_strategy/core/progress.hpp"
 #include "dr_strategy/core/replay.hpp"
 
@@ -50,6 +52,25 @@ void recordEval(const std::string& run, std::uint64_t frames, double wall_s, con
   drawRunCurves(run, out);
 }
 
+
+// The share of the last 1,000 acting steps whose image did not change (core::sameImage): a policy
+// pinned to a wall shows here long before it shows in the returns.
+class StillShare {
+ public:
+  void add(bool still) {
+    window_.push_back(still);
+    count_ += still;
+    if (window_.size() > 1000) {
+      count_ -= window_.front();
+      window_.pop_front();
+    }
+  }
+  double share() const { return window_.empty() ? 0.0 : static_cast<double>(count_) / window_.size(); }
+
+ private:
+  std::deque<bool> window_;
+  std::size_t count_ = 0;
+};
 }  // namespace
 
 Metrics replayFidelity(Agent& agent, const core::ReplayBuffer& replay) {
@@ -135,6 +156,7 @@ int trainOnEnv(const TrainOptions& o, core::Env& env_ref, std::ostream& out, con
   std::uint64_t next_routes = 0;
   std::uint64_t next_eval = cfg.train.eval_every > 0 ? st.frames + cfg.train.eval_every : ~0ull;
   HighwayArrivals highway;
+  StillShare still;
   // Where the landmarks lie (mean pose of the states nearest each), kept beside the checkpoint
   // for displays (the serving node's rviz view); continued on resume.
   const std::string places_path = RunDir::landmarkPosesPath(o.out);
@@ -160,15 +182,20 @@ int trainOnEnv(const TrainOptions& o, core::Env& env_ref, std::ostream& out, con
     if (hooks.on_episode_start && (session_start || obs.is_first)) hooks.on_episode_start(agent);
     session_start = false;
     const bool acting = st.frames >= static_cast<std::uint64_t>(cfg.train.seed_frames);
+    core::Image before;
     if (acting) {
       action = agent.act(obs.image, obs.is_first, true, obs.state.pose.yaw);
       highway.observe(agent.info());
+      before = obs.image;
     } else if (obs.is_first || st.frames % cfg.train.seed_repeat == 0) {  // held for seed_repeat steps
       for (auto& a : action) a = uni(rng);
     }
     obs = env->step(action);
     ++st.frames;
-    if (acting) places.add(agent.currentLandmark(), obs.state.pose);
+    if (acting) {
+      places.add(agent.currentLandmark(), obs.state.pose);
+      still.add(!obs.is_first && core::sameImage(obs.image, before));
+    }
     const std::vector<float>& stored = obs.is_first ? zeros : action;
     if (kept) kept->add(obs.image, stored, obs.is_first, obs.is_last, core::stateVector(obs.state));
     const bool updated = kept && acting && st.frames % cfg.train.train_every == 0;
@@ -185,21 +212,22 @@ int trainOnEnv(const TrainOptions& o, core::Env& env_ref, std::ostream& out, con
     if (!o.learn && st.frames % 100 == 0)
       progress.update(st.frames, "acting, model of " + std::to_string(agent.updates()) + " updates | arrive " +
                                      std::to_string(highway.arrivals) + "/" + std::to_string(highway.picks) +
-                                     " phase " + (acting ? core::phaseName(agent.info().phase) : "seed (random)"));
+                                     " still " + std::to_string(std::lround(100 * still.share())) + "%" + " phase " + (acting ? core::phaseName(agent.info().phase) : "seed (random)"));
     if (st.frames % 100 == 0 && !last.empty()) {
       std::ostringstream x;
       x << "upd " << agent.updates() << " wm " << fmt(last["wm/loss"]) << " img " << fmt(last["wm/image"])
         << " kl " << fmt(last["wm/kl"]) << " | hw ret " << fmt(last["highway/return"]) << " ex ret "
         << fmt(last["explorer/return"]) << " ach ret " << fmt(last["achiever/return"]) << " | lm "
         << static_cast<int>(last["landmarks/in_use"]) << " arrive " << highway.arrivals << "/" << highway.picks
-        << " phase " << core::phaseName(agent.info().phase);
+        << " still " << std::lround(100 * still.share()) << "% phase " << core::phaseName(agent.info().phase);
       progress.update(st.frames, x.str());
     }
     if (!last.empty() && agent.updates() % 50 == 0 && st.frames % cfg.train.train_every == 0) {
       metrics << "{\"frames\": " << st.frames << ", \"updates\": " << agent.updates() << ", \"wall_s\": "
               << std::lround(wallSeconds());
       for (const auto& [k, v] : last) metrics << ", \"" << k << "\": " << (std::isfinite(v) ? v : -1e30);
-      metrics << ", \"highway_arrivals\": " << highway.arrivals << ", \"highway_picks\": " << highway.picks << "}\n";
+      metrics << ", \"highway_arrivals\": " << highway.arrivals << ", \"highway_picks\": " << highway.picks
+              << ", \"acting_still\": " << still.share() << "}\n";
       metrics.flush();
     }
     if (kept && st.frames >= next_fidelity && acting) {

@@ -93,6 +93,13 @@ double meanSquaredError(const Image& a, const Image& b) {
   return a.data.empty() ? 0.0 : s / a.data.size();
 }
 
+bool sameImage(const Image& a, const Image& b) {
+  if (a.width != b.width || a.height != b.height || a.data.size() != b.data.size()) return false;
+  std::uint64_t diff = 0;
+  for (std::size_t i = 0; i < a.data.size(); ++i) diff += a.data[i] > b.data[i] ? a.data[i] - b.data[i] : b.data[i] - a.data[i];
+  return diff < a.data.size();
+}
+
 }  // namespace drs::core
 
 namespace drs::core {

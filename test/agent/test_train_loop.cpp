@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <unistd.h>
 
@@ -29,6 +30,13 @@ class EpisodicFake : public test::FakeEnv {
 
  private:
   int period_;
+};
+
+// FakeEnv whose motors do nothing: every step shows the same image.
+class StuckFake : public test::FakeEnv {
+ public:
+  StuckFake() : FakeEnv(16) {}
+  core::Observation step(const std::vector<float>& a) override { return FakeEnv::step(std::vector<float>(a.size(), 0.0f)); }
 };
 
 // A tiny-preset session over the fake world: `frames` frames into `out`, one thread, no final
@@ -182,4 +190,29 @@ TEST(Learner, SeedFramesHoldEachRandomActionForSeedRepeatSteps) {
       EXPECT_NE(fresh[i].action, fresh[i - 1].action) << "frame " << fresh[i].frames;
     }
   }
+}
+
+// drs train reports the share of recent acting steps whose image did not change: all of them
+// where the motors do nothing, fewer where the point moves.
+TEST(Learner, ReportsTheShareOfActingStepsThatDidNotMove) {
+  auto lastStill = [](core::Env& env, const fs::path& dir) {
+    fs::remove_all(dir);
+    std::ostringstream log;
+    EXPECT_EQ(trainOnEnv(tinySession(dir, 115, {"agent.train.seed_frames=60", "agent.train.train_every=1"}), env, log), 0) << log.str();
+    std::ifstream m(dir / "metrics.jsonl");
+    std::string line, last;
+    while (std::getline(m, line))
+      if (line.find("acting_still") != std::string::npos) last = line;
+    fs::remove_all(dir);
+    const auto at = last.find("\"acting_still\": ");
+    EXPECT_NE(at, std::string::npos) << log.str();
+    return at == std::string::npos ? -1.0 : std::stod(last.substr(at + 16));
+  };
+  const fs::path dir = fs::temp_directory_path() / ("drs_test_still_" + std::to_string(::getpid()));
+  StuckFake stuck;
+  EpisodicFake moving(1000);
+  EXPECT_DOUBLE_EQ(lastStill(stuck, dir), 1.0);
+  const double moved = lastStill(moving, dir);
+  EXPECT_GE(moved, 0.0);
+  EXPECT_LT(moved, 1.0);
 }

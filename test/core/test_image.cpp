@@ -56,3 +56,16 @@ TEST(Image, ResizeAveragesAndTileLaysOut) {
   EXPECT_GT(core::meanSquaredError(img, core::Image(4, 4)), 0.0);
   EXPECT_THROW(core::meanSquaredError(img, core::Image(2, 2)), core::InvalidInput);
 }
+
+TEST(Image, SameImageToleratesLessThanOneGreyLevelOnAverage) {
+  core::Image a(4, 4), b(4, 4);  // 48 bytes
+  EXPECT_TRUE(core::sameImage(a, b));
+  for (int i = 0; i < 47; ++i) b.data[i] = 1;  // mean difference 47/48: below one grey level
+  EXPECT_TRUE(core::sameImage(a, b));
+  b.data[47] = 1;  // 48/48: one grey level
+  EXPECT_FALSE(core::sameImage(a, b));
+  core::Image c(4, 4);
+  c.at(2, 2)[0] = 255;  // one bright pixel changed: 255/48
+  EXPECT_FALSE(core::sameImage(a, c));
+  EXPECT_FALSE(core::sameImage(a, core::Image(2, 2)));
+}

@@ -19,6 +19,9 @@ Image upscaleNearest(const Image& img, int factor);
 Image tile(const std::vector<Image>& tiles, int cols, int gap = 2);
 /// Mean squared difference over all bytes scaled to [0, 1]; sizes must match.
 double meanSquaredError(const Image& a, const Image& b);
+/// True if `a` and `b` have one size and their mean absolute difference is below one grey level
+/// (the camera did not see anything change: a robot that did not move).
+bool sameImage(const Image& a, const Image& b);
 
 }  // namespace drs::core
 
