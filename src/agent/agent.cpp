@@ -398,9 +398,9 @@ struct Agent::Impl {
     if (is_first) recover_left = 0;
     if (recover_left == 0 && still_steps >= cfg.strategy.unstick) {
       std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-      recover_action = torch::empty({1, A});
-      for (int i = 0; i < A; ++i) recover_action[0][i] = u(rng);
-      recover_action = recover_action.to(device);
+      std::vector<float> a(A);
+      for (float& x : a) x = u(rng);
+      recover_action = torch::tensor(a).reshape({1, A}).to(device);
       recover_left = cfg.strategy.unstick_steps;
       still_steps = 0;
     }
