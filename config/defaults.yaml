@@ -9,6 +9,7 @@ seed: 0
 world_model:
   image_size: 64
   compass: false       # true: the odometry's heading beside the image (not the paper; docs/options.md)
+  compass_dropout: 0.0 # share of training sequences fed without their heading, as goal images are (docs/options.md)
   encoder: {depth: 48, kernels: [4, 4, 4, 4], frames: 1}   # 64 -> 31 -> 14 -> 6 -> 2: embed 2x2x384 = 1536; frames 2: each frame beside the one before (world-model experiment)
   decoder: {depth: 48, kernels: [5, 5, 6, 6], kind: conv_transpose, linear_start: false, channels: []}   # 1 -> 5 -> 13 -> 30 -> 64; linear_start: the first layer as one linear map (docs/options.md); channels: per layer but the last ([]: from depth)
   rssm: {deter: 200, hidden: 200, stoch: 32, classes: 32, update_bias: -1.0, discrete: true}   # discrete false: Gaussian latents (DreamerV1; docs/options.md)

@@ -51,6 +51,7 @@ void EvalReport::add(const std::string& name, const Pose2& goal, const TrialReco
     closest_sum_.push_back(0);
     steps_sum_.push_back(0);
     achiever_closest_sum_.push_back(0);
+    handover_sum_.push_back(0);
     handovers_.push_back(0);
   }
   GoalResult& g = goals_.back();
@@ -70,6 +71,7 @@ void EvalReport::add(const std::string& name, const Pose2& goal, const TrialReco
     double ach = std::numeric_limits<double>::infinity();
     for (size_t k = t.switch_step; k < t.states.size(); ++k) ach = std::min(ach, l1(t.states[k]));
     achiever_closest_sum_[i] += ach;
+    handover_sum_[i] += l1(t.states[t.switch_step]);
     handovers_[i]++;
   }
   if (t.success) {
@@ -81,6 +83,7 @@ void EvalReport::add(const std::string& name, const Pose2& goal, const TrialReco
   g.mean_closest = closest_sum_[i] / g.trials;
   g.mean_achiever_closest =
       handovers_[i] ? achiever_closest_sum_[i] / handovers_[i] : std::numeric_limits<double>::quiet_NaN();
+  g.mean_handover = handovers_[i] ? handover_sum_[i] / handovers_[i] : std::numeric_limits<double>::quiet_NaN();
   trials_.push_back(t);
 }
 
@@ -121,6 +124,7 @@ struct Totals {
   int trials = 0, successes = 0, highway_trials = 0, arrived = 0, arrived_successes = 0;
   std::vector<int> within = std::vector<int>(EvalReport::radii().size(), 0);
   double achiever_closest = 0;  // mean of the rows' means that are defined
+  double handover = 0;          // likewise
   int achiever_rows = 0;
 };
 Totals totals(const std::vector<GoalResult>& goals) {
@@ -134,10 +138,12 @@ Totals totals(const std::vector<GoalResult>& goals) {
     for (size_t r = 0; r < t.within.size(); ++r) t.within[r] += g.within[r];
     if (std::isfinite(g.mean_achiever_closest)) {
       t.achiever_closest += g.mean_achiever_closest;
+      t.handover += g.mean_handover;
       t.achiever_rows++;
     }
   }
   t.achiever_closest = t.achiever_rows ? t.achiever_closest / t.achiever_rows : std::nan("");
+  t.handover = t.achiever_rows ? t.handover / t.achiever_rows : std::nan("");
   return t;
 }
 }  // namespace
@@ -156,19 +162,23 @@ double EvalReport::highwayArrivalShare() const {
 
 std::string EvalReport::goalLine(size_t i) const {
   const GoalResult& g = goals_.at(i);
-  char line[200];
-  std::snprintf(line, sizeof line, "  %-16s %d/%d  mean steps %6.1f  closest %6.2f  achiever closest %6.2f  ",
-                g.name.c_str(), g.successes, g.trials, g.mean_steps, g.mean_closest, g.mean_achiever_closest);
+  char line[240];
+  std::snprintf(line, sizeof line,
+                "  %-16s %d/%d  mean steps %6.1f  closest %6.2f  handed over at %6.2f  achiever closest %6.2f  ",
+                g.name.c_str(), g.successes, g.trials, g.mean_steps, g.mean_closest, g.mean_handover,
+                g.mean_achiever_closest);
   return line + highwayText(g.highway_trials, g.arrived, g.arrived_successes) + "  within " +
          withinText(g.within, g.trials) + "\n";
 }
 
 std::string EvalReport::summaryLine() const {
   const Totals t = totals(goals_);
-  char line[200];
+  char line[240];
   std::snprintf(line, sizeof line,
-                "  success rate %.1f%% (%d/%d) from %s starts, mean closest approach %.2f, achiever closest %.2f, ",
-                100 * successRate(), t.successes, t.trials, starts_.c_str(), meanClosest(), t.achiever_closest);
+                "  success rate %.1f%% (%d/%d) from %s starts, mean closest approach %.2f, handed over at %.2f, "
+                "achiever closest %.2f, ",
+                100 * successRate(), t.successes, t.trials, starts_.c_str(), meanClosest(), t.handover,
+                t.achiever_closest);
   return line + highwayText(t.highway_trials, t.arrived, t.arrived_successes) + ", within " +
          withinText(t.within, t.trials) + "\n";
 }
@@ -184,6 +194,7 @@ std::string EvalReport::json() const {
   j["success_rate"] = successRate();
   j["mean_closest"] = meanClosest();
   j["achiever_closest"] = number(t.achiever_closest);
+  j["handover"] = number(t.handover);
   j["radii"] = radii();
   j["within"] = withinShares();
   j["highway"] = {{"trials", t.highway_trials}, {"arrived", t.arrived}, {"successes_after_arrival", t.arrived_successes}};
@@ -199,6 +210,7 @@ std::string EvalReport::json() const {
     x["successes_after_arrival"] = g.arrived_successes;
     x["mean_closest"] = g.mean_closest;
     x["achiever_closest"] = number(g.mean_achiever_closest);
+    x["handover"] = number(g.mean_handover);
     x["within"] = g.within;
     goals.push_back(x);
   }

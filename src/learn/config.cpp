@@ -148,11 +148,15 @@ void WorldModelConfig::validate(const std::string& where) const {
 
 WorldModelConfig parseWorldModel(const core::YamlField& f) {
   f.onlyKeys({"image_size", "action_dim", "encoder", "decoder", "rssm", "embed_head", "kl",
-               "loss_scales", "opt", "batch", "length", "compass"});
+               "loss_scales", "opt", "batch", "length", "compass", "compass_dropout"});
   WorldModelConfig c;
   c.image_size = core::positiveInt(f["image_size"]);
   if (f.has("action_dim")) c.action_dim = f["action_dim"].as<int>();
   if (f.has("compass")) c.compass = f["compass"].as<bool>();
+  if (f.has("compass_dropout")) {
+    c.compass_dropout = f["compass_dropout"].as<double>();
+    if (!(c.compass_dropout >= 0 && c.compass_dropout <= 1)) f["compass_dropout"].fail("expected a number in [0, 1]");
+  }
   {
     auto e = f["encoder"];
     e.onlyKeys({"depth", "kernels", "frames"});
@@ -243,6 +247,7 @@ YAML::Node toYaml(const WorldModelConfig& c) {
   n["image_size"] = c.image_size;
   n["action_dim"] = c.action_dim;
   n["compass"] = c.compass;
+  n["compass_dropout"] = c.compass_dropout;
   n["encoder"]["depth"] = c.encoder.depth;
   n["encoder"]["kernels"] = c.encoder.kernels;
   n["encoder"]["frames"] = c.encoder.frames;

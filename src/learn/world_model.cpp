@@ -120,7 +120,13 @@ WmLoss WorldModelImpl::loss(const WmInputs& in, const RssmState* start) {
   const int64_t B = in.image.size(0), T = in.image.size(1);
   auto target = preprocess(in.image);  // [B*T, 3, S, S]
   out.embed = encoder->forward(encoderInput(target, B, T, in.is_first)).view({B, T, -1});
-  out.obs = rssm->observe(postInput(out.embed, in.compass), in.action, in.is_first, start);
+  auto compass = in.compass;
+  if (compass.defined() && c_.compass_dropout > 0 && is_training()) {
+    // Whole sequences without a heading, as a goal image comes (the head still scores them).
+    auto keep = torch::rand({B, 1, 1}, compass.options()).ge(c_.compass_dropout).to(compass.dtype());
+    compass = compass * keep;
+  }
+  out.obs = rssm->observe(postInput(out.embed, compass), in.action, in.is_first, start);
   auto kl = RssmImpl::klLoss(out.obs.post, out.obs.prior, c_.kl, rssm->config().discrete);
   out.kl_loss = kl.loss;
   out.kl_value = kl.value.mean();

@@ -76,6 +76,8 @@ TEST(EvalReport, TheHighwaysArrivalIsSplitFromTheAchieversResultAfterTheHandOver
   EXPECT_EQ(g.arrived, 2);
   EXPECT_EQ(g.arrived_successes, 1);
   EXPECT_NEAR(g.mean_achiever_closest, (0 + 0.8) / 2, 1e-12);  // only the trials that handed over
+  EXPECT_NEAR(g.mean_handover, (2.0 + 1.9) / 2, 1e-12);         // the states at the hand-overs (x 1.0, 1.1)
+  EXPECT_NE(r.goalLine(0).find("handed over at   1.95"), std::string::npos) << r.goalLine(0);
   EXPECT_NE(r.goalLine(0).find("highway arrived 2/3 (success after arrival 1/2)"), std::string::npos)
       << r.goalLine(0);
   auto j = nlohmann::json::parse(r.json());
@@ -84,6 +86,8 @@ TEST(EvalReport, TheHighwaysArrivalIsSplitFromTheAchieversResultAfterTheHandOver
   EXPECT_EQ(j["highway"]["arrived"], 2);
   EXPECT_EQ(j["highway"]["successes_after_arrival"], 1);
   EXPECT_NEAR(j["achiever_closest"].get<double>(), 0.4, 1e-12);
+  EXPECT_NEAR(j["handover"].get<double>(), 1.95, 1e-12);
+  EXPECT_NEAR(j["goals"][0]["handover"].get<double>(), 1.95, 1e-12);
 }
 
 TEST(EvalReport, AchieverOnlyTrialsFromNearStartsHaveNoHighwayColumn) {
@@ -93,6 +97,7 @@ TEST(EvalReport, AchieverOnlyTrialsFromNearStartsHaveNoHighwayColumn) {
   r.add("a", core::Pose2{3, 0, 0}, t);
   EXPECT_EQ(r.goals()[0].highway_trials, 0);
   EXPECT_NEAR(r.goals()[0].mean_achiever_closest, 1.5, 1e-12);  // every state from step 0 on
+  EXPECT_NEAR(r.goals()[0].mean_handover, 3.0, 1e-12);          // the start
   EXPECT_NE(r.goalLine(0).find("achiever only"), std::string::npos) << r.goalLine(0);
   EXPECT_NE(r.summaryLine().find("from near:3 starts"), std::string::npos) << r.summaryLine();
   auto j = nlohmann::json::parse(r.json());
@@ -104,6 +109,7 @@ TEST(EvalReport, AchieverOnlyTrialsFromNearStartsHaveNoHighwayColumn) {
   none.add("a", core::Pose2{3, 0, 0}, n);
   EXPECT_TRUE(std::isnan(none.goals()[0].mean_achiever_closest));
   EXPECT_TRUE(nlohmann::json::parse(none.json())["goals"][0]["achiever_closest"].is_null());
+  EXPECT_TRUE(nlohmann::json::parse(none.json())["goals"][0]["handover"].is_null());
 }
 
 TEST(EvalReport, StartsParseWorldAndNearRadiiAndRefuseTheRest) {

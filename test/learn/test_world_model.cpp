@@ -443,6 +443,42 @@ TEST(WorldModel, CompassGoesIntoThePosteriorAndIsDecodedFromTheState) {
   EXPECT_LT(last, 0.5 * first) << "compass loss " << first << " -> " << last;
 }
 
+TEST(WorldModel, CompassDropoutFeedsWholeSequencesWithoutTheirHeadingInTrainingOnly) {
+  auto sprites = spriteReplay(300, 2);
+  std::mt19937_64 rng(0);
+  auto in = toInputs(sprites.sample(8, 6, rng), torch::kCPU);
+  auto yaw = torch::rand({8, 6}) * 6.28;
+  in.compass = torch::stack({yaw.cos(), yaw.sin()}, -1);
+  in.compass_known = torch::ones({8, 6});
+  // The first step's posterior logits depend only on the input: compare them with and without
+  // the heading, per sequence.
+  auto withoutHeading = [&](WorldModel& wm, double p) {
+    torch::NoGradGuard ng;
+    const auto l = wm->loss(in);
+    auto none = wm->rssm->observe(wm->postInput(l.embed, torch::Tensor()), in.action, in.is_first, nullptr, false).post;
+    auto d = (l.obs.post.logits.select(1, 0) - none.logits.select(1, 0)).abs().flatten(1).sum(-1);
+    EXPECT_GT(l.compass_loss.item<double>(), 0.0) << "p " << p;  // still scored
+    return d.lt(1e-6).sum().item<int64_t>();
+  };
+  for (double p : {0.0, 0.5, 1.0}) {
+    auto cfg = test::tinyConfig({"world_model.compass=true", "world_model.compass_dropout=" + std::to_string(p)});
+    torch::manual_seed(1);
+    WorldModel wm(cfg.world_model);
+    wm->train();
+    int64_t dropped = 0;
+    for (int i = 0; i < 10; ++i) dropped += withoutHeading(wm, p);
+    if (p == 0.0) EXPECT_EQ(dropped, 0);
+    if (p == 1.0) EXPECT_EQ(dropped, 80);
+    if (p == 0.5) {
+      EXPECT_GT(dropped, 20);
+      EXPECT_LT(dropped, 60);
+    }
+    wm->eval();  // outside training every heading goes in
+    EXPECT_EQ(withoutHeading(wm, p), 0) << "p " << p;
+  }
+  EXPECT_THROW(test::tinyConfig({"world_model.compass_dropout=1.5"}), core::ConfigError);
+}
+
 TEST(WorldModel, NonFiniteUpdateIsSkippedAndCounted) {
   auto cfg = test::tinyConfig();
   WorldModelTrainer tr(cfg);

@@ -43,6 +43,10 @@ struct GoalResult {
   /// Closest L1 approach from the achiever's hand-over on, mean over the trials that handed over
   /// (NaN if none did): the achiever's own result, apart from the highway's.
   double mean_achiever_closest = 0;
+  /// L1 distance to the goal at the hand-over (the state the achiever started from), mean over
+  /// the same trials (NaN if none): where the highway delivered the agent, by ground truth,
+  /// whatever the agent believed about its arrival. Near starts: the start's distance.
+  double mean_handover = 0;
   /// Trials whose closest L1 approach came below each of EvalReport::radii(); a looser view
   /// beside the world's rule, never the success rate.
   std::vector<int> within;
@@ -84,7 +88,7 @@ class EvalReport {
   /// The printed summary line (ends in a newline).
   std::string summaryLine() const;
   /// eval.json: world, starts, success_rate, mean_closest, radii, within, highway (trials,
-  /// arrived, successes after arrival), achiever_closest, goals.
+  /// arrived, successes after arrival), achiever_closest, handover, goals.
   std::string json() const;
   /// Writes json() to `path` atomically.
   void writeJson(const std::string& path) const;
@@ -99,6 +103,7 @@ class EvalReport {
   std::vector<TrialRecord> trials_;
   std::vector<double> closest_sum_, steps_sum_;  // per row
   std::vector<double> achiever_closest_sum_;     // per row
+  std::vector<double> handover_sum_;             // per row
   std::vector<int> handovers_;                   // per row
 };
 

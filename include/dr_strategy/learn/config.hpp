@@ -121,6 +121,10 @@ struct WorldModelConfig {
   /// robot's odometry always has it. Steps without a known yaw (NaN) go in as zeros, unscored.
   bool compass = false;
   double compass_scale = 10.0;  ///< the compass head's loss scale (if compass; at 1 the image loss drowns it)
+  /// Share of training sequences whose compass goes into the posterior as zeros (unknown) for
+  /// the whole sequence (0: none). A goal image comes without a heading: this teaches the
+  /// posterior that case, which it otherwise never sees. The head is still scored on them.
+  double compass_dropout = 0.0;
   OptimConfig opt;                  ///< model optimizer
   int batch = 50;                   ///< sequences per batch
   int length = 50;                  ///< steps per sequence
