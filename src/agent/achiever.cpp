@@ -174,7 +174,9 @@ torch::Tensor Achiever::gradientPlan(learn::RssmImpl& rssm, const RssmState& now
   const int N = std::max(1, cfg_.plan_candidates / 4), H = cfg_.goal_offset, iters = 8;
   const std::int64_t A = rssm.actionDim();
   torch::AutoGradMode grad_on(true);
-  auto u = (0.5 * learn::normalLike(torch::zeros({N, H, A}, goal_deter.options()))).requires_grad_(true);
+  auto u0 = 0.5 * learn::normalLike(torch::zeros({N, H, A}, goal_deter.options()));
+  if (auto w = warmStart(); w.defined()) u0 = u0 + torch::atanh(w.clamp(-0.995, 0.995)).unsqueeze(0);
+  auto u = u0.requires_grad_(true);
   torch::optim::Adam opt({u}, torch::optim::AdamOptions(0.3));
   torch::Tensor cost;
   for (int i = 0; i <= iters; ++i) {
@@ -187,7 +189,14 @@ torch::Tensor Achiever::gradientPlan(learn::RssmImpl& rssm, const RssmState& now
   }
   torch::NoGradGuard ng;
   const auto best = cost.argmin().item<std::int64_t>();
-  return torch::tanh(u[best].slice(0, 0, 1));
+  auto plan = torch::tanh(u[best]).detach();
+  if (cfg_.plan_warm) warm_ = plan;
+  return plan.slice(0, 0, 1);
+}
+
+torch::Tensor Achiever::warmStart() const {
+  if (!cfg_.plan_warm || !warm_.defined()) return {};
+  return torch::cat({warm_.slice(0, 1), warm_.slice(0, -1)}, 0);
 }
 
 torch::Tensor Achiever::cemPlan(learn::RssmImpl& rssm, const RssmState& now, const torch::Tensor& goal_deter) {
@@ -195,6 +204,7 @@ torch::Tensor Achiever::cemPlan(learn::RssmImpl& rssm, const RssmState& now, con
   const std::int64_t A = rssm.actionDim();
   auto opts = goal_deter.options();
   auto mean = torch::zeros({H, A}, opts), std = torch::ones({H, A}, opts);
+  if (auto w = warmStart(); w.defined()) mean = w;
   for (int r = 0; r < rounds; ++r) {
     auto acts = (mean + std * learn::normalLike(torch::zeros({N, H, A}, opts))).clamp(-1.0, 1.0);
     auto cost = planCost(rssm, now, acts, goal_deter);
@@ -203,6 +213,7 @@ torch::Tensor Achiever::cemPlan(learn::RssmImpl& rssm, const RssmState& now, con
     mean = e.mean(0);
     std = e.std(0, /*unbiased=*/false) + 0.05;
   }
+  if (cfg_.plan_warm) warm_ = mean;
   return mean.slice(0, 0, 1);
 }
 

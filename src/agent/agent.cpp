@@ -412,6 +412,7 @@ struct Agent::Impl {
 
   void beginGoal(const core::Image& goal, bool achiever_only) {
     torch::NoGradGuard ng;
+    achiever->forgetPlan();
     goal_embed = encodeImage(goal);
     lm_deters = landmarks->landmarkDeters();
     // G-landmark: feed the goal image for a few zero-action steps, encode the posterior deter.
@@ -541,7 +542,10 @@ void Agent::loadWorldModel(const std::string& path) { impl_->loadWorldModel(path
 void Agent::traceNextUpdate(const std::string& path) { impl_->trace_path = path; }
 std::int64_t Agent::updates() const { return impl_->updates; }
 
-void Agent::beginExplore() { impl_->strategy.beginExplore(); }
+void Agent::beginExplore() {
+  impl_->achiever->forgetPlan();
+  impl_->strategy.beginExplore();
+}
 
 void Agent::beginGoal(const core::Image& goal, bool achiever_only) { impl_->beginGoal(goal, achiever_only); }
 void Agent::buildRoutes(const core::ReplayBuffer& replay, std::ostream& out) { impl_->buildRoutes(replay, out); }

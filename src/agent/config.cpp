@@ -150,6 +150,7 @@ void fields(V& v, AchieverConfig& c) {
   v.num("replay_bc", c.replay_bc, 0, 1e6);
   v.choice("planner", c.planner, {"policy", "cem", "gradient"});
   v.pos("plan_candidates", c.plan_candidates);
+  v.any("plan_warm", c.plan_warm);
   v.any("imagine_sample", c.imagine_sample);
   v.section("td_opt", c.td_opt);
 }

@@ -644,6 +644,37 @@ TEST(Agent, ThePlannersActTowardsTheGoalTheyWereGiven) {
   }
 }
 
+// achiever.plan_warm: each search starts from the last plan, shifted one step; a new goal
+// forgets it. Off, the second step's search is the same as if it were the first.
+TEST(Agent, WarmPlansCarryTheLastPlanToTheNextStepUntilANewGoal) {
+  for (const std::string planner : {"cem", "gradient"}) {
+    SCOPED_TRACE(planner);
+    auto secondActs = [&](bool warm) {
+      auto [run, cfg] = tiny({"agent.achiever.planner=" + planner, "agent.achiever.plan_candidates=16",
+                              std::string("agent.achiever.plan_warm=") + (warm ? "true" : "false")});
+      Agent a(run, cfg);
+      auto replay = syntheticReplay(run.world_model.image_size, 400, 1);
+      a.update(replay);
+      const int S = run.world_model.image_size;
+      core::Image obs(S, S), goal(S, S);
+      for (auto& v : goal.data) v = 250;
+      std::vector<std::vector<float>> out;
+      for (int trial = 0; trial < 2; ++trial) {
+        a.beginGoal(goal, /*achiever_only=*/true);
+        torch::manual_seed(7);
+        a.act(obs, true, false);
+        torch::manual_seed(8);
+        out.push_back(a.act(obs, false, false));
+      }
+      return out;
+    };
+    const auto cold = secondActs(false), warm = secondActs(true);
+    EXPECT_NE(cold[0], warm[0]);   // the second step started from the first step's plan
+    EXPECT_EQ(warm[0], warm[1]);   // a new goal forgot it: the same seeds, the same acts
+    EXPECT_EQ(cold[0], cold[1]);
+  }
+}
+
 TEST(Agent, OverARouteGraphGoalsNeedTheGraphWhichLeavesLearningAsItWas) {
   const std::vector<std::string> graph = {"agent.route.mode=graph", "agent.route.nodes=8", "agent.route.sequences=8",
                                           "agent.achiever.plan_candidates=16"};

@@ -50,6 +50,8 @@ class Achiever {
   torch::Tensor plan(learn::RssmImpl& rssm, const learn::RssmState& now, const torch::Tensor& goal_deter,
                      const std::string& planner);
   bool plans() const { return cfg_.planner != "policy"; }
+  /// Forgets the last plan (achiever.plan_warm): a new goal or exploration begins.
+  void forgetPlan() { warm_ = torch::Tensor(); }
   /// Action [1, A] from features [1, F] towards the goal input `goal` [1, C].
   torch::Tensor act(const torch::Tensor& feat, const torch::Tensor& goal, bool sample = true) {
     return ac_.act(torch::cat({feat, goal}, -1), sample);
@@ -76,6 +78,9 @@ class Achiever {
   std::unique_ptr<learn::ModelOptimizer> td_opt_;
   learn::ActorCritic ac_;
   torch::Tensor imagined_;  // [H + 1, n, E] embeddings of the last learn()'s rollouts
+  torch::Tensor warm_;      // [H, A] the last plan (achiever.plan_warm), undefined: none
+  /// The last plan shifted one step, its last action repeated ([H, A]; undefined: none or off).
+  torch::Tensor warmStart() const;
 };
 
 }  // namespace drs::agent

@@ -116,6 +116,10 @@ struct AchieverConfig {
   /// gradient is then the softmax's at the mode).
   bool imagine_sample = true;
   int plan_candidates = 64;
+  /// The planners start from their last plan, shifted one step (its last action repeated), as
+  /// model-predictive control warm-starts (false: every step's search starts afresh). gradient:
+  /// its sequences start around it (the same noise added); cem: its first mean. Forgotten at every new goal.
+  bool plan_warm = false;
   learn::OptimConfig td_opt{3e-4, 1e-5, 100, 1e-6};
 };
 
