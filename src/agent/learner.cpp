@@ -2,6 +2,7 @@
 
 // drs_train: train() over the sim's worlds and the evaluation with map PNGs. The loop itself is
 // trainOnEnv in train_loop.cpp (drs_agent).
+#include <algorithm>
 #include <filesystem>
 
 #include "dr_strategy/agent/episode_runner.hpp"
@@ -39,10 +40,19 @@ core::EvalReport evaluate(Agent& agent, core::Env& env, const EvalOptions& o, co
   limits.max_steps = o.max_steps;
   limits.achiever_only = near;
   core::EvalReport rep(env.name(), core::startsText(o.near_radius));
-  out << "evaluating " << env.goals().size() << " goals x " << trials << " trials, "
+  std::vector<core::Goal> goals;
+  for (const core::Goal& g : env.goals())
+    if (o.goals.empty() || std::count(o.goals.begin(), o.goals.end(), g.name)) goals.push_back(g);
+  for (const std::string& name : o.goals)
+    if (std::none_of(goals.begin(), goals.end(), [&](const core::Goal& g) { return g.name == name; })) {
+      std::string known;
+      for (const core::Goal& g : env.goals()) known += (known.empty() ? "" : ", ") + g.name;
+      throw core::InvalidInput("no goal '" + name + "' in " + env.name() + " (its goals: " + known + ")");
+    }
+  out << "evaluating " << goals.size() << " goals x " << trials << " trials, "
       << (o.max_steps > 0 ? o.max_steps : env.goalStepLimit()) << " steps each, from "
       << (near ? core::startsText(o.near_radius) + " starts (achiever only)" : "the world's start") << std::endl;
-  for (const core::Goal& g : env.goals()) {
+  for (const core::Goal& g : goals) {
     GoalTarget target{env.renderState(g.state), g};
     for (int t = 0; t < trials; ++t) {
       const core::Observation start = near ? env.resetNear(g, o.near_radius, o.seed + t) : env.reset(o.seed + t);

@@ -47,8 +47,13 @@ int cmdTrain(const std::vector<std::string>& argv) {
 }
 
 int cmdEval(const std::vector<std::string>& argv) {
-  const tool::Args a(argv, {"run", "world", "trials", "out", "threads", "seed", "starts", "steps", "set"});
+  const tool::Args a(argv, {"run", "world", "trials", "out", "threads", "seed", "starts", "steps", "goals", "set"});
   agent::EvalOptions eval;
+  for (std::stringstream names(a.str("goals", "")); names.good();) {
+    std::string name;
+    std::getline(names, name, ',');
+    if (!name.empty()) eval.goals.push_back(name);
+  }
   eval.trials = static_cast<int>(a.integer("trials", 0));
   eval.seed = static_cast<std::uint64_t>(a.integer("seed", 0));
   eval.near_radius = core::parseStarts(a.str("starts", "world"));

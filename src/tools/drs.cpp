@@ -36,9 +36,9 @@ const char* kUsage = R"(usage: drs COMMAND [options]
         the paper's training loop (resumes RUN if it holds a checkpoint); evaluates at the end
         agents: drstrategy lexa lexa_explore no_strategic_explore no_strategic_achieve no_focused
   eval --run RUN [--world W] [--trials N] [--starts world|near:R] [--steps N] [--out DIR]
-        [--threads T] [--seed S] [--set agent.a.b=v]...
-        every goal of the world, trials each; per-goal table, eval.json, map.png, landmarks.png;
-        near:R starts every trial R units from its goal, achiever only (RUN/eval_near_R)
+        [--threads T] [--seed S] [--goals NAME,...] [--set agent.a.b=v]...
+        every goal of the world (or those named), trials each; per-goal table, eval.json, map.png,
+        landmarks.png; near:R starts every trial R units from its goal, achiever only (RUN/eval_near_R)
   train-achiever --wm WM_RUN --out RUN [--data DIR] [--world four_rooms] [--updates 2000]
         [--eval-every 500] [--starts near:3|world] [--steps 200] [--trials 10] [--seed 0] [--threads T]
         [--set agent.a.b=v]...

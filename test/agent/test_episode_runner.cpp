@@ -220,4 +220,18 @@ TEST(EpisodeRunner, NearStartEvaluationStartsEveryTrialAtTheRadiusAchieverOnly) 
   EXPECT_EQ(w.starts(), "world");
   EXPECT_EQ(w.goals()[0].highway_trials, 3);
   EXPECT_DOUBLE_EQ(w.trials()[0].states[0].pose.x, 5);
+  // Some goals only, by name; a name the world lacks is refused with the world's names.
+  o.goals = {env.goals()[1].name};
+  core::EvalReport one = evaluate(*agent, env, o, "", out);
+  ASSERT_EQ(one.goals().size(), 1u);
+  EXPECT_EQ(one.goals()[0].name, env.goals()[1].name);
+  EXPECT_EQ(one.trials().size(), 3u);
+  o.goals = {"nowhere"};
+  try {
+    evaluate(*agent, env, o, "", out);
+    ADD_FAILURE() << "an unknown goal was accepted";
+  } catch (const core::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("no goal 'nowhere'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(env.goals()[0].name), std::string::npos) << e.what();
+  }
 }

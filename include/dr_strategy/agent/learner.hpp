@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "dr_strategy/agent/agent.hpp"
 #include "dr_strategy/agent/train_loop.hpp"
@@ -26,9 +27,12 @@ struct EvalOptions {
   /// achiever drives from the first step (the achiever's rung, apart from the highway's).
   double near_radius = 0;
   int max_steps = 0;       ///< steps per trial (0 = the world's goalStepLimit)
+  /// Names of the goals to run, in the world's order (empty: every goal). A name the world
+  /// does not have throws InvalidInput listing the world's goals.
+  std::vector<std::string> goals;
 };
 
-/// Every goal of `env`, o.trials times each, each trial a reachGoal with the world's rule from
+/// Every goal of `env` (or those of o.goals), o.trials times each, each trial a reachGoal with the world's rule from
 /// the world's start or a near start (EvalOptions). Writes eval.json, map.png (trajectories by
 /// phase) and landmarks.png to `out_dir` if not empty. Prints a per-goal table.
 core::EvalReport evaluate(Agent& agent, core::Env& env, const EvalOptions& o, const std::string& out_dir, std::ostream& out);
