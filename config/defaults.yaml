@@ -99,7 +99,7 @@ agent:
   route:                       # goal mode's way to the goal's room (docs/options.md; not the paper)
     mode: highway              # or graph: hop by hop over a graph of replay states, planned
     planner: gradient          # graph: the search that drives each hop (cem / gradient)
-    nodes: 64                  # graph: k-means centres of the replay's posterior deters
+    nodes: 128                 # graph: k-means centres of the replay's posterior deters (64: hand-over 9.6 units off, 128: 3.6; docs/experiments.md 2026-12-24)
     sequences: 1024            # graph: replay windows observed to build it
     min_edge: 2                # graph: transitions that make an edge
     iters: 20                  # graph: Lloyd rounds

@@ -148,7 +148,7 @@ struct StrategyConfig {
 struct RouteConfig {
   std::string mode = "highway";
   std::string planner = "gradient";  ///< cem | gradient: the achiever's searches (AchieverConfig::planner)
-  int nodes = 64;                    ///< k-means centres of the replay's posterior deters
+  int nodes = 128;                   ///< k-means centres of the replay's posterior deters
   int sequences = 1024;              ///< replay windows of world_model.length observed to build it
   int min_edge = 2;                  ///< transitions from one node's states to another's that make an edge
   int iters = 20;                    ///< Lloyd rounds after k-means++
