@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <filesystem>
 
+#include <torch/torch.h>
+
 #include "dr_strategy/agent/episode_runner.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/image.hpp"
@@ -49,6 +51,7 @@ core::EvalReport evaluate(Agent& agent, core::Env& env, const EvalOptions& o, co
       for (const core::Goal& g : env.goals()) known += (known.empty() ? "" : ", ") + g.name;
       throw core::InvalidInput("no goal '" + name + "' in " + env.name() + " (its goals: " + known + ")");
     }
+  if (o.seed > 0) torch::manual_seed(o.seed);
   out << "evaluating " << goals.size() << " goals x " << trials << " trials, "
       << (o.max_steps > 0 ? o.max_steps : env.goalStepLimit()) << " steps each, from "
       << (near ? core::startsText(o.near_radius) + " starts (achiever only)" : "the world's start") << std::endl;

@@ -220,6 +220,15 @@ TEST(EpisodeRunner, NearStartEvaluationStartsEveryTrialAtTheRadiusAchieverOnly) 
   EXPECT_EQ(w.starts(), "world");
   EXPECT_EQ(w.goals()[0].highway_trials, 3);
   EXPECT_DOUBLE_EQ(w.trials()[0].states[0].pose.x, 5);
+  // A seed > 0 seeds the agent's draws too: the same seed, the same trials.
+  o.seed = 5;
+  auto poses = [](const core::EvalReport& r) {
+    std::vector<double> v;
+    for (const auto& t : r.trials())
+      for (const auto& s : t.states) v.push_back(s.pose.x), v.push_back(s.pose.y);
+    return v;
+  };
+  EXPECT_EQ(poses(evaluate(*agent, env, o, "", out)), poses(evaluate(*agent, env, o, "", out)));
   // Some goals only, by name; a name the world lacks is refused with the world's names.
   o.goals = {env.goals()[1].name};
   core::EvalReport one = evaluate(*agent, env, o, "", out);

@@ -22,7 +22,10 @@ int train(const TrainOptions& o, std::ostream& out, TrainHooks hooks = {});
 /// How an evaluation runs its trials.
 struct EvalOptions {
   int trials = 0;          ///< trials per goal (0 = the world's)
-  std::uint64_t seed = 0;  ///< trial t starts from reset(seed + t), or resetNear(goal, R, seed + t)
+  /// Trial t starts from reset(seed + t), or resetNear(goal, R, seed + t). A seed > 0 also
+  /// seeds the agent's draws (the sampled posterior) first, so that a deterministic world gives
+  /// another set of trials; 0 keeps the loaded run's own stream (earlier evaluations' numbers).
+  std::uint64_t seed = 0;
   /// > 0: near starts: every trial starts this many units from its goal (Env::resetNear) and the
   /// achiever drives from the first step (the achiever's rung, apart from the highway's).
   double near_radius = 0;
