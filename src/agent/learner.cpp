@@ -4,12 +4,12 @@
 // trainOnEnv in train_loop.cpp (drs_agent).
 #include <algorithm>
 #include <filesystem>
-
-#include <torch/torch.h>
+#include <optional>
 
 #include "dr_strategy/agent/episode_runner.hpp"
 #include "dr_strategy/core/error.hpp"
 #include "dr_strategy/core/image.hpp"
+#include "dr_strategy/learn/random.hpp"
 #include "dr_strategy/sim/envs.hpp"
 #include "dr_strategy/sim/make_env.hpp"
 #include "dr_strategy/sim/map.hpp"
@@ -51,7 +51,9 @@ core::EvalReport evaluate(Agent& agent, core::Env& env, const EvalOptions& o, co
       for (const core::Goal& g : env.goals()) known += (known.empty() ? "" : ", ") + g.name;
       throw core::InvalidInput("no goal '" + name + "' in " + env.name() + " (its goals: " + known + ")");
     }
-  if (o.seed > 0) torch::manual_seed(o.seed);
+  // A seed > 0: the trials' draws from their own stream, and learning's stream left as it was.
+  std::optional<learn::GeneratorScope> own;
+  if (o.seed > 0) own.emplace(o.seed * 2654435761ULL + 11);
   out << "evaluating " << goals.size() << " goals x " << trials << " trials, "
       << (o.max_steps > 0 ? o.max_steps : env.goalStepLimit()) << " steps each, from "
       << (near ? core::startsText(o.near_radius) + " starts (achiever only)" : "the world's start") << std::endl;

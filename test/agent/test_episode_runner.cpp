@@ -4,6 +4,8 @@
 
 #include <sstream>
 
+#include <torch/torch.h>
+
 #include "dr_strategy/agent/episode_runner.hpp"
 #include "dr_strategy/agent/learner.hpp"
 #include "fake_env.hpp"
@@ -228,7 +230,17 @@ TEST(EpisodeRunner, NearStartEvaluationStartsEveryTrialAtTheRadiusAchieverOnly) 
       for (const auto& s : t.states) v.push_back(s.pose.x), v.push_back(s.pose.y);
     return v;
   };
-  EXPECT_EQ(poses(evaluate(*agent, env, o, "", out)), poses(evaluate(*agent, env, o, "", out)));
+  const auto first = poses(evaluate(*agent, env, o, "", out));
+  EXPECT_EQ(poses(evaluate(*agent, env, o, "", out)), first);
+  o.seed = 6;
+  EXPECT_NE(poses(evaluate(*agent, env, o, "", out)), first);  // another seed: other trials
+  // ...and the evaluations left the global stream alone: the draws after them follow on.
+  torch::manual_seed(0);
+  const auto a = torch::rand({4});
+  torch::manual_seed(0);
+  evaluate(*agent, env, o, "", out);
+  EXPECT_TRUE(torch::equal(torch::rand({4}), a));
+  o.seed = 5;
   // Some goals only, by name; a name the world lacks is refused with the world's names.
   o.goals = {env.goals()[1].name};
   core::EvalReport one = evaluate(*agent, env, o, "", out);

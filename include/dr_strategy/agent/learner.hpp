@@ -23,8 +23,9 @@ int train(const TrainOptions& o, std::ostream& out, TrainHooks hooks = {});
 struct EvalOptions {
   int trials = 0;          ///< trials per goal (0 = the world's)
   /// Trial t starts from reset(seed + t), or resetNear(goal, R, seed + t). A seed > 0 also
-  /// seeds the agent's draws (the sampled posterior) first, so that a deterministic world gives
-  /// another set of trials; 0 keeps the loaded run's own stream (earlier evaluations' numbers).
+  /// gives the agent's draws (the sampled posterior) a stream of their own seeded with it, so
+  /// that a deterministic world gives another set of trials and learning's stream is left as it
+  /// was; 0 draws from the current stream (as before: earlier evaluations' numbers).
   std::uint64_t seed = 0;
   /// > 0: near starts: every trial starts this many units from its goal (Env::resetNear) and the
   /// achiever drives from the first step (the achiever's rung, apart from the highway's).
