@@ -27,6 +27,12 @@ double nonNegative(const core::YamlField& f) {
   return v;
 }
 
+double unitInterval(const core::YamlField& f) {
+  double v = f.as<double>();
+  if (!(v >= 0 && v <= 1)) f.fail("expected a number in [0, 1]");
+  return v;
+}
+
 std::vector<int> kernelList(const core::YamlField& f) {
   auto v = f.as<std::vector<int>>();
   if (v.empty()) f.fail("expected a non-empty list of kernel sizes");
@@ -153,10 +159,7 @@ WorldModelConfig parseWorldModel(const core::YamlField& f) {
   c.image_size = core::positiveInt(f["image_size"]);
   if (f.has("action_dim")) c.action_dim = f["action_dim"].as<int>();
   if (f.has("compass")) c.compass = f["compass"].as<bool>();
-  if (f.has("compass_dropout")) {
-    c.compass_dropout = f["compass_dropout"].as<double>();
-    if (!(c.compass_dropout >= 0 && c.compass_dropout <= 1)) f["compass_dropout"].fail("expected a number in [0, 1]");
-  }
+  if (f.has("compass_dropout")) c.compass_dropout = unitInterval(f["compass_dropout"]);
   {
     auto e = f["encoder"];
     e.onlyKeys({"depth", "kernels", "frames"});
@@ -206,8 +209,7 @@ WorldModelConfig parseWorldModel(const core::YamlField& f) {
     auto k = f["kl"];
     k.onlyKeys({"free", "balance", "scale", "free_avg", "overshoot", "overshoot_scale"});
     c.kl.free = nonNegative(k["free"]);
-    c.kl.balance = k["balance"].as<double>();
-    if (c.kl.balance < 0 || c.kl.balance > 1) k["balance"].fail("expected a number in [0, 1]");
+    c.kl.balance = unitInterval(k["balance"]);
     c.kl.scale = nonNegative(k["scale"]);
     c.kl.free_avg = k["free_avg"].as<bool>();
     if (k.has("overshoot")) c.kl.overshoot = core::positiveInt(k["overshoot"]);

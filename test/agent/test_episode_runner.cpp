@@ -222,7 +222,7 @@ TEST(EpisodeRunner, NearStartEvaluationStartsEveryTrialAtTheRadiusAchieverOnly) 
   EXPECT_EQ(w.starts(), "world");
   EXPECT_EQ(w.goals()[0].highway_trials, 3);
   EXPECT_DOUBLE_EQ(w.trials()[0].states[0].pose.x, 5);
-  // A seed > 0 seeds the agent's draws too: the same seed, the same trials.
+  // A seed > 0 gives the agent's draws a stream of their own: the same seed, the same trials.
   o.seed = 5;
   auto poses = [](const core::EvalReport& r) {
     std::vector<double> v;
