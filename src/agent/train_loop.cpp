@@ -154,7 +154,14 @@ int trainOnEnv(const TrainOptions& o, core::Env& env_ref, std::ostream& out, con
   const std::uint64_t routes_every =
       cfg.route.mode == "graph" && cfg.route.explore ? static_cast<std::uint64_t>(cfg.route.rebuild_every) : 0;
   std::uint64_t next_routes = 0;
-  std::uint64_t next_eval = cfg.train.eval_every > 0 ? st.frames + cfg.train.eval_every : ~0ull;
+  // Goal evaluations after every eval_every frames of acting: at seed_frames + k * eval_every
+  // (k >= 1), the same frames whether or not the run was resumed in between.
+  const std::uint64_t seed_end = static_cast<std::uint64_t>(cfg.train.seed_frames);
+  const std::uint64_t eval_every = static_cast<std::uint64_t>(cfg.train.eval_every);
+  auto evalAfter = [&](std::uint64_t frames) {
+    return frames < seed_end ? seed_end + eval_every : seed_end + ((frames - seed_end) / eval_every + 1) * eval_every;
+  };
+  std::uint64_t next_eval = eval_every > 0 ? evalAfter(st.frames) : ~0ull;
   HighwayArrivals highway;
   StillShare still;
   // Where the landmarks lie (mean pose of the states nearest each), kept beside the checkpoint
@@ -251,7 +258,7 @@ int trainOnEnv(const TrainOptions& o, core::Env& env_ref, std::ostream& out, con
       checkpoint();
       next_ckpt = st.frames + cfg.train.checkpoint_every;
     }
-    if (st.frames >= next_eval && acting) {
+    if (st.frames >= next_eval) {
       if (hooks.evaluate) {
         std::string dir = o.out + "/eval_" + std::to_string(st.frames);
         agent.buildRoutes(replay, out);  // agent.route.mode graph: from the replay as it is now
@@ -261,7 +268,7 @@ int trainOnEnv(const TrainOptions& o, core::Env& env_ref, std::ostream& out, con
             << 100 * r.successRate() << "%\n" << std::defaultfloat;
         agent.beginExplore();
       }
-      next_eval += cfg.train.eval_every;
+      next_eval = evalAfter(st.frames);
     }
   }
   checkpoint();

@@ -216,3 +216,29 @@ TEST(Learner, ReportsTheShareOfActingStepsThatDidNotMove) {
   EXPECT_GE(moved, 0.0);
   EXPECT_LT(moved, 1.0);
 }
+
+// Goal evaluations come after every eval_every frames of acting, at seed_frames + k * eval_every:
+// none while the seed frames are random (nothing is learned yet), each once, and at the same
+// frames when the run is resumed between them.
+TEST(Learner, EvaluatesEveryEvalEveryFramesOfActingAcrossAResume) {
+  const fs::path dir = fs::temp_directory_path() / ("drs_test_evals_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  std::vector<std::uint64_t> at;
+  std::uint64_t frames = 0;
+  TrainHooks h;
+  h.on_step = [&](Agent&, const TrainStep& s) { frames = s.frames; };
+  h.evaluate = [&](Agent&, const std::string& out) {
+    EXPECT_EQ(out, (dir / ("eval_" + std::to_string(frames))).string());
+    at.push_back(frames);
+    return core::EvalReport("fake");
+  };
+  const std::vector<std::string> sets = {"agent.train.seed_frames=60", "agent.train.eval_every=25",
+                                         "agent.train.train_every=5"};
+  for (std::uint64_t until : {95, 150}) {  // stopped at 95 and resumed to 150
+    test::FakeEnv env(16);
+    std::ostringstream log;
+    ASSERT_EQ(trainOnEnv(tinySession(dir, until, sets), env, log, h), 0) << log.str();
+  }
+  EXPECT_EQ(at, (std::vector<std::uint64_t>{85, 110, 135}));
+  fs::remove_all(dir);
+}
