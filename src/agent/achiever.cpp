@@ -151,36 +151,47 @@ double Achiever::goalDistance(learn::WorldModelImpl& model, const torch::Tensor&
 }
 
 namespace {
-// The planners' cost of action sequences [N, H, A] from `now` [1, ...]: the mean L2 distance of
-// their mode-imagined deters to the goal's deter [1, D]. [N], with the graph to the actions.
-torch::Tensor planCost(learn::RssmImpl& rssm, const RssmState& now, const torch::Tensor& acts,
-                       const torch::Tensor& goal_deter) {
+// The planners' cost of action sequences [N, H, A] from `now` [1, ...]: the mean over the
+// sequence of `cost` on their mode-imagined states. [N], with the graph to the actions.
+torch::Tensor sequenceCost(learn::RssmImpl& rssm, const RssmState& now, const torch::Tensor& acts,
+                           const Achiever::PlanCost& cost) {
   const std::int64_t N = acts.size(0);
   RssmState start{now.logits.expand({N, -1, -1}), now.stoch.expand({N, -1, -1}), now.deter.expand({N, -1})};
-  auto deters = rssm.imagineActions(start, acts, /*sample=*/false).deter;  // [N, H, D]
-  return (deters - goal_deter.unsqueeze(0)).norm(2, -1).mean(1);
+  return cost(rssm.imagineActions(start, acts, /*sample=*/false)).mean(1);
 }
 }  // namespace
 
-torch::Tensor Achiever::plan(learn::RssmImpl& rssm, const RssmState& now, const torch::Tensor& goal_deter,
-                             const std::string& planner) {
-  return planner == "gradient" ? gradientPlan(rssm, now, goal_deter) : cemPlan(rssm, now, goal_deter);
+Achiever::PlanCost Achiever::deterCost(const torch::Tensor& goal_deter) {
+  return [goal_deter](const RssmState& s) { return (s.deter - goal_deter.unsqueeze(0)).norm(2, -1); };
 }
 
-torch::Tensor Achiever::gradientPlan(learn::RssmImpl& rssm, const RssmState& now, const torch::Tensor& goal_deter) {
+Achiever::PlanCost Achiever::goalCost(learn::WorldModelImpl& model, const torch::Tensor& goal_deter,
+                                      const torch::Tensor& goal_image_embed) const {
+  if (cfg_.plan_target == "deter") return deterCost(goal_deter);
+  return [&model, goal_image_embed](const RssmState& s) {
+    return (model.embed_head->forward(model.rssm->feat(s)) - goal_image_embed.unsqueeze(0)).norm(2, -1);
+  };
+}
+
+torch::Tensor Achiever::plan(learn::RssmImpl& rssm, const RssmState& now, const PlanCost& cost,
+                             const std::string& planner) {
+  return planner == "gradient" ? gradientPlan(rssm, now, cost) : cemPlan(rssm, now, cost);
+}
+
+torch::Tensor Achiever::gradientPlan(learn::RssmImpl& rssm, const RssmState& now, const PlanCost& cost_of) {
   // plan_candidates / 4 sequences, 8 Adam steps on their pre-tanh actions through the model's
   // mode imagination (the straight-through categorical, as the actor's gradient sees it): about
   // the compute of cem's 4 rounds of plan_candidates rollouts. Gradients go to the actions only.
   const int N = std::max(1, cfg_.plan_candidates / 4), H = cfg_.goal_offset, iters = 8;
   const std::int64_t A = rssm.actionDim();
   torch::AutoGradMode grad_on(true);
-  auto u0 = 0.5 * learn::normalLike(torch::zeros({N, H, A}, goal_deter.options()));
+  auto u0 = 0.5 * learn::normalLike(torch::zeros({N, H, A}, now.deter.options()));
   if (auto w = warmStart(); w.defined()) u0 = u0 + torch::atanh(w.clamp(-0.995, 0.995)).unsqueeze(0);
   auto u = u0.requires_grad_(true);
   torch::optim::Adam opt({u}, torch::optim::AdamOptions(0.3));
   torch::Tensor cost;
   for (int i = 0; i <= iters; ++i) {
-    cost = planCost(rssm, now, torch::tanh(u), goal_deter);
+    cost = sequenceCost(rssm, now, torch::tanh(u), cost_of);
     if (i == iters) break;
     auto g = torch::autograd::grad({cost.sum()}, {u});
     opt.zero_grad();
@@ -199,15 +210,15 @@ torch::Tensor Achiever::warmStart() const {
   return torch::cat({warm_.slice(0, 1), warm_.slice(0, -1)}, 0);
 }
 
-torch::Tensor Achiever::cemPlan(learn::RssmImpl& rssm, const RssmState& now, const torch::Tensor& goal_deter) {
+torch::Tensor Achiever::cemPlan(learn::RssmImpl& rssm, const RssmState& now, const PlanCost& cost_of) {
   const int N = cfg_.plan_candidates, H = cfg_.goal_offset, rounds = 4, elite = std::min(8, N);
   const std::int64_t A = rssm.actionDim();
-  auto opts = goal_deter.options();
+  auto opts = now.deter.options();
   auto mean = torch::zeros({H, A}, opts), std = torch::ones({H, A}, opts);
   if (auto w = warmStart(); w.defined()) mean = w;
   for (int r = 0; r < rounds; ++r) {
     auto acts = (mean + std * learn::normalLike(torch::zeros({N, H, A}, opts))).clamp(-1.0, 1.0);
-    auto cost = planCost(rssm, now, acts, goal_deter);
+    auto cost = sequenceCost(rssm, now, acts, cost_of);
     auto best = std::get<1>(cost.topk(elite, 0, /*largest=*/false));
     auto e = acts.index_select(0, best);
     mean = e.mean(0);

@@ -85,6 +85,7 @@ struct Agent::Impl {
   RssmState latent;
   torch::Tensor prev_action;   // [1, A]
   torch::Tensor goal_embed;    // [1, E]
+  torch::Tensor goal_image_embed;  // [1, E] the encoder's embedding of the goal image
   torch::Tensor goal_cond;     // [1, C] the achiever's goal input (embedding or G-landmark deter)
   torch::Tensor goal_deter;    // [1, D] the goal image's latent deter (G-landmark; the planner's target)
   torch::Tensor lm_deters;     // [N, D] decoded landmarks, refreshed at picks and goals
@@ -368,14 +369,15 @@ struct Agent::Impl {
           auto target = hop >= 0 ? torch::from_blob(const_cast<float*>(routes.centre(hop)), {1, D}, torch::kFloat32).to(device)
                         : strategy.goalMode() ? goal_deter
                                               : lm_deters[l].unsqueeze(0);
-          action = achiever->plan(rssm(), latent, target, cfg.route.planner);
+          action = achiever->plan(rssm(), latent, Achiever::deterCost(target), cfg.route.planner);
         } else {
           action = highway->act(feat, strategy.info().landmark, sample);
         }
         break;
       case core::Phase::Achiever:
-        action = achiever->plans() && strategy.goalMode() ? achiever->plan(rssm(), latent, goal_deter)
-                                                          : achiever->act(feat, goal_cond, sample);
+        action = achiever->plans() && strategy.goalMode()
+                     ? achiever->plan(rssm(), latent, achiever->goalCost(*wm->model(), goal_deter, goal_image_embed))
+                     : achiever->act(feat, goal_cond, sample);
         break;
       case core::Phase::Explorer: action = explorer->act(feat, sample); break;
     }
@@ -413,7 +415,7 @@ struct Agent::Impl {
   void beginGoal(const core::Image& goal, bool achiever_only) {
     torch::NoGradGuard ng;
     achiever->forgetPlan();
-    goal_embed = encodeImage(goal);
+    goal_embed = goal_image_embed = encodeImage(goal);
     lm_deters = landmarks->landmarkDeters();
     // G-landmark: feed the goal image for a few zero-action steps, encode the posterior deter.
     const RssmState s = wm->model()->goalLatent(goal_embed, cfg.strategy.goal_warmup);

@@ -618,11 +618,16 @@ TEST(Agent, ACompassModelActsOnTheYawAndThePapersIgnoresIt) {
 }
 
 // The planners (achiever.planner: cem, gradient) act in goal mode by searching the model's imagination:
-// its actions are in range and depend on the goal image; in exploration the policy acts.
+// its actions are in range and depend on the goal image; in exploration the policy acts. Both
+// targets (achiever.plan_target: the goal's latent deter, or the goal image's embedding against
+// the embedding head's predictions) steer them, each its own way.
 TEST(Agent, ThePlannersActTowardsTheGoalTheyWereGiven) {
+  std::map<std::string, std::vector<float>> by_target;
+  for (const std::string target : {"deter", "embed"})
   for (const std::string planner : {"cem", "gradient"}) {
-    SCOPED_TRACE(planner);
-    auto [run, cfg] = tiny({"agent.achiever.planner=" + planner, "agent.achiever.plan_candidates=16"});
+    SCOPED_TRACE(planner + " " + target);
+    auto [run, cfg] = tiny({"agent.achiever.planner=" + planner, "agent.achiever.plan_candidates=16",
+                            "agent.achiever.plan_target=" + target});
     Agent a(run, cfg);
     auto replay = syntheticReplay(run.world_model.image_size, 400, 1);
     a.update(replay);
@@ -641,7 +646,9 @@ TEST(Agent, ThePlannersActTowardsTheGoalTheyWereGiven) {
     EXPECT_NE(to_bright, to_dark);
     EXPECT_EQ(planned(bright), to_bright);  // the same goal and seed: the same plan
     EXPECT_EQ(a.info().phase, core::Phase::Achiever);
+    if (planner == "gradient") by_target[target] = to_bright;
   }
+  EXPECT_NE(by_target["deter"], by_target["embed"]);  // another cost, another plan from the same draws
 }
 
 // achiever.plan_warm: each search starts from the last plan, shifted one step; a new goal

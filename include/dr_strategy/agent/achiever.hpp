@@ -5,6 +5,7 @@
 // temporal distance (or the cosine / deter alternatives of docs/options.md). A new achiever
 // variant is a change to this file.
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <random>
@@ -39,15 +40,24 @@ class Achiever {
   double learnTemporalDistance(const torch::Tensor& embed, std::mt19937_64& rng);
   /// Predicted temporal distance (in horizons) from features [1, F] to the goal embedding [1, E].
   double goalDistance(learn::WorldModelImpl& model, const torch::Tensor& feat, const torch::Tensor& goal_embed);
+  /// A planner's distance of imagined states [N, H, ...] to its goal: [N, H], with the graph.
+  using PlanCost = std::function<torch::Tensor(const learn::RssmState& imagined)>;
+  /// L2 distance of the imagined deters to `goal_deter` [1, D].
+  static PlanCost deterCost(const torch::Tensor& goal_deter);
+  /// achiever.plan_target: the distance to the goal image the achiever's phase plans against:
+  /// to `goal_deter` [1, D], or ("embed") of the embedding head's prediction to the encoder's
+  /// embedding of the goal image `goal_image_embed` [1, E].
+  PlanCost goalCost(learn::WorldModelImpl& model, const torch::Tensor& goal_deter,
+                    const torch::Tensor& goal_image_embed) const;
   /// planner "cem": the first action [1, A] of the action sequence (goal_offset steps) whose
-  /// imagined deters from `now` stay nearest `goal_deter` [1, D] on average, found by the
+  /// imagined states from `now` stay nearest the goal by `cost` on average, found by the
   /// cross-entropy method (AchieverConfig::planner).
   /// planner "gradient": the same search by gradient descent on the actions through the model.
-  torch::Tensor plan(learn::RssmImpl& rssm, const learn::RssmState& now, const torch::Tensor& goal_deter) {
-    return plan(rssm, now, goal_deter, cfg_.planner);
+  torch::Tensor plan(learn::RssmImpl& rssm, const learn::RssmState& now, const PlanCost& cost) {
+    return plan(rssm, now, cost, cfg_.planner);
   }
   /// The same with the search `planner` ("cem" or "gradient"), for agent.route's hops.
-  torch::Tensor plan(learn::RssmImpl& rssm, const learn::RssmState& now, const torch::Tensor& goal_deter,
+  torch::Tensor plan(learn::RssmImpl& rssm, const learn::RssmState& now, const PlanCost& cost,
                      const std::string& planner);
   bool plans() const { return cfg_.planner != "policy"; }
   /// Forgets the last plan (achiever.plan_warm): a new goal or exploration begins.
@@ -64,8 +74,8 @@ class Achiever {
   void load(learn::CheckpointReader& r);
 
  private:
-  torch::Tensor cemPlan(learn::RssmImpl& rssm, const learn::RssmState& now, const torch::Tensor& goal_deter);
-  torch::Tensor gradientPlan(learn::RssmImpl& rssm, const learn::RssmState& now, const torch::Tensor& goal_deter);
+  torch::Tensor cemPlan(learn::RssmImpl& rssm, const learn::RssmState& now, const PlanCost& cost);
+  torch::Tensor gradientPlan(learn::RssmImpl& rssm, const learn::RssmState& now, const PlanCost& cost);
   /// Hindsight behaviour cloning (achiever.replay_bc): minus the mean log-likelihood of the
   /// replay's actions towards the states they reached 1..goal_offset steps later.
   torch::Tensor replayCloningLoss(const ImagineBatch& b, learn::WorldModelImpl& model);

@@ -120,6 +120,12 @@ struct AchieverConfig {
   /// model-predictive control warm-starts (false: every step's search starts afresh). gradient:
   /// its sequences start around it (the same noise added); cem: its first mean. Forgotten at every new goal.
   bool plan_warm = false;
+  /// What the planners bring near the goal in the achiever's phase: "deter", the goal image's
+  /// latent deter (its posterior after goal_warmup steps, as the G-landmark), or "embed": the
+  /// encoder's embedding of the goal image, against the embedding head's prediction from each
+  /// imagined state (the space that places the robot most precisely; the goal's latent is not
+  /// used). The route graph's hops always plan in deters (its nodes are deters).
+  std::string plan_target = "deter";
   learn::OptimConfig td_opt{3e-4, 1e-5, 100, 1e-6};
 };
 
