@@ -2,7 +2,7 @@
 // per-step latency, in-process (makeEnv) and through the ROS simulator (RosEnv: ~step service),
 // on an untrained agent of a preset (the cost of a step does not depend on the weights).
 //
-//   bench_reach --preset cpu --world four_rooms --steps 2000 --threads 1 [--ros] [--make-run DIR]
+//   bench_reach --preset cpu --world four_rooms --steps 2000 --threads 1 [--set a.b=v]... [--ros] [--make-run DIR]
 //
 // --ros needs a running simulator (rosrun dr_strategy simulator _image_size:=<preset's>).
 // --make-run DIR writes config.yaml + checkpoint.pt of the untrained agent (for serve mode) and exits.
@@ -69,6 +69,7 @@ Result runGoal(drs::agent::Agent& ag, drs::core::Env& env, const drs::core::Imag
 int main(int argc, char** argv) {
   drs::core::preferPassiveOpenMp(argv);
   std::string preset = "cpu", world = "four_rooms", make_run, trace;
+  std::vector<std::string> sets;
   int steps = 2000, threads = 1;
   bool use_ros = false, service = false;
   for (int i = 1; i < argc; ++i) {
@@ -81,6 +82,7 @@ int main(int argc, char** argv) {
     else if (a == "--ros") use_ros = true;
     else if (a == "--service") service = true;
     else if (a == "--make-run") make_run = next();
+    else if (a == "--set") sets.push_back(next());
     else if (a == "--trace") trace = next();
     else if (a.rfind("__", 0) == 0 || a.find(":=") != std::string::npos) continue;
     else {
@@ -115,6 +117,7 @@ int main(int argc, char** argv) {
     }
     drs::agent::TrainOptions o;
     o.preset = preset;
+    o.overrides = sets;
     auto [run, cfg] = drs::agent::runConfigs(o);
     run.threads = threads;
     drs::sim::EnvOptions eo;

@@ -1,12 +1,16 @@
-# The default: sized so that the whole agent can learn on a 2-core laptop without a GPU.
-# See bench/README.md for the measurements behind these numbers. Differences from paper.yaml:
+# The default: sized so that the whole agent can learn on a 2-core laptop without a GPU, and
+# what made it reach goals there (README "Differences from the paper" names each departure with
+# its measured effect; docs/experiments.md has the measurements). Differences from paper.yaml:
 #   32x32 frames (paper 64x64), 3 encoder convs of depth 16 (paper 4 of depth 48), a decoder
-#   of 3 sub-pixel layers of depth 16, batch 8 x 32 (paper 50 x 50). RSSM sizes as the paper.
+#   of 3 sub-pixel layers (a linear start, 64 and 32 channels), batch 8 x 32 (paper 50 x 50),
+#   16 x 16 latents, learning rate 1e-3 (paper 3e-4), the robot's heading as a second input.
 world_model:
   image_size: 32
   encoder: {depth: 16, kernels: [4, 4, 4]}  # 32 -> 15 -> 6 -> 2: embed 2x2x64 = 256
-  decoder: {depth: 16, kernels: [5, 6, 6], kind: subpixel}  # 1 -> 5 -> 14 -> 32
+  decoder: {depth: 16, kernels: [5, 6, 6], kind: subpixel, linear_start: true, channels: [64, 32]}  # 1 -> 5 -> 14 -> 32
   rssm: {stoch: 16, classes: 16}  # paper 32 x 32
+  compass: true  # the heading (odometry yaw) beside the image: the world-aligned view never shows it
+  opt: {lr: 1.0e-3}
   batch: 8
   length: 32
 train_wm:
@@ -30,7 +34,15 @@ agent:
   achiever:
     td_layers: 2
     td_units: 256
+    planner: gradient   # goals are reached by searching the model's imagination, not by the learned achiever
+  route: {mode: graph}  # the way to the goal's node over a graph of the replay, not the learned highway
+  strategy:
+    unstick: 5          # exploring: after 5 still frames, a random action held for 10 steps
   train:
+    seed_frames: 50000  # random actions, each held for 4 steps (paper 4,000 held for 1)
+    seed_repeat: 4
+    train_every: 5      # one update per 5 frames (paper 10)
     checkpoint_every: 10000
     fidelity_every: 5000  # frames between imagination-fidelity measurements (0: none)
-    eval_every: 20000     # frames between goal evaluations (RUN/eval_<frames>, evals.jsonl, curves.png)
+    eval_every: 25000     # frames of acting between goal evaluations (RUN/eval_<frames>, evals.jsonl, curves.png)
+    eval_trials: 1        # one trial per goal in drs train's evaluations (drs eval: the world's 3)
