@@ -92,6 +92,8 @@ struct Agent::Impl {
   torch::Tensor recent_goals;  // [M, C] goal inputs of the last batch's states (lexa_explore)
   RouteGraph routes;           // agent.route.mode graph: built by buildRoutes()
   int goal_node = -1;          // the goal's node of `routes`
+  torch::Tensor route_embeds;  // [M, E] encoder embeddings of the graph's replay states (route.goal replay)
+  torch::Tensor route_deters;  // [M, D] and their posterior deters
   core::Image last_obs;                // agent.strategy.unstick: the previous camera image,
   int still_steps = 0;                 // the steps in a row it did not change,
   int recover_left = 0;                // the recovery's steps left
@@ -423,13 +425,18 @@ struct Agent::Impl {
     if (achiever->predictedGoals()) goal_embed = wm->model()->embed_head->forward(rssm().feat(s));
     goal_deter = s.deter;
     goal_cond = achiever->deterGoals() ? s.deter : goal_embed;
-    strategy.beginGoal(static_cast<int>(landmarks->assign(s.deter).item<int64_t>()), achiever_only);
     goal_node = -1;
     if (cfg.route.mode == "graph") {
       if (routes.empty())
         throw core::InvalidInput("agent.route.mode graph: no route graph yet (Agent::buildRoutes from the run's replay)");
-      goal_node = routes.node(cpuRow(s.deter[0]).data_ptr<float>());
+      if (cfg.route.goal == "replay") {  // the replay state that looks most like the goal image
+        const auto nearest = (route_embeds - goal_image_embed).pow(2).sum(-1).argmin().item<std::int64_t>();
+        goal_deter = route_deters[nearest].unsqueeze(0);
+      }
+      goal_node = routes.node(cpuRow(goal_deter[0]).data_ptr<float>());
     }
+    strategy.beginGoal(static_cast<int>(landmarks->assign(goal_deter).item<int64_t>()), achiever_only);
+    strategy.info().goal_node = goal_node;
   }
 
   void buildRoutes(const core::ReplayBuffer& replay, std::ostream& out) {
@@ -442,17 +449,27 @@ struct Agent::Impl {
     learn::GeneratorScope own(run.seed * 104729 + 5);
     std::vector<float> deters;
     std::vector<std::uint8_t> first;
+    std::vector<torch::Tensor> embeds;  // route.goal replay: [b, T - warmup, E] per slice
     deters.reserve(static_cast<std::size_t>(B) * T * D);
+    const bool keep_embeds = cfg.route.goal == "replay";
+    const int W = std::min(cfg.route.warmup, T - 1);
     for (int done = 0; done < B;) {
       const int b = std::min(64, B - done);  // observe in slices of 64 windows
       learn::WmInputs in = learn::toInputs(replay.sample(b, T, r), device);
-      auto d = posterior(in).second.deter.to(torch::kCPU).contiguous();  // [b, T, D]
+      auto [embed, post] = posterior(in);
+      auto d = post.deter.to(torch::kCPU).contiguous();  // [b, T, D]
+      if (keep_embeds) embeds.push_back(embed.slice(1, W).to(torch::kCPU));
       deters.insert(deters.end(), d.data_ptr<float>(), d.data_ptr<float>() + d.numel());
       auto f = in.is_first.to(torch::kCPU).to(torch::kUInt8).contiguous();
       first.insert(first.end(), f.data_ptr<std::uint8_t>(), f.data_ptr<std::uint8_t>() + f.numel());
       done += b;
     }
     routes.build(deters, first, B, T, D, cfg.route, run.seed * 7 + 1);
+    route_embeds = route_deters = torch::Tensor();
+    if (keep_embeds) {
+      route_embeds = torch::cat(embeds, 0).reshape({-1, E}).to(device);
+      route_deters = torch::from_blob(deters.data(), {B, T, D}, torch::kFloat32).slice(1, W).reshape({-1, D}).clone().to(device);
+    }
     out << "route graph: " << routes.nodes() << " nodes, " << routes.edges() << " edges, "
         << static_cast<int>(100 * routes.reachable() + 0.5) << "% of node pairs connected, from "
         << B * (T - cfg.route.warmup) << " replay states" << std::endl;

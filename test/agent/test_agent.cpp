@@ -682,6 +682,38 @@ TEST(Agent, WarmPlansCarryTheLastPlanToTheNextStepUntilANewGoal) {
   }
 }
 
+// agent.route.goal replay: a goal image is placed at the graph's replay state whose frame the
+// encoder embeds nearest it. It needs the graph; a frame of the replay lands in a node, the same
+// one every time, and frames from opposite corners land apart.
+TEST(Agent, GoalImagesArePlacedAtTheReplayStateThatLooksMostLikeThem) {
+  auto [run, cfg] = tiny({"agent.route.mode=graph", "agent.route.goal=replay", "agent.route.nodes=8",
+                          "agent.route.sequences=16", "agent.achiever.plan_candidates=8"});
+  const int S = run.world_model.image_size;
+  auto replay = syntheticReplay(S, 400, 1);
+  auto corner = [&](int cx, int cy) {  // the replay's picture of the square at (cx, cy)
+    core::Image img(S, S);
+    for (int py = 0; py < S; ++py)
+      for (int px = 0; px < S; ++px)
+        if (std::abs(px - cx) < 2 && std::abs(py - cy) < 2) img.at(px, py)[0] = img.at(px, py)[1] = 255;
+    return img;
+  };
+  Agent a(run, cfg);
+  a.update(replay);
+  EXPECT_THROW(a.beginGoal(corner(2, 2)), core::InvalidInput);  // no graph yet
+  std::ostringstream log;
+  a.buildRoutes(replay, log);
+  auto nodeOf = [&](const core::Image& goal) {
+    a.beginGoal(goal);
+    return a.info().goal_node;
+  };
+  const int low = nodeOf(corner(2, 2)), high = nodeOf(corner(S - 3, S - 3));
+  EXPECT_GE(low, 0);
+  EXPECT_LT(low, 8);
+  EXPECT_EQ(nodeOf(corner(2, 2)), low);
+  EXPECT_GE(high, 0);
+  EXPECT_NE(low, high);
+}
+
 TEST(Agent, OverARouteGraphGoalsNeedTheGraphWhichLeavesLearningAsItWas) {
   const std::vector<std::string> graph = {"agent.route.mode=graph", "agent.route.nodes=8", "agent.route.sequences=8",
                                           "agent.achiever.plan_candidates=16"};

@@ -33,6 +33,7 @@ struct ActInfo {
   bool highway_arrived = false; ///< the last highway phase ended by arriving (not by T_L)
   int route_node = -1;          ///< highway over a route graph (agent.route): the node the latent is in (-1: not routed)
   int route_hops = -1;          ///< the same: hops left to the target's node (-1: no route there)
+  int goal_node = -1;           ///< goal mode over a route graph: the goal's node (-1: none)
   bool recovering = false;      ///< exploring: this act is agent.strategy.unstick's random action
 };
 

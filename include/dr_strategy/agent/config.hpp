@@ -161,6 +161,12 @@ struct RouteConfig {
   int warmup = 5;                    ///< steps at each window's start left out (the posterior settling)
   bool explore = false;              ///< graph: exploring too (drs train rebuilds it every rebuild_every frames)
   int rebuild_every = 5000;          ///< graph + explore: frames between rebuilds while training
+  /// graph: where a goal image is placed. "latent": the goal image's latent (its posterior after
+  /// strategy.goal_warmup zero-action steps from a blank state, the paper's G-landmark); "replay":
+  /// the posterior of the graph's replay state whose frame the encoder embeds nearest the goal
+  /// image (place recognition over the robot's own experience); its deter is then the goal's
+  /// node and the achiever's planner target.
+  std::string goal = "latent";
 };
 
 /// The learner loop.
