@@ -7,7 +7,7 @@
   <arg name="world" default="four_rooms" doc="world name (worlds/NAME.yaml) or path"/>
   <arg name="preset" default="cpu" doc="tiny | cpu | paper, or a preset file"/>
   <arg name="agent" default="drstrategy" doc="drstrategy | lexa | lexa_explore | no_strategic_explore | no_strategic_achieve | no_focused"/>
-  <arg name="frames" default="30000" doc="total environment frames of the run"/>
+  <arg name="frames" default="100000" doc="total environment frames of the run (the cpu preset acts randomly for its first 50,000)"/>
   <arg name="seed" default="0"/>
   <arg name="threads" default="0" doc="torch threads (0: the preset's)"/>
   <arg name="set" default="" doc="space-separated preset overrides a.b=value"/>
