@@ -92,7 +92,7 @@ struct Agent::Impl {
   torch::Tensor recent_goals;  // [M, C] goal inputs of the last batch's states (lexa_explore)
   RouteGraph routes;           // agent.route.mode graph: built by buildRoutes()
   int goal_node = -1;          // the goal's node of `routes`
-  torch::Tensor route_embeds;  // [M, E] encoder embeddings of the graph's replay states (route.goal replay)
+  torch::Tensor route_embeds;  // [M, E] encoder embeddings of the graph's replay states (route.goal replay | node)
   torch::Tensor route_deters;  // [M, D] and their posterior deters
   core::Image last_obs;                // agent.strategy.unstick: the previous camera image,
   int still_steps = 0;                 // the steps in a row it did not change,
@@ -426,16 +426,20 @@ struct Agent::Impl {
     goal_deter = s.deter;
     goal_cond = achiever->deterGoals() ? s.deter : goal_embed;
     goal_node = -1;
+    torch::Tensor place = goal_deter;  // where the goal is: its landmark and its node of the graph
     if (cfg.route.mode == "graph") {
       if (routes.empty())
         throw core::InvalidInput("agent.route.mode graph: no route graph yet (Agent::buildRoutes from the run's replay)");
-      if (cfg.route.goal == "replay") {  // the replay state that looks most like the goal image
+      // route.goal replay | node: the replay state that looks most like the goal image places the
+      // goal; with replay it is the planner's target too.
+      if (cfg.route.goal != "latent") {
         const auto nearest = (route_embeds - goal_image_embed).pow(2).sum(-1).argmin().item<std::int64_t>();
-        goal_deter = route_deters[nearest].unsqueeze(0);
+        place = route_deters[nearest].unsqueeze(0);
+        if (cfg.route.goal == "replay") goal_deter = place;
       }
-      goal_node = routes.node(cpuRow(goal_deter[0]).data_ptr<float>());
+      goal_node = routes.node(cpuRow(place[0]).data_ptr<float>());
     }
-    strategy.beginGoal(static_cast<int>(landmarks->assign(goal_deter).item<int64_t>()), achiever_only);
+    strategy.beginGoal(static_cast<int>(landmarks->assign(place).item<int64_t>()), achiever_only);
     strategy.info().goal_node = goal_node;
   }
 
@@ -449,9 +453,9 @@ struct Agent::Impl {
     learn::GeneratorScope own(run.seed * 104729 + 5);
     std::vector<float> deters;
     std::vector<std::uint8_t> first;
-    std::vector<torch::Tensor> embeds;  // route.goal replay: [b, T - warmup, E] per slice
+    std::vector<torch::Tensor> embeds;  // route.goal replay | node: [b, T - warmup, E] per slice
     deters.reserve(static_cast<std::size_t>(B) * T * D);
-    const bool keep_embeds = cfg.route.goal == "replay";
+    const bool keep_embeds = cfg.route.goal != "latent";
     const int W = std::min(cfg.route.warmup, T - 1);
     for (int done = 0; done < B;) {
       const int b = std::min(64, B - done);  // observe in slices of 64 windows

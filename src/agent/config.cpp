@@ -174,7 +174,7 @@ template <typename V>
 void fields(V& v, RouteConfig& c) {
   v.choice("mode", c.mode, {"highway", "graph"});
   v.choice("planner", c.planner, {"cem", "gradient"});
-  v.choice("goal", c.goal, {"latent", "replay"});
+  v.choice("goal", c.goal, {"latent", "replay", "node"});
   v.pos("nodes", c.nodes);
   v.pos("sequences", c.sequences);
   v.pos("min_edge", c.min_edge);

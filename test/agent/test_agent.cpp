@@ -685,10 +685,10 @@ TEST(Agent, WarmPlansCarryTheLastPlanToTheNextStepUntilANewGoal) {
 // agent.route.goal replay: a goal image is placed at the graph's replay state whose frame the
 // encoder embeds nearest it. It needs the graph; a frame of the replay lands in a node, the same
 // one every time, and frames from opposite corners land apart.
+// route.goal replay | node: the goal's node from the replay state that looks most like the goal
+// image; with node the achiever's target stays the goal image's own latent.
 TEST(Agent, GoalImagesArePlacedAtTheReplayStateThatLooksMostLikeThem) {
-  auto [run, cfg] = tiny({"agent.route.mode=graph", "agent.route.goal=replay", "agent.route.nodes=8",
-                          "agent.route.sequences=16", "agent.achiever.plan_candidates=8"});
-  const int S = run.world_model.image_size;
+  const int S = tiny().first.world_model.image_size;
   auto replay = syntheticReplay(S, 400, 1);
   auto corner = [&](int cx, int cy) {  // the replay's picture of the square at (cx, cy)
     core::Image img(S, S);
@@ -697,21 +697,37 @@ TEST(Agent, GoalImagesArePlacedAtTheReplayStateThatLooksMostLikeThem) {
         if (std::abs(px - cx) < 2 && std::abs(py - cy) < 2) img.at(px, py)[0] = img.at(px, py)[1] = 255;
     return img;
   };
-  Agent a(run, cfg);
-  a.update(replay);
-  EXPECT_THROW(a.beginGoal(corner(2, 2)), core::InvalidInput);  // no graph yet
-  std::ostringstream log;
-  a.buildRoutes(replay, log);
-  auto nodeOf = [&](const core::Image& goal) {
-    a.beginGoal(goal);
-    return a.info().goal_node;
+  struct Placed {
+    int low, high;                 // the goal nodes of two corners' pictures
+    std::vector<float> achieving;  // the first achiever-only action towards the low corner
   };
-  const int low = nodeOf(corner(2, 2)), high = nodeOf(corner(S - 3, S - 3));
-  EXPECT_GE(low, 0);
-  EXPECT_LT(low, 8);
-  EXPECT_EQ(nodeOf(corner(2, 2)), low);
-  EXPECT_GE(high, 0);
-  EXPECT_NE(low, high);
+  auto place = [&](const std::string& goal) {
+    auto [run, cfg] = tiny({"agent.route.mode=graph", "agent.route.goal=" + goal, "agent.route.nodes=8",
+                            "agent.route.sequences=16", "agent.achiever.planner=gradient", "agent.achiever.plan_candidates=8"});
+    Agent a(run, cfg);
+    a.update(replay);
+    EXPECT_THROW(a.beginGoal(corner(2, 2)), core::InvalidInput);  // no graph yet
+    std::ostringstream log;
+    a.buildRoutes(replay, log);
+    auto nodeOf = [&](const core::Image& g) {
+      a.beginGoal(g);
+      return a.info().goal_node;
+    };
+    Placed p{nodeOf(corner(2, 2)), nodeOf(corner(S - 3, S - 3)), {}};
+    EXPECT_EQ(nodeOf(corner(2, 2)), p.low) << goal;
+    a.beginGoal(corner(2, 2), /*achiever_only=*/true);
+    p.achieving = a.act(corner(S - 3, S - 3), true, false);
+    return p;
+  };
+  const Placed latent = place("latent"), replayed = place("replay"), node = place("node");
+  EXPECT_GE(replayed.low, 0);
+  EXPECT_LT(replayed.low, 8);
+  EXPECT_GE(replayed.high, 0);
+  EXPECT_NE(replayed.low, replayed.high);
+  EXPECT_EQ(node.low, replayed.low);
+  EXPECT_EQ(node.high, replayed.high);
+  EXPECT_EQ(node.achieving, latent.achieving);    // node: the planner's target is the goal's latent,
+  EXPECT_NE(replayed.achieving, latent.achieving);  // replay: the retrieved state
 }
 
 TEST(Agent, OverARouteGraphGoalsNeedTheGraphWhichLeavesLearningAsItWas) {

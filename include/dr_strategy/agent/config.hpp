@@ -165,7 +165,8 @@ struct RouteConfig {
   /// strategy.goal_warmup zero-action steps from a blank state, the paper's G-landmark); "replay":
   /// the posterior of the graph's replay state whose frame the encoder embeds nearest the goal
   /// image (place recognition over the robot's own experience); its deter is then the goal's
-  /// node and the achiever's planner target.
+  /// node and the achiever's planner target; "node": that replay state gives the goal's node only,
+  /// the achiever's target stays the goal image's latent.
   std::string goal = "latent";
 };
 
