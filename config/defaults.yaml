@@ -94,6 +94,7 @@ agent:
     highway_steps_eval: 700    # T_L at test time (9-room 700, 25-room 500, maze 300/700)
     arrive_mse: 0.07
     goal_warmup: 3
+    goal_headings: 0           # with world_model.compass: headings tried to encode a goal image (0: a zero heading)
     explore_noise: 0.0
     unstick: 0                 # exploring: still-image steps before a held random action (0: off, the paper)
     unstick_steps: 10          # steps that random action is held

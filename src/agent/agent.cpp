@@ -420,7 +420,7 @@ struct Agent::Impl {
     goal_embed = goal_image_embed = encodeImage(goal);
     lm_deters = landmarks->landmarkDeters();
     // G-landmark: feed the goal image for a few zero-action steps, encode the posterior deter.
-    const RssmState s = wm->model()->goalLatent(goal_embed, cfg.strategy.goal_warmup);
+    const RssmState s = wm->model()->goalLatent(goal_embed, cfg.strategy.goal_warmup, cfg.strategy.goal_headings);
     // achiever.goal_embed: predicted: the goal as the embedding head sees its posterior state.
     if (achiever->predictedGoals()) goal_embed = wm->model()->embed_head->forward(rssm().feat(s));
     goal_deter = s.deter;
@@ -617,7 +617,9 @@ int Agent::imageSize() const { return impl_->S; }
 int Agent::actionDim() const { return impl_->A; }
 const AgentConfig& Agent::config() const { return impl_->cfg; }
 learn::FidelityResult Agent::fidelity(const learn::ReplayRange& probe, const learn::ReplayRange& held,
-                                      const learn::FidelitySpec& spec) {
+                                      learn::FidelitySpec spec) {
+  spec.goal_warmup = impl_->cfg.strategy.goal_warmup;  // goals encoded as this agent encodes them
+  spec.goal_headings = impl_->cfg.strategy.goal_headings;
   return learn::measureFidelity(*impl_->wm->model(), probe, held, spec);
 }
 

@@ -165,6 +165,7 @@ void fields(V& v, StrategyConfig& c) {
   v.pos("highway_steps_eval", c.highway_steps_eval);
   v.num("arrive_mse", c.arrive_mse, 0, 1e6);
   v.nonNeg("goal_warmup", c.goal_warmup);
+  v.nonNeg("goal_headings", c.goal_headings);
   v.num("explore_noise", c.explore_noise, 0, 2);
   v.nonNeg("unstick", c.unstick);
   v.pos("unstick_steps", c.unstick_steps);

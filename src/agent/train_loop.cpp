@@ -79,7 +79,6 @@ Metrics replayFidelity(Agent& agent, const core::ReplayBuffer& replay) {
   learn::FidelitySpec spec;
   spec.horizons = {1, 5, 15};
   spec.sequences = 32;
-  spec.goal_warmup = agent.config().strategy.goal_warmup;
   // The spec's default probe, k-NN over 80,000 latents: cheap enough for every few thousand frames.
   spec.strip_sequences = 0;
   learn::FidelityResult r;

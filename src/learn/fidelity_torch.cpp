@@ -228,7 +228,7 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
   } else {
     scorePoses(pr, latent(rssm, start, spec.probe_input), latent(rssm, prior, spec.probe_input), hp, C, r);
     // The last context frame as a goal image: alone, from the initial state, no heading.
-    const RssmState g = model.goalLatent(embed.select(1, C - 1), spec.goal_warmup);
+    const RssmState g = model.goalLatent(embed.select(1, C - 1), spec.goal_warmup, spec.goal_headings);
     auto p0 = hp.select(1, C - 1);
     auto known = p0.isfinite().all(1);
     auto est = pr.predict(latent(rssm, g, spec.probe_input).contiguous());

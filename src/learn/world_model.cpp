@@ -61,16 +61,27 @@ WorldModelImpl::WorldModelImpl(const WorldModelConfig& c) : c_(c) {
   if (c.compass) compass_head = register_module("compass_head", Mlp(c.featDim(), 2, 2, 256));
 }
 
-RssmState WorldModelImpl::goalLatent(const torch::Tensor& embed, int warmup) {
+RssmState WorldModelImpl::goalLatent(const torch::Tensor& embed, int warmup, int headings) {
   const int64_t B = embed.size(0);
-  auto zero = torch::zeros({B, c_.action_dim}, embed.options());
-  const auto in = postInput(embed, {});
-  RssmState s = rssm->initial(B);
+  const int64_t H = c_.compass && headings > 0 ? headings : 1;
+  auto e = H > 1 ? embed.repeat({H, 1}) : embed;  // [H * B, E], heading-major
+  torch::Tensor compass;                           // none: zeros (the heading unknown)
+  if (H > 1) {
+    auto yaw = torch::arange(H, embed.options()).mul(2 * M_PI / H).repeat_interleave(B);
+    compass = torch::stack({yaw.cos(), yaw.sin()}, -1);
+  }
+  auto zero = torch::zeros({H * B, c_.action_dim}, embed.options());
+  const auto in = postInput(e, compass);
+  RssmState s = rssm->initial(H * B);
   for (int k = 0; k < std::max(1, warmup); ++k) {
-    auto first = torch::full({B}, k == 0 ? 1.0f : 0.0f, embed.options());
+    auto first = torch::full({H * B}, k == 0 ? 1.0f : 0.0f, embed.options());
     s = rssm->obsStep(s, zero, in, first, /*sample=*/false).post;
   }
-  return s;
+  if (H == 1) return s;
+  // Per goal, the heading whose posterior the embedding head reads back nearest the image's embedding.
+  auto err = (embed_head->forward(rssm->feat(s)) - e).square().sum(-1).view({H, B});
+  auto pick = err.argmin(0) * B + torch::arange(B, err.options().dtype(torch::kLong));  // [B] rows of s
+  return {s.logits.index_select(0, pick), s.stoch.index_select(0, pick), s.deter.index_select(0, pick)};
 }
 
 torch::Tensor WorldModelImpl::postInput(const torch::Tensor& embed, const torch::Tensor& compass) const {

@@ -37,20 +37,22 @@ int cmdFidelity(const std::vector<std::string>& args) {
       "usage: drs fidelity --run RUN [--data DIR] [--probe-data DIR] [--out DIR] [--context 5]\n"
       "                    [--sequences 64] [--probe-states 80000] [--probe-k 5]\n"
       "                    [--probe knn|mlp] [--probe-steps 1500] [--probe-input deter|feat|embed|pixels]\n"
-      "                    [--sample] [--threads T]\n"
+      "                    [--sample] [--threads T] [--set agent.a.b=v]...\n"
       "Observes --context frames of held-out sequences, imagines 1, 3, 5, 10, 15 steps under the\n"
       "recorded actions and reports image MSE (and copying the last frame), the pose error of the\n"
       "imagined latents in world units (a probe fitted on posterior latents of the probe data with\n"
       "their ground-truth poses: an MLP regressor, or k-NN; k = 0 is the probe's own error on the\n"
       "held-out posteriors, its floor) and the share of\n"
-      "the true displacement reproduced. RUN: a drs train or drs train-wm run. Held-out data:\n"
+      "the true displacement reproduced, and where goal images' latents place them (a drs train run's\n"
+      "agent.strategy encodes them; --set changes its agent options). RUN: a drs train or drs train-wm\n"
+      "run. Held-out data:\n"
       "--data DIR (never trained on); default for a train-wm run its held-out tail, for a drs train\n"
       "run the newest 10% of its replay (trained on: say --data for a fair measure). Probe data:\n"
       "--probe-data DIR; default the run's training data (train-wm) or the rest of its replay.\n"
       "Writes OUT (default RUN/fidelity)/fidelity.json and fidelity.png.";
   const tool::Args a(args,
                      {"run", "data", "probe-data", "out", "context", "sequences", "probe-states", "probe-k",
-                      "probe-input", "probe", "probe-steps", "threads"},
+                      "probe-input", "probe", "probe-steps", "threads", "set"},
                      {"sample"}, usage);
   const std::string run = a.str("run");
   if (!fs::is_directory(run)) throw core::InvalidInput("--run: no such directory: " + run);
@@ -73,6 +75,7 @@ int cmdFidelity(const std::vector<std::string>& args) {
   const bool wm_run = !agent_run && learn::readTrainWmData(run, &wm_data);
   if (!agent_run && !wm_run)
     throw core::InvalidInput(run + ": neither a drs train run (state.yaml) nor a drs train-wm run (train_wm.yaml)");
+  if (!agent_run && a.has("set")) a.fail("--set changes a drs train run's agent options; " + run + " is a train-wm run");
 
   // The run's own data: its replay (drs train) or the data it trained on (train-wm).
   std::unique_ptr<core::ReplayBuffer> own, held_buf, probe_buf;
@@ -109,7 +112,7 @@ int cmdFidelity(const std::vector<std::string>& args) {
 
   learn::FidelityResult r;
   if (agent_run)
-    r = agent::loadRun(run, threads)->fidelity(probe, held, spec);
+    r = agent::loadRun(run, threads, a.list("set"))->fidelity(probe, held, spec);
   else
     r = learn::wmRunFidelity(run, probe, held, spec, threads);
   if (!r.has_pose)

@@ -506,3 +506,50 @@ TEST(WorldModel, RefusesMissingActionDim) {
   EXPECT_THROW(WorldModel{cfg.world_model}, core::ConfigError);
   EXPECT_THROW(parseDevice("gpu7"), core::ConfigError);
 }
+
+// A goal image has no heading. headings = 0 feeds zeros; H > 0 tries H headings and keeps, per
+// goal, the posterior that the embedding head reads back nearest the goal's embedding.
+TEST(WorldModel, GoalLatentsTryHeadingsAndKeepTheOneThatExplainsTheImage) {
+  auto cfg = test::tinyConfig({"world_model.compass=true"});
+  torch::manual_seed(3);
+  WorldModel wm(cfg.world_model);
+  wm->eval();
+  torch::NoGradGuard ng;
+  auto sprites = spriteReplay(300, 4);
+  std::mt19937_64 rng(0);
+  auto in = toInputs(sprites.sample(5, 1, rng), torch::kCPU);
+  auto embed = wm->encode(in.image, in.is_first).view({5, -1});
+  const int B = 5, H = 8, warm = 3;
+  // Each candidate by hand: the goal fed `warm` zero-action steps with one fixed heading.
+  auto withHeading = [&](const torch::Tensor& compass) {
+    RssmState s = wm->rssm->initial(B);
+    auto zero = torch::zeros({B, 2});
+    for (int k = 0; k < warm; ++k)
+      s = wm->rssm->obsStep(s, zero, wm->postInput(embed, compass), torch::full({B}, k == 0 ? 1.0f : 0.0f), false).post;
+    return s;
+  };
+  const RssmState none = wm->goalLatent(embed, warm), zeros = withHeading(torch::zeros({B, 2}));
+  EXPECT_TRUE(torch::allclose(none.deter, zeros.deter, 1e-5, 1e-6));
+  const RssmState picked = wm->goalLatent(embed, warm, H);
+  ASSERT_EQ(picked.deter.sizes(), none.deter.sizes());
+  ASSERT_EQ(picked.stoch.sizes(), none.stoch.sizes());
+  std::vector<torch::Tensor> deters, errs;
+  for (int h = 0; h < H; ++h) {
+    const double yaw = 2 * M_PI * h / H;
+    auto c = torch::tensor({static_cast<float>(std::cos(yaw)), static_cast<float>(std::sin(yaw))}).expand({B, 2});
+    const RssmState s = withHeading(c);
+    deters.push_back(s.deter);
+    errs.push_back((wm->embed_head->forward(wm->rssm->feat(s)) - embed).square().sum(-1));
+  }
+  auto best = torch::stack(errs).argmin(0);  // [B]
+  int distinct = 0;
+  for (int b = 0; b < B; ++b) {
+    const int h = static_cast<int>(best[b].item<int64_t>());
+    EXPECT_TRUE(torch::allclose(picked.deter[b], deters[h][b], 1e-5, 1e-6)) << "goal " << b << " heading " << h;
+    distinct += !torch::allclose(picked.deter[b], none.deter[b], 1e-4, 1e-5);
+  }
+  EXPECT_GT(distinct, 0);  // the heading goes into the posterior: other latents than the zeros'
+  auto plain = test::tinyConfig();
+  WorldModel no_compass(plain.world_model);  // without the compass there is nothing to try
+  EXPECT_TRUE(torch::equal(no_compass->goalLatent(embed, warm, H).deter, no_compass->goalLatent(embed, warm).deter));
+}

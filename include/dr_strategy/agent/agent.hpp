@@ -119,9 +119,11 @@ class Agent {
   /// Agent configuration.
   const AgentConfig& config() const;
   /// How faithfully the world model imagines (learn/fidelity.hpp): held-out windows of `held`,
-  /// poses read by a probe over posterior latents of `probe`. Changes no state but torch's.
+  /// poses read by a probe over posterior latents of `probe`; goal latents encoded as this agent
+  /// encodes goal images (spec's goal_warmup and goal_headings replaced by the strategy's). Changes
+  /// no state but torch's.
   learn::FidelityResult fidelity(const learn::ReplayRange& probe, const learn::ReplayRange& held,
-                                 const learn::FidelitySpec& spec);
+                                 learn::FidelitySpec spec);
 
  private:
   struct Impl;

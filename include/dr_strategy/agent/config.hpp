@@ -138,6 +138,9 @@ struct StrategyConfig {
   int highway_steps_eval = 700;   ///< T_L while achieving a goal
   double arrive_mse = 0.07;       ///< highway arrival: MSE(deter, landmark deter) below this
   int goal_warmup = 3;            ///< zero-action steps fed with the goal image to encode it
+  /// With world_model.compass: 0 encodes a goal image with a zero heading (unknown); H > 0 tries
+  /// H headings and keeps the one that explains the image best (learn::WorldModelImpl::goalLatent).
+  int goal_headings = 0;
   double explore_noise = 0.0;     ///< extra Gaussian action noise while exploring
   /// Recovery while exploring (not the paper; 0: off): after this many consecutive steps whose
   /// camera image did not change, one uniform random action is held for unstick_steps steps, as

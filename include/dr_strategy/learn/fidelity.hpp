@@ -39,6 +39,7 @@ struct FidelitySpec {
   /// Zero-action steps a frame is fed alone to form a goal's latent, as the agent encodes a goal
   /// image (agent.strategy.goal_warmup), for goal_pos.
   int goal_warmup = 3;
+  int goal_headings = 0;                   ///< and the headings it tries (agent.strategy.goal_headings)
   int strip_sequences = 4;                 ///< sequences drawn in the frame strip
   std::uint64_t seed = 0;                  ///< picks the probe's sequences
 };

@@ -76,9 +76,11 @@ class WorldModelImpl : public torch::nn::Module {
   /// unknown). [..., postInputDim()].
   torch::Tensor postInput(const torch::Tensor& embed, const torch::Tensor& compass) const;
   /// A goal image's posterior, as the agent encodes a goal: its embedding [B, E] fed alone for
-  /// max(1, warmup) zero-action steps from the initial state, without a heading (a goal image has
-  /// none: the compass, if any, is unknown), the posterior's mode.
-  RssmState goalLatent(const torch::Tensor& embed, int warmup);
+  /// max(1, warmup) zero-action steps from the initial state, the posterior's mode. A goal image
+  /// has no heading: with the compass, headings = 0 feeds zeros (unknown); headings = H > 0 tries
+  /// H evenly spaced headings and keeps, per goal, the posterior whose embedding-head prediction
+  /// is nearest the goal's embedding (the heading that explains the image best).
+  RssmState goalLatent(const torch::Tensor& embed, int warmup, int headings = 0);
   /// feat [..., F] -> image mean [..., 3, S, S] in the preprocessed range.
   torch::Tensor decode(const torch::Tensor& feat);
   /// The inverse head's input for each step t >= 1 of a [B, T] sequence: feature t-1 and the
