@@ -227,7 +227,7 @@ FidelityResult measureFidelity(WorldModelImpl& model, const ReplayRange& probe, 
     scorePoses(pr, frameKeys(seen).select(1, 0), frameKeys(drawn), hp, C, r);
   } else {
     scorePoses(pr, latent(rssm, start, spec.probe_input), latent(rssm, prior, spec.probe_input), hp, C, r);
-    // The last context frame as a goal image: alone, from the initial state, no heading.
+    // The last context frame as a goal image: alone, from the initial state, its heading unknown.
     const RssmState g = model.goalLatent(embed.select(1, C - 1), spec.goal_warmup, spec.goal_headings);
     auto p0 = hp.select(1, C - 1);
     auto known = p0.isfinite().all(1);

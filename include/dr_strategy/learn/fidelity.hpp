@@ -69,7 +69,7 @@ struct FidelityResult {
   double floor_pos = 0;       ///< k = 0: the probe's error on the posterior latents (its floor)
   double floor_yaw_deg = 0;   ///< same for the heading
   /// The probe's error on the latent of the last context frame fed alone as a goal image is
-  /// (from the initial state, goal_warmup zero-action steps, no compass): how well a goal's
+  /// (from the initial state, goal_warmup zero-action steps, the heading unknown): how well a goal's
   /// latent, from which the agent picks the goal's landmark, places the goal. Latent probes only.
   double goal_pos = 0;
   /// k = 0 for the frames: image MSE of the posterior's reconstruction of the last context frame
