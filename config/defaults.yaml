@@ -108,7 +108,7 @@ agent:
     warmup: 5                  # graph: steps at each window's start left out (the posterior settling)
     explore: false             # graph: exploring's highway phase over the graph too
     rebuild_every: 5000        # graph + explore: frames between rebuilds in drs train
-    goal: latent               # graph: or replay, the goal is the replay state whose frame looks most like it
+    goal: latent               # graph: or replay / node: the replay state whose frame looks most like it places the goal (node: its node only)
   train:
     seed_frames: 4000          # maze 1000, kitchen 2500
     seed_repeat: 1             # steps each seed frame's random action is held (1: the paper's)
