@@ -63,10 +63,11 @@ WorldModelImpl::WorldModelImpl(const WorldModelConfig& c) : c_(c) {
 
 RssmState WorldModelImpl::goalLatent(const torch::Tensor& embed, int warmup, int headings) {
   const int64_t B = embed.size(0);
-  const int64_t H = c_.compass && headings > 0 ? headings : 1;
+  const bool search = c_.compass && headings > 0;
+  const int64_t H = search ? headings : 1;
   auto e = H > 1 ? embed.repeat({H, 1}) : embed;  // [H * B, E], heading-major
   torch::Tensor compass;                           // none: zeros (the heading unknown)
-  if (H > 1) {
+  if (search) {
     auto yaw = torch::arange(H, embed.options()).mul(2 * M_PI / H).repeat_interleave(B);
     compass = torch::stack({yaw.cos(), yaw.sin()}, -1);
   }
@@ -77,7 +78,7 @@ RssmState WorldModelImpl::goalLatent(const torch::Tensor& embed, int warmup, int
     auto first = torch::full({H * B}, k == 0 ? 1.0f : 0.0f, embed.options());
     s = rssm->obsStep(s, zero, in, first, /*sample=*/false).post;
   }
-  if (H == 1) return s;
+  if (H == 1) return s;  // no search, or the one heading tried
   // Per goal, the heading whose posterior the embedding head reads back nearest the image's embedding.
   auto err = (embed_head->forward(rssm->feat(s)) - e).square().sum(-1).view({H, B});
   auto pick = err.argmin(0) * B + torch::arange(B, err.options().dtype(torch::kLong));  // [B] rows of s

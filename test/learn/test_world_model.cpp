@@ -549,6 +549,8 @@ TEST(WorldModel, GoalLatentsTryHeadingsAndKeepTheOneThatExplainsTheImage) {
     distinct += !torch::allclose(picked.deter[b], none.deter[b], 1e-4, 1e-5);
   }
   EXPECT_GT(distinct, 0);  // the heading goes into the posterior: other latents than the zeros'
+  // One heading tried is that heading (yaw 0), not the zeros.
+  EXPECT_TRUE(torch::allclose(wm->goalLatent(embed, warm, 1).deter, deters[0], 1e-5, 1e-6));
   auto plain = test::tinyConfig();
   WorldModel no_compass(plain.world_model);  // without the compass there is nothing to try
   EXPECT_TRUE(torch::equal(no_compass->goalLatent(embed, warm, H).deter, no_compass->goalLatent(embed, warm).deter));
