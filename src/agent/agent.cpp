@@ -92,6 +92,7 @@ struct Agent::Impl {
   torch::Tensor recent_goals;  // [M, C] goal inputs of the last batch's states (lexa_explore)
   RouteGraph routes;           // agent.route.mode graph: built by buildRoutes()
   int goal_node = -1;          // the goal's node of `routes`
+  RouteFollower follow;        // the way over `routes` to the current target (route.hop_patience)
   torch::Tensor route_embeds;  // [M, E] encoder embeddings of the graph's replay states (route.goal replay | node)
   torch::Tensor route_deters;  // [M, D] and their posterior deters
   core::Image last_obs;                // agent.strategy.unstick: the previous camera image,
@@ -365,9 +366,9 @@ struct Agent::Impl {
       case core::Phase::Highway:
         if (routed) {
           const int l = strategy.info().landmark, to = targetNode(l);
+          const int hop = follow.hop(here, to);  // -1: no route, straight at the target
           strategy.info().route_node = here;
-          strategy.info().route_hops = routes.hops(here, to);
-          const int hop = routes.nextHop(here, to);  // -1: no route, straight at the target
+          strategy.info().route_hops = follow.hops(here, to);
           auto target = hop >= 0 ? torch::from_blob(const_cast<float*>(routes.centre(hop)), {1, D}, torch::kFloat32).to(device)
                         : strategy.goalMode() ? goal_deter
                                               : lm_deters[l].unsqueeze(0);
@@ -438,6 +439,7 @@ struct Agent::Impl {
         if (cfg.route.goal == "replay") goal_deter = place;
       }
       goal_node = routes.node(cpuRow(place[0]).data_ptr<float>());
+      follow.reset(routes);
     }
     strategy.beginGoal(static_cast<int>(landmarks->assign(place).item<int64_t>()), achiever_only);
     strategy.info().goal_node = goal_node;
@@ -469,6 +471,8 @@ struct Agent::Impl {
       done += b;
     }
     routes.build(deters, first, B, T, D, cfg.route, run.seed * 7 + 1);
+    follow = RouteFollower(cfg.route.hop_patience);
+    follow.reset(routes);
     route_embeds = route_deters = torch::Tensor();
     if (keep_embeds) {
       route_embeds = torch::cat(embeds, 0).reshape({-1, E}).to(device);
@@ -547,6 +551,7 @@ struct Agent::Impl {
     has_latent = false;
     strategy.resetSchedule();
     routes = RouteGraph{};  // its centres are the old model's deters: buildRoutes() again
+    follow = RouteFollower{};
     goal_node = -1;
   }
 };

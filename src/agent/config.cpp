@@ -183,6 +183,7 @@ void fields(V& v, RouteConfig& c) {
   v.nonNeg("warmup", c.warmup);
   v.any("explore", c.explore);
   v.pos("rebuild_every", c.rebuild_every);
+  v.nonNeg("hop_patience", c.hop_patience);
 }
 
 template <typename V>

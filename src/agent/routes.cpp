@@ -123,4 +123,39 @@ double RouteGraph::reachable() const {
   return static_cast<double>(n) / hops_.size();
 }
 
+void RouteGraph::drop(int from, int to) {
+  auto& out = adj_[static_cast<std::size_t>(from)];
+  const auto it = std::find(out.begin(), out.end(), to);
+  if (it == out.end()) return;
+  out.erase(it);
+  routes();
+}
+
+void RouteFollower::reset(const RouteGraph& graph) {
+  graph_ = &graph;
+  live_ = graph;
+  to_ = best_ = -1;
+  since_ = dropped_ = 0;
+}
+
+int RouteFollower::hop(int here, int to) {
+  if (to != to_) {  // a new target: every edge again
+    if (dropped_ > 0) live_ = *graph_;
+    to_ = to;
+    best_ = live_.hops(here, to);
+    since_ = dropped_ = 0;
+  }
+  const int left = live_.hops(here, to);
+  if (left >= 0 && (best_ < 0 || left < best_)) {
+    best_ = left;
+    since_ = 0;
+  } else if (patience_ > 0 && ++since_ >= patience_ && left > 0) {
+    live_.drop(here, live_.nextHop(here, to));
+    ++dropped_;
+    best_ = live_.hops(here, to);
+    since_ = 0;
+  }
+  return live_.nextHop(here, to);
+}
+
 }  // namespace drs::agent

@@ -156,3 +156,93 @@ TEST(RouteGraph, RefusesTooFewStatesAndMisshapenInputAndTakesAStillReplay) {
   EXPECT_NEAR(g.reachable(), 1.0 / 13, 1e-12);  // each node reaches only itself
   EXPECT_EQ(g.nextHop(g.node(p), g.node(p)), g.node(p));
 }
+
+namespace {
+
+// The U with one stray jump from the left arm's end to the right arm's (min_edge 1): an edge
+// across the wall that no driving can follow.
+RouteGraph shortcutGraph() {
+  Walks w = uWalks();
+  std::vector<std::pair<float, float>> jump;
+  for (int t = 0; t < 20; ++t) jump.push_back({0, 10});
+  for (int t = 0; t < 20; ++t) jump.push_back({4, 10});
+  w.add(jump);
+  RouteConfig c = cfg12();
+  c.min_edge = 1;
+  RouteGraph g;
+  g.build(w.deters, w.first, w.B, w.T, 2, c, 1);
+  return g;
+}
+
+// A driver on the U: a hop is made after `per_hop` steps unless it crosses the wall (from one arm
+// to the other above the bottom), which is never made. Returns the steps to reach `to` (-1: not
+// within `limit`) and the lowest centre it passed.
+struct Drive {
+  int steps = -1;
+  double lowest = 10;
+};
+Drive drive(const RouteGraph& g, RouteFollower& f, int from, int to, int per_hop, int limit) {
+  Drive d;
+  int at = from, tried = -1, waited = 0;
+  for (int t = 1; t <= limit; ++t) {
+    const int next = f.hop(at, to);
+    if (next < 0) return d;
+    if (next != tried) tried = next, waited = 0;
+    const float* p = g.centre(at);
+    const float* q = g.centre(next);
+    const bool wall = std::fabs(p[0] - q[0]) > 2 && p[1] > 1.5f && q[1] > 1.5f;
+    if (!wall && ++waited >= per_hop) {
+      at = next;
+      d.lowest = std::min(d.lowest, static_cast<double>(q[1]));
+      if (at == to) {
+        d.steps = t;
+        return d;
+      }
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST(RouteFollower, DropsAHopThatIsNotMadeAndGoesAroundTheWall) {
+  const RouteGraph g = shortcutGraph();
+  const float left_top[2] = {0, 10}, right_top[2] = {4, 10};
+  const int a = g.node(left_top), b = g.node(right_top);
+  ASSERT_EQ(g.hops(a, b), 1);  // the stray jump is the shortest route
+
+  // Without patience the route keeps trying the jump: never there.
+  RouteFollower stubborn(0);
+  stubborn.reset(g);
+  EXPECT_EQ(drive(g, stubborn, a, b, 3, 400).steps, -1);
+  EXPECT_EQ(stubborn.dropped(), 0);
+
+  // With patience 5 and hops that take 3 steps each: only the jump is dropped (a hop being made is
+  // progress), and the way goes down the arm, across the bottom and up.
+  RouteFollower f(5);
+  f.reset(g);
+  const Drive d = drive(g, f, a, b, 3, 400);
+  EXPECT_GT(d.steps, 0);
+  EXPECT_LT(d.lowest, 1.5);
+  EXPECT_EQ(f.dropped(), 1);
+  EXPECT_GE(f.hops(a, b), 4);
+  EXPECT_EQ(g.hops(a, b), 1);  // the graph itself is unchanged
+
+  // A new target starts from the whole graph again; so does reset().
+  EXPECT_GE(f.hop(b, a), 0);
+  EXPECT_EQ(f.dropped(), 0);
+  EXPECT_EQ(f.hops(a, b), 1);
+  EXPECT_GE(drive(g, f, a, b, 3, 400).steps, 0);
+  ASSERT_EQ(f.dropped(), 1);
+  f.reset(g);
+  EXPECT_EQ(f.dropped(), 0);
+  EXPECT_EQ(f.hop(a, b), b);
+
+  // Slower than the patience, every hop is dropped in turn until no route is left: -1, the
+  // caller's cue to drive straight at the target.
+  RouteFollower impatient(2);
+  impatient.reset(g);
+  EXPECT_EQ(drive(g, impatient, a, b, 10, 400).steps, -1);
+  EXPECT_GE(impatient.dropped(), 1);
+  EXPECT_EQ(impatient.hop(a, b), -1);
+}

@@ -40,6 +40,8 @@ class RouteGraph {
   const float* centre(int i) const { return &centres_[static_cast<std::size_t>(i) * D_]; }
   /// Share of ordered node pairs with a route (1: strongly connected).
   double reachable() const;
+  /// Removes the edge `from` -> `to` (if there is one) and plans the routes again without it.
+  void drop(int from, int to);
 
  private:
   void routes();  // next_ and hops_ from adj_
@@ -48,6 +50,33 @@ class RouteGraph {
   std::vector<float> centres_;         // [K, D]
   std::vector<std::vector<int>> adj_;  // out-neighbours
   std::vector<int> next_, hops_;       // [K, K]
+};
+
+/// The way to one target over a graph, dropping hops that are not made (agent.route.hop_patience):
+/// a replay edge says the robot once stepped from one node to the next, not that the planner can
+/// drive it there from anywhere in the node. When `patience` steps pass without the agent entering
+/// a node fewer hops from the target than any it was in since the target was set (or since the last
+/// drop), the edge from its current node to that node's next hop is dropped, for this target only,
+/// and the route planned again without it. A new target, or reset(), starts from the whole graph.
+class RouteFollower {
+ public:
+  /// patience 0: never drops (the graph's own routes).
+  explicit RouteFollower(int patience = 0) : patience_(patience) {}
+  /// Follows `graph` (kept by the caller, unchanged) from now on, with every edge.
+  void reset(const RouteGraph& graph);
+  /// One step of the way from node `here` to node `to`: the node to drive towards (`to` if equal or
+  /// adjacent, -1 if no route is left), after counting this step and dropping a hop if it is due.
+  int hop(int here, int to);
+  /// Hops left from `here` to `to` over the edges not dropped (-1: none).
+  int hops(int here, int to) const { return live_.hops(here, to); }
+  /// Edges dropped for the current target.
+  int dropped() const { return dropped_; }
+
+ private:
+  const RouteGraph* graph_ = nullptr;
+  RouteGraph live_;  // the graph less the dropped edges
+  int patience_;
+  int to_ = -1, best_ = -1, since_ = 0, dropped_ = 0;
 };
 
 }  // namespace drs::agent
