@@ -258,7 +258,8 @@ int trainOnEnv(const TrainOptions& o, core::Env& env_ref, std::ostream& out, con
       next_ckpt = st.frames + cfg.train.checkpoint_every;
     }
     if (st.frames >= next_eval) {
-      if (hooks.evaluate) {
+      // At the run's last frame the final evaluation (below) is this one: not twice.
+      if (hooks.evaluate && !(o.final_eval && st.frames >= o.frames)) {
         std::string dir = o.out + "/eval_" + std::to_string(st.frames);
         agent.buildRoutes(replay, out);  // agent.route.mode graph: from the replay as it is now
         core::EvalReport r = hooks.evaluate(agent, dir);

@@ -219,8 +219,8 @@ TEST(Learner, ReportsTheShareOfActingStepsThatDidNotMove) {
 
 // Goal evaluations come after every eval_every frames of acting, at seed_frames + k * eval_every:
 // none while the seed frames are random (nothing is learned yet), each once, and at the same
-// frames when the run is resumed between them.
-TEST(Learner, EvaluatesEveryEvalEveryFramesOfActingAcrossAResume) {
+// frames when the run is resumed between them; at a last frame that is an evaluation's, once.
+TEST(Learner, EvaluatesEveryEvalEveryFramesOfActingAcrossAResumeAndOnceAtTheEnd) {
   const fs::path dir = fs::temp_directory_path() / ("drs_test_evals_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   std::vector<std::uint64_t> at;
@@ -240,5 +240,22 @@ TEST(Learner, EvaluatesEveryEvalEveryFramesOfActingAcrossAResume) {
     ASSERT_EQ(trainOnEnv(tinySession(dir, until, sets), env, log, h), 0) << log.str();
   }
   EXPECT_EQ(at, (std::vector<std::uint64_t>{85, 110, 135}));
+  // A run whose last frame is an evaluation's, with the final evaluation on: evaluated once
+  // there, as the final one (RUN/eval).
+  fs::remove_all(dir);
+  at.clear();
+  std::vector<std::string> outs;
+  h.evaluate = [&](Agent&, const std::string& out) {
+    at.push_back(frames);
+    outs.push_back(out);
+    return core::EvalReport("fake");
+  };
+  test::FakeEnv env(16);
+  std::ostringstream log;
+  TrainOptions o = tinySession(dir, 110, sets);
+  o.final_eval = true;
+  ASSERT_EQ(trainOnEnv(o, env, log, h), 0) << log.str();
+  EXPECT_EQ(at, (std::vector<std::uint64_t>{85, 110}));
+  EXPECT_EQ(outs.back(), (dir / "eval").string());
   fs::remove_all(dir);
 }
