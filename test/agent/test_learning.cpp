@@ -12,7 +12,10 @@
 // in this room (achiever/replay_progress), and the achiever closes 3% of it. On the four_rooms
 // compass model (docs/experiments.md, 2026-12-18) the learned achiever does improve, but only
 // from about 10,000 updates on (mean closest 2.73 -> 1.60 in 30,000 updates, 73 minutes): far
-// beyond this test's budget of about 3 minutes. Enable it when it passes.
+// beyond this test's budget of about 3 minutes. Nor does the cpu preset's achiever, the gradient
+// planner, pass it on this budget (2026-12-24, `agent.achiever.planner=gradient` and the compass
+// on the same tiny training): closest 1.29 before and 1.24 after, success 5/32 and 2/32; the
+// tiny world model at 1,180 updates does not yet hold the place. Enable it when it passes.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
