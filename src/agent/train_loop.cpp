@@ -237,7 +237,9 @@ int trainOnEnv(const TrainOptions& o, core::Env& env_ref, std::ostream& out, con
       metrics.flush();
     }
     if (kept && st.frames >= next_fidelity && acting) {
-      next_fidelity += cfg.train.fidelity_every;
+      // The next multiple of fidelity_every: once after the seed frames, not once per multiple
+      // that passed during them.
+      next_fidelity = (st.frames / cfg.train.fidelity_every + 1) * cfg.train.fidelity_every;
       const Metrics fm = replayFidelity(agent, replay);
       if (!fm.empty()) {
         metrics << "{\"frames\": " << st.frames << ", \"updates\": " << agent.updates() << ", \"wall_s\": "

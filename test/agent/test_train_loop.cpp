@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 #include <unistd.h>
 
 #include "dr_strategy/agent/run_dir.hpp"
@@ -257,5 +259,26 @@ TEST(Learner, EvaluatesEveryEvalEveryFramesOfActingAcrossAResumeAndOnceAtTheEnd)
   ASSERT_EQ(trainOnEnv(o, env, log, h), 0) << log.str();
   EXPECT_EQ(at, (std::vector<std::uint64_t>{85, 110}));
   EXPECT_EQ(outs.back(), (dir / "eval").string());
+  fs::remove_all(dir);
+}
+
+// The imagination-fidelity measurement (metrics.jsonl, curves.png) comes every fidelity_every
+// frames of acting: once right after the seed frames (the model before learning), then at each
+// multiple, not once for every multiple that passed during the seed frames.
+TEST(Learner, MeasuresFidelityOnceAfterTheSeedFramesThenEveryFidelityEvery) {
+  const fs::path dir = fs::temp_directory_path() / ("drs_test_fidelity_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  test::FakeEnv env(16);
+  std::ostringstream log;
+  ASSERT_EQ(trainOnEnv(tinySession(dir, 1450, {"agent.train.seed_frames=1000", "agent.train.fidelity_every=200",
+                                               "agent.train.train_every=10"}),
+                       env, log),
+            0)
+      << log.str();
+  std::ifstream metrics(dir / "metrics.jsonl");
+  std::vector<long> at;
+  for (std::string line; std::getline(metrics, line);)
+    if (line.find("fidelity/pos_k15") != std::string::npos) at.push_back(std::stol(line.substr(line.find(':') + 1)));
+  EXPECT_EQ(at, (std::vector<long>{1001, 1200, 1400}));
   fs::remove_all(dir);
 }
