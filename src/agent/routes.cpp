@@ -134,7 +134,7 @@ void RouteGraph::drop(int from, int to) {
 void RouteFollower::reset(const RouteGraph& graph) {
   graph_ = &graph;
   live_ = graph;
-  to_ = best_ = -1;
+  to_ = best_ = frontier_ = -1;
   since_ = dropped_ = 0;
 }
 
@@ -143,16 +143,24 @@ int RouteFollower::hop(int here, int to) {
     if (dropped_ > 0) live_ = *graph_;
     to_ = to;
     best_ = live_.hops(here, to);
+    frontier_ = here;
     since_ = dropped_ = 0;
   }
   const int left = live_.hops(here, to);
   if (left >= 0 && (best_ < 0 || left < best_)) {
     best_ = left;
+    frontier_ = here;
     since_ = 0;
-  } else if (patience_ > 0 && ++since_ >= patience_ && left > 0) {
-    live_.drop(here, live_.nextHop(here, to));
-    ++dropped_;
+  } else if (patience_ > 0 && ++since_ >= patience_) {
+    // The hop not made is the frontier's (where the way got nearest), wherever the agent has been
+    // pushed back to since.
+    const int next = live_.nextHop(frontier_, to);
+    if (next >= 0 && next != frontier_) {
+      live_.drop(frontier_, next);
+      ++dropped_;
+    }
     best_ = live_.hops(here, to);
+    frontier_ = here;
     since_ = 0;
   }
   return live_.nextHop(here, to);

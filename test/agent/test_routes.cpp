@@ -175,15 +175,16 @@ RouteGraph shortcutGraph() {
 }
 
 // A driver on the U: a hop is made after `per_hop` steps unless it crosses the wall (from one arm
-// to the other above the bottom), which is never made. Returns the steps to reach `to` (-1: not
+// to the other above the bottom), which is never made; with `bounce`, `per_hop` steps against the
+// wall push the agent back to the node it came from. Returns the steps to reach `to` (-1: not
 // within `limit`) and the lowest centre it passed.
 struct Drive {
   int steps = -1;
   double lowest = 10;
 };
-Drive drive(const RouteGraph& g, RouteFollower& f, int from, int to, int per_hop, int limit) {
+Drive drive(const RouteGraph& g, RouteFollower& f, int from, int to, int per_hop, int limit, bool bounce = false) {
   Drive d;
-  int at = from, tried = -1, waited = 0;
+  int at = from, came_from = -1, tried = -1, waited = 0;
   for (int t = 1; t <= limit; ++t) {
     const int next = f.hop(at, to);
     if (next < 0) return d;
@@ -191,7 +192,11 @@ Drive drive(const RouteGraph& g, RouteFollower& f, int from, int to, int per_hop
     const float* p = g.centre(at);
     const float* q = g.centre(next);
     const bool wall = std::fabs(p[0] - q[0]) > 2 && p[1] > 1.5f && q[1] > 1.5f;
-    if (!wall && ++waited >= per_hop) {
+    if (wall && bounce && came_from >= 0 && ++waited >= per_hop) {
+      std::swap(at, came_from);
+      tried = -1;
+    } else if (!wall && ++waited >= per_hop) {
+      came_from = at;
       at = next;
       d.lowest = std::min(d.lowest, static_cast<double>(q[1]));
       if (at == to) {
@@ -245,4 +250,25 @@ TEST(RouteFollower, DropsAHopThatIsNotMadeAndGoesAroundTheWall) {
   EXPECT_EQ(drive(g, impatient, a, b, 10, 400).steps, -1);
   EXPECT_GE(impatient.dropped(), 1);
   EXPECT_EQ(impatient.hop(a, b), -1);
+}
+
+// Pushed back from the wall to the node below it, the agent is in a node farther from the target
+// when its patience runs out: the hop dropped is still the one not made (the jump out of the
+// frontier node), not the good edge from where it was pushed back to.
+TEST(RouteFollower, DropsTheFrontiersHopWhenPushedBack) {
+  const RouteGraph g = shortcutGraph();
+  const float left_top[2] = {0, 10}, right_top[2] = {4, 10};
+  const int a = g.node(left_top), b = g.node(right_top);
+  int below = -1;  // the left arm's node one hop under the top
+  for (int i = 0; i < g.nodes(); ++i)
+    if (g.hops(i, b) == 2 && g.nextHop(i, b) == a) below = i;
+  ASSERT_GE(below, 0);
+  RouteFollower f(9);
+  f.reset(g);
+  const Drive d = drive(g, f, below, b, 3, 400, /*bounce=*/true);
+  EXPECT_GT(d.steps, 0);
+  EXPECT_LT(d.lowest, 1.5);
+  EXPECT_EQ(f.dropped(), 1);
+  EXPECT_GE(f.hops(a, b), 4);       // the jump is gone
+  EXPECT_EQ(f.hops(below, a), 1);   // the edge up the arm is kept
 }

@@ -165,8 +165,8 @@ struct RouteConfig {
   bool explore = false;              ///< graph: exploring too (drs train rebuilds it every rebuild_every frames)
   int rebuild_every = 5000;          ///< graph + explore: frames between rebuilds while training
   /// graph: steps of the way with no node nearer the target than before, after which the hop
-  /// being tried (the edge from the current node to its next one) is dropped for this target and
-  /// the route planned again without it (RouteFollower); 0: every edge kept.
+  /// out of the nearest node reached (the frontier) is dropped for this target and the route
+  /// planned again without it (RouteFollower); 0: every edge kept.
   int hop_patience = 0;
   /// graph: where a goal image is placed. "latent": the goal image's latent (its posterior after
   /// strategy.goal_warmup zero-action steps from a blank state, the paper's G-landmark); "replay":

@@ -56,8 +56,9 @@ class RouteGraph {
 /// a replay edge says the robot once stepped from one node to the next, not that the planner can
 /// drive it there from anywhere in the node. When `patience` steps pass without the agent entering
 /// a node fewer hops from the target than any it was in since the target was set (or since the last
-/// drop), the edge from its current node to that node's next hop is dropped, for this target only,
-/// and the route planned again without it. A new target, or reset(), starts from the whole graph.
+/// drop), the hop out of the nearest of them (the frontier, where the way stopped; the agent may
+/// have been pushed back since) is dropped, for this target only, and the route planned again
+/// without it. A new target, or reset(), starts from the whole graph.
 class RouteFollower {
  public:
   /// patience 0: never drops (the graph's own routes).
@@ -76,7 +77,7 @@ class RouteFollower {
   const RouteGraph* graph_ = nullptr;
   RouteGraph live_;  // the graph less the dropped edges
   int patience_;
-  int to_ = -1, best_ = -1, since_ = 0, dropped_ = 0;
+  int to_ = -1, best_ = -1, frontier_ = -1, since_ = 0, dropped_ = 0;
 };
 
 }  // namespace drs::agent
