@@ -109,7 +109,7 @@ agent:
     explore: false             # graph: exploring's highway phase over the graph too
     rebuild_every: 5000        # graph + explore: frames between rebuilds in drs train
     goal: latent               # graph: or replay / node: the replay state whose frame looks most like it places the goal (node: its node only)
-    hop_patience: 0            # graph: steps with no node nearer the target before the hop tried is dropped and the route replanned (0: never)
+    hop_patience: 0            # graph: steps with no node nearer the target before the hop out of the nearest node reached is dropped and the route replanned (0: never)
   train:
     seed_frames: 4000          # maze 1000, kitchen 2500
     seed_repeat: 1             # steps each seed frame's random action is held (1: the paper's)

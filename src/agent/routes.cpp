@@ -139,18 +139,20 @@ void RouteFollower::reset(const RouteGraph& graph) {
 }
 
 int RouteFollower::hop(int here, int to) {
+  auto restart = [&] {  // progress is counted from here on
+    best_ = live_.hops(here, to);
+    frontier_ = here;
+    since_ = 0;
+  };
   if (to != to_) {  // a new target: every edge again
     if (dropped_ > 0) live_ = *graph_;
     to_ = to;
-    best_ = live_.hops(here, to);
-    frontier_ = here;
-    since_ = dropped_ = 0;
+    dropped_ = 0;
+    restart();
   }
   const int left = live_.hops(here, to);
   if (left >= 0 && (best_ < 0 || left < best_)) {
-    best_ = left;
-    frontier_ = here;
-    since_ = 0;
+    restart();
   } else if (patience_ > 0 && ++since_ >= patience_) {
     // The hop not made is the frontier's (where the way got nearest), wherever the agent has been
     // pushed back to since.
@@ -159,9 +161,7 @@ int RouteFollower::hop(int here, int to) {
       live_.drop(frontier_, next);
       ++dropped_;
     }
-    best_ = live_.hops(here, to);
-    frontier_ = here;
-    since_ = 0;
+    restart();
   }
   return live_.nextHop(here, to);
 }
