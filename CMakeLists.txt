@@ -52,6 +52,7 @@ set(DRS_WARN -Wall -Wextra -Wno-unused-parameter)
 # ---- core: types, Env interface, config helpers, images (no ROS, no torch) ----
 add_library(drs_core
   src/core/atomic_file.cpp
+  src/core/collect.cpp
   src/core/env.cpp
   src/core/eval_report.cpp
   src/core/process.cpp
@@ -179,7 +180,7 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_tools PRIVATE src/tools)
   target_link_libraries(test_tools PRIVATE drs_core drs_sim)
   drs_gtest(test_sim test/sim/test_world_spec.cpp test/sim/test_rooms.cpp test/sim/test_maze.cpp
-            test/sim/test_renderer.cpp test/sim/test_kitchen.cpp)
+            test/sim/test_renderer.cpp test/sim/test_kitchen.cpp test/sim/test_collect.cpp)
   target_link_libraries(test_sim PRIVATE drs_sim)
   drs_learn_tests()
   drs_agent_tests()

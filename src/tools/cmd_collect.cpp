@@ -1,21 +1,19 @@
 // drs collect: random-action experience from a world into a replay directory.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
-#include <random>
 #include <sstream>
 
 #include "commands.hpp"
 #include "args.hpp"
-#include "dr_strategy/core/atomic_file.hpp"
+#include "dr_strategy/core/collect.hpp"
 #include "dr_strategy/core/image.hpp"
 #include "dr_strategy/core/progress.hpp"
-#include "dr_strategy/core/replay.hpp"
 #include "dr_strategy/sim/envs.hpp"
 #include "dr_strategy/sim/make_env.hpp"
 #include "dr_strategy/sim/map.hpp"
 
 namespace drs::tool {
-
 
 void writeVisited(const sim::WorldEnv& env, const std::vector<core::Pose2>& visited, const std::string& dir) {
   sim::WorldMap map = sim::renderMap(env.spec(), 768, true);
@@ -62,39 +60,13 @@ int cmdCollect(const std::vector<std::string>& args) {
   if (repeat < 1) a.fail("--repeat: expected >= 1");
   auto env = sim::makeEnv(world, eo);
 
-  core::ReplayConfig rc;
-  rc.image_size = env->imageSize();
-  rc.action_dim = env->actionDim();
-  rc.chunk = static_cast<std::uint64_t>(a.integer("chunk", 1000));
-  rc.capacity = std::max<std::uint64_t>(rc.chunk, 2 * rc.chunk);  // only the open chunk is needed
-  rc.state_dim = static_cast<int>(core::stateVector(env->state()).size());
-  core::ReplayBuffer rb(rc);
-  rb.setSaveDir(out_dir);
-  {
-    std::ostringstream meta;
-    meta << "world: " << env->name() << "\nimage_size: " << rc.image_size << "\naction_dim: " << rc.action_dim
-         << "\nepisode_length: " << env->episodeLength() << "\npolicy: random_uniform\nrepeat: " << repeat
-         << "\nseed: " << seed << "\n";
-    core::atomicWriteText((std::filesystem::path(out_dir) / "replay.yaml").string(), meta.str());
-  }
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<float> u(-1.f, 1.f);
-  core::Observation obs = env->reset(seed);
-  std::vector<float> zero(rc.action_dim, 0.f), action(rc.action_dim, 0.f);
-  rb.add(obs.image, zero, true, obs.is_last, core::stateVector(obs.state));
-  std::vector<core::Pose2> visited{obs.state.pose};
-  core::Progress progress("collect", static_cast<std::uint64_t>(steps), std::cout);
-  for (long long i = 1; i < steps; ++i) {
-    if ((i - 1) % repeat == 0)
-      for (auto& x : action) x = u(rng);
-    obs = env->step(action);
-    // The env marks is_first after an episode boundary; the agent continues from where it is,
-    // and the action that led here is recorded as usual (the model resets on is_first).
-    rb.add(obs.image, obs.is_first ? zero : action, obs.is_first, obs.is_last, core::stateVector(obs.state));
-    visited.push_back(obs.state.pose);
-    progress.update(static_cast<std::uint64_t>(i + 1));
-  }
-  rb.flush();
+  core::CollectOptions co;
+  co.steps = static_cast<std::uint64_t>(steps);
+  co.seed = seed;
+  co.repeat = repeat;
+  co.chunk = static_cast<std::uint64_t>(std::max<long long>(1, a.integer("chunk", 1000)));
+  core::Progress progress("collect", co.steps, std::cout);
+  const std::vector<core::Pose2> visited = core::collectRandom(*env, co, out_dir, &progress);
   progress.update(static_cast<std::uint64_t>(steps), "", true);
   std::cout << "wrote " << steps << " steps of " << env->name() << " to " << out_dir << std::endl;
   if (auto* w = dynamic_cast<sim::WorldEnv*>(env.get()); w && w->spec().type != sim::WorldType::Kitchen)
