@@ -83,7 +83,8 @@ agent:
     planner: policy              # or cem / gradient: act by searching action sequences in imagination
     plan_candidates: 64          # cem: action sequences per round (gradient: a quarter of it)
     plan_warm: false             # true: each step's search starts from the last plan, shifted (docs/options.md)
-    plan_target: deter           # or embed: the planners bring the predicted embedding near the goal image's
+    plan_target: deter           # or embed / near_embed: what the achiever's planner brings near the goal (docs/options.md)
+    near_embed_distance: 6.0     # near_embed: below this L2 distance of the frame's embedding to the goal image's, embed
     imagine_sample: true         # false: the achiever imagines with the latent's mode, not draws
     td_opt: {lr: 3.0e-4, eps: 1.0e-5, clip: 100.0, wd: 1.0e-6}
   strategy:

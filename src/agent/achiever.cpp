@@ -166,8 +166,9 @@ Achiever::PlanCost Achiever::deterCost(const torch::Tensor& goal_deter) {
 }
 
 Achiever::PlanCost Achiever::goalCost(learn::WorldModelImpl& model, const torch::Tensor& goal_deter,
-                                      const torch::Tensor& goal_image_embed) const {
-  if (cfg_.plan_target == "deter") return deterCost(goal_deter);
+                                      const torch::Tensor& goal_image_embed, double image_distance) const {
+  if (cfg_.plan_target == "deter" || (cfg_.plan_target == "near_embed" && image_distance >= cfg_.near_embed_distance))
+    return deterCost(goal_deter);
   return [&model, goal_image_embed](const RssmState& s) {
     return (model.embed_head->forward(model.rssm->feat(s)) - goal_image_embed.unsqueeze(0)).norm(2, -1);
   };

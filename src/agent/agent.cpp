@@ -38,6 +38,15 @@ namespace {
 
 constexpr const char* kFormat = "dr_strategy agent checkpoint v1";
 
+// The pose recorded with step `k` of a replay batch (core::stateVector: x, y, yaw first); none
+// where the replay keeps no truth or this step's is unknown.
+std::optional<core::Pose2> recordedPose(const core::ReplayBatch& b, std::size_t k) {
+  if (b.state_dim < 3) return std::nullopt;
+  const float* s = b.state.data() + k * static_cast<std::size_t>(b.state_dim);
+  if (!std::isfinite(s[0]) || !std::isfinite(s[1])) return std::nullopt;
+  return core::Pose2{s[0], s[1], s[2]};
+}
+
 // Architecture fields of the agent section that must match for a checkpoint to load.
 std::vector<std::string> agentArchitectureDiff(const AgentConfig& a, const AgentConfig& b) {
   std::vector<std::string> out;
@@ -95,6 +104,7 @@ struct Agent::Impl {
   RouteFollower follow;        // the way over `routes` to the current target (route.hop_patience)
   torch::Tensor route_embeds;  // [M, E] encoder embeddings of the graph's replay states (route.goal replay | node)
   torch::Tensor route_deters;  // [M, D] and their posterior deters
+  std::vector<std::optional<core::Pose2>> route_poses;  // [M] and their recorded poses (none: unknown)
   core::Image last_obs;                // agent.strategy.unstick: the previous camera image,
   int still_steps = 0;                 // the steps in a row it did not change,
   int recover_left = 0;                // the recovery's steps left
@@ -360,7 +370,11 @@ struct Agent::Impl {
     std::int64_t lexa_goal = -1;
     const core::Phase phase = strategy.next(in, rng, lexa_goal);
     if (lexa_goal >= 0) goal_cond = recent_goals[lexa_goal].unsqueeze(0);
-    if (strategy.goalMode()) strategy.info().goal_distance = achiever->goalDistance(*wm->model(), feat, goal_embed);
+    if (strategy.goalMode()) {
+      strategy.info().goal_distance = achiever->goalDistance(*wm->model(), feat, goal_embed);
+      strategy.info().goal_image_distance = (embed - goal_image_embed).norm().item<double>();
+      strategy.info().goal_deter_distance = (latent.deter - goal_deter).norm().item<double>();
+    }
     torch::Tensor action;
     switch (phase) {
       case core::Phase::Highway:
@@ -379,7 +393,8 @@ struct Agent::Impl {
         break;
       case core::Phase::Achiever:
         action = achiever->plans() && strategy.goalMode()
-                     ? achiever->plan(rssm(), latent, achiever->goalCost(*wm->model(), goal_deter, goal_image_embed))
+                     ? achiever->plan(rssm(), latent, achiever->goalCost(*wm->model(), goal_deter, goal_image_embed,
+                                                                             strategy.info().goal_image_distance))
                      : achiever->act(feat, goal_cond, sample);
         break;
       case core::Phase::Explorer: action = explorer->act(feat, sample); break;
@@ -427,6 +442,7 @@ struct Agent::Impl {
     goal_deter = s.deter;
     goal_cond = achiever->deterGoals() ? s.deter : goal_embed;
     goal_node = -1;
+    std::optional<core::Pose2> goal_place;
     torch::Tensor place = goal_deter;  // where the goal is: its landmark and its node of the graph
     if (cfg.route.mode == "graph") {
       if (routes.empty())
@@ -436,6 +452,7 @@ struct Agent::Impl {
       if (cfg.route.goal != "latent") {
         const auto nearest = (route_embeds - goal_image_embed).pow(2).sum(-1).argmin().item<std::int64_t>();
         place = route_deters[nearest].unsqueeze(0);
+        goal_place = route_poses[static_cast<std::size_t>(nearest)];
         if (cfg.route.goal == "replay") goal_deter = place;
       }
       goal_node = routes.node(cpuRow(place[0]).data_ptr<float>());
@@ -443,6 +460,7 @@ struct Agent::Impl {
     }
     strategy.beginGoal(static_cast<int>(landmarks->assign(place).item<int64_t>()), achiever_only);
     strategy.info().goal_node = goal_node;
+    strategy.info().goal_place = goal_place;
   }
 
   void buildRoutes(const core::ReplayBuffer& replay, std::ostream& out) {
@@ -456,15 +474,21 @@ struct Agent::Impl {
     std::vector<float> deters;
     std::vector<std::uint8_t> first;
     std::vector<torch::Tensor> embeds;  // route.goal replay | node: [b, T - warmup, E] per slice
+    route_poses.clear();
     deters.reserve(static_cast<std::size_t>(B) * T * D);
     const bool keep_embeds = cfg.route.goal != "latent";
     const int W = std::min(cfg.route.warmup, T - 1);
     for (int done = 0; done < B;) {
       const int b = std::min(64, B - done);  // observe in slices of 64 windows
-      learn::WmInputs in = learn::toInputs(replay.sample(b, T, r), device);
+      const core::ReplayBatch batch = replay.sample(b, T, r);
+      learn::WmInputs in = learn::toInputs(batch, device);
       auto [embed, post] = posterior(in);
       auto d = post.deter.to(torch::kCPU).contiguous();  // [b, T, D]
-      if (keep_embeds) embeds.push_back(embed.slice(1, W).to(torch::kCPU));
+      if (keep_embeds) {
+        embeds.push_back(embed.slice(1, W).to(torch::kCPU));
+        for (int i = 0; i < b; ++i)
+          for (int t = W; t < T; ++t) route_poses.push_back(recordedPose(batch, i * T + t));
+      }
       deters.insert(deters.end(), d.data_ptr<float>(), d.data_ptr<float>() + d.numel());
       auto f = in.is_first.to(torch::kCPU).to(torch::kUInt8).contiguous();
       first.insert(first.end(), f.data_ptr<std::uint8_t>(), f.data_ptr<std::uint8_t>() + f.numel());

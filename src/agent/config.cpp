@@ -151,7 +151,8 @@ void fields(V& v, AchieverConfig& c) {
   v.choice("planner", c.planner, {"policy", "cem", "gradient"});
   v.pos("plan_candidates", c.plan_candidates);
   v.any("plan_warm", c.plan_warm);
-  v.choice("plan_target", c.plan_target, {"deter", "embed"});
+  v.choice("plan_target", c.plan_target, {"deter", "embed", "near_embed"});
+  v.num("near_embed_distance", c.near_embed_distance, 0, 1e9);
   v.any("imagine_sample", c.imagine_sample);
   v.section("td_opt", c.td_opt);
 }

@@ -66,6 +66,7 @@ GoalTrace reachGoal(core::Env& env, Agent& agent, const GoalTarget& goal, const 
   tr.landmark = agent.config().strategy.strategic_achieve && !limits.achiever_only ? inf.landmark : -1;
   tr.switch_step = inf.switch_step;
   tr.highway_arrived = inf.highway_arrived;
+  tr.placed = inf.goal_place;
   return tr;
 }
 

@@ -53,6 +53,8 @@ void EvalReport::add(const std::string& name, const Pose2& goal, const TrialReco
     achiever_closest_sum_.push_back(0);
     handover_sum_.push_back(0);
     handovers_.push_back(0);
+    placed_sum_.push_back(0);
+    placements_.push_back(0);
   }
   GoalResult& g = goals_.back();
   const size_t i = goals_.size() - 1;
@@ -74,6 +76,10 @@ void EvalReport::add(const std::string& name, const Pose2& goal, const TrialReco
     handover_sum_[i] += l1(t.states[t.switch_step]);
     handovers_[i]++;
   }
+  if (t.placed) {
+    placed_sum_[i] += std::abs(t.placed->x - goal.x) + std::abs(t.placed->y - goal.y);
+    placements_[i]++;
+  }
   if (t.success) {
     g.successes++;
     steps_sum_[i] += t.steps;
@@ -84,6 +90,7 @@ void EvalReport::add(const std::string& name, const Pose2& goal, const TrialReco
   g.mean_achiever_closest =
       handovers_[i] ? achiever_closest_sum_[i] / handovers_[i] : std::numeric_limits<double>::quiet_NaN();
   g.mean_handover = handovers_[i] ? handover_sum_[i] / handovers_[i] : std::numeric_limits<double>::quiet_NaN();
+  g.mean_placed = placements_[i] ? placed_sum_[i] / placements_[i] : std::numeric_limits<double>::quiet_NaN();
   trials_.push_back(t);
 }
 
@@ -110,6 +117,14 @@ std::string withinText(const std::vector<int>& within, int trials) {
   return s;
 }
 
+// ", goal placed d from it" where the agent placed the goal (TrialRecord::placed), else nothing.
+std::string placedText(double placed) {
+  if (!std::isfinite(placed)) return "";
+  char b[64];
+  std::snprintf(b, sizeof b, ", goal placed %.2f from it", placed);
+  return b;
+}
+
 // "highway arrived a/h (success after arrival s/a)", or "achiever only" without a highway.
 std::string highwayText(int highway_trials, int arrived, int arrived_successes) {
   if (highway_trials == 0) return "achiever only";
@@ -126,6 +141,8 @@ struct Totals {
   double achiever_closest = 0;  // mean of the rows' means that are defined
   double handover = 0;          // likewise
   int achiever_rows = 0;
+  double placed = 0;            // mean of the rows' mean_placed that are defined
+  int placed_rows = 0;
 };
 Totals totals(const std::vector<GoalResult>& goals) {
   Totals t;
@@ -141,7 +158,12 @@ Totals totals(const std::vector<GoalResult>& goals) {
       t.handover += g.mean_handover;
       t.achiever_rows++;
     }
+    if (std::isfinite(g.mean_placed)) {
+      t.placed += g.mean_placed;
+      t.placed_rows++;
+    }
   }
+  t.placed = t.placed_rows ? t.placed / t.placed_rows : std::nan("");
   t.achiever_closest = t.achiever_rows ? t.achiever_closest / t.achiever_rows : std::nan("");
   t.handover = t.achiever_rows ? t.handover / t.achiever_rows : std::nan("");
   return t;
@@ -168,7 +190,7 @@ std::string EvalReport::goalLine(size_t i) const {
                 g.name.c_str(), g.successes, g.trials, g.mean_steps, g.mean_closest, g.mean_handover,
                 g.mean_achiever_closest);
   return line + highwayText(g.highway_trials, g.arrived, g.arrived_successes) + "  within " +
-         withinText(g.within, g.trials) + "\n";
+         withinText(g.within, g.trials) + placedText(g.mean_placed) + "\n";
 }
 
 std::string EvalReport::summaryLine() const {
@@ -180,7 +202,7 @@ std::string EvalReport::summaryLine() const {
                 100 * successRate(), t.successes, t.trials, starts_.c_str(), meanClosest(), t.handover,
                 t.achiever_closest);
   return line + highwayText(t.highway_trials, t.arrived, t.arrived_successes) + ", within " +
-         withinText(t.within, t.trials) + "\n";
+         withinText(t.within, t.trials) + placedText(t.placed) + "\n";
 }
 
 std::string EvalReport::json() const {
@@ -195,6 +217,7 @@ std::string EvalReport::json() const {
   j["mean_closest"] = meanClosest();
   j["achiever_closest"] = number(t.achiever_closest);
   j["handover"] = number(t.handover);
+  j["placed"] = number(t.placed);
   j["radii"] = radii();
   j["within"] = withinShares();
   j["highway"] = {{"trials", t.highway_trials}, {"arrived", t.arrived}, {"successes_after_arrival", t.arrived_successes}};
@@ -211,6 +234,7 @@ std::string EvalReport::json() const {
     x["mean_closest"] = g.mean_closest;
     x["achiever_closest"] = number(g.mean_achiever_closest);
     x["handover"] = number(g.mean_handover);
+    x["placed"] = number(g.mean_placed);
     x["within"] = g.within;
     goals.push_back(x);
   }

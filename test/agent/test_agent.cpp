@@ -32,9 +32,11 @@ std::pair<learn::RunConfig, AgentConfig> tiny(std::vector<std::string> overrides
 }
 
 // A replay of a smooth synthetic stream: a bright square drifting with the action.
-core::ReplayBuffer syntheticReplay(int image_size, int steps, unsigned seed) {
+// A square wandering over a blank frame; with `poses`, its centre is recorded as each step's pose.
+core::ReplayBuffer syntheticReplay(int image_size, int steps, unsigned seed, bool poses = false) {
   core::ReplayConfig rc;
   rc.image_size = image_size;
+  rc.state_dim = poses ? 3 : 0;
   rc.action_dim = 2;
   rc.capacity = steps;
   rc.chunk = steps;
@@ -50,7 +52,8 @@ core::ReplayBuffer syntheticReplay(int image_size, int steps, unsigned seed) {
     for (int py = 0; py < image_size; ++py)
       for (int px = 0; px < image_size; ++px)
         if (std::abs(px - x) < 2 && std::abs(py - y) < 2) img.at(px, py)[0] = img.at(px, py)[1] = 255;
-    r.add(img, i == 0 ? std::vector<float>{0, 0} : a, i == 0, false);
+    r.add(img, i == 0 ? std::vector<float>{0, 0} : a, i == 0, false,
+          poses ? std::vector<float>{static_cast<float>(x), static_cast<float>(y), 0} : std::vector<float>{});
   }
   return r;
 }
@@ -620,14 +623,19 @@ TEST(Agent, ACompassModelActsOnTheYawAndThePapersIgnoresIt) {
 // The planners (achiever.planner: cem, gradient) act in goal mode by searching the model's imagination:
 // its actions are in range and depend on the goal image; in exploration the policy acts. Both
 // targets (achiever.plan_target: the goal's latent deter, or the goal image's embedding against
-// the embedding head's predictions) steer them, each its own way.
+// the embedding head's predictions) steer them, each its own way; near_embed takes the deter's
+// until the frame looks like the goal (its embedding within near_embed_distance), then the embedding's.
 TEST(Agent, ThePlannersActTowardsTheGoalTheyWereGiven) {
   std::map<std::string, std::vector<float>> by_target;
-  for (const std::string target : {"deter", "embed"})
+  // near_embed with a distance nothing reaches is deter, with one everything is within is embed.
+  const std::vector<std::pair<std::string, std::string>> targets = {
+      {"deter", "deter"}, {"embed", "embed"}, {"near_embed", "0"}, {"near_embed", "1e9"}};
+  for (const auto& [target, within] : targets)
   for (const std::string planner : {"cem", "gradient"}) {
-    SCOPED_TRACE(planner + " " + target);
+    SCOPED_TRACE(planner + " " + target + " " + within);
     auto [run, cfg] = tiny({"agent.achiever.planner=" + planner, "agent.achiever.plan_candidates=16",
-                            "agent.achiever.plan_target=" + target});
+                            "agent.achiever.plan_target=" + target,
+                            "agent.achiever.near_embed_distance=" + (target == "near_embed" ? within : "6")});
     Agent a(run, cfg);
     auto replay = syntheticReplay(run.world_model.image_size, 400, 1);
     a.update(replay);
@@ -646,9 +654,28 @@ TEST(Agent, ThePlannersActTowardsTheGoalTheyWereGiven) {
     EXPECT_NE(to_bright, to_dark);
     EXPECT_EQ(planned(bright), to_bright);  // the same goal and seed: the same plan
     EXPECT_EQ(a.info().phase, core::Phase::Achiever);
-    if (planner == "gradient") by_target[target] = to_bright;
+    EXPECT_GT(a.info().goal_image_distance, 0);  // the blank frame is not the goal image
+    EXPECT_GT(a.info().goal_deter_distance, 0);
+    if (planner == "gradient") by_target[target == "near_embed" ? target + within : target] = to_bright;
   }
   EXPECT_NE(by_target["deter"], by_target["embed"]);  // another cost, another plan from the same draws
+  EXPECT_EQ(by_target["near_embed0"], by_target["deter"]);
+  EXPECT_EQ(by_target["near_embed1e9"], by_target["embed"]);
+}
+
+// In goal mode the agent reports how alike its frame and the goal image are (encoder embeddings):
+// nothing between a frame and itself.
+TEST(Agent, TheGoalImageDistanceIsZeroAtTheGoalImageItself) {
+  auto [run, cfg] = tiny({"agent.achiever.planner=gradient", "agent.achiever.plan_candidates=8"});
+  Agent a(run, cfg);
+  const int S = run.world_model.image_size;
+  core::Image goal(S, S), other(S, S);
+  for (auto& v : goal.data) v = 250;
+  a.beginGoal(goal, /*achiever_only=*/true);
+  a.act(goal, true, false);
+  EXPECT_EQ(a.info().goal_image_distance, 0);
+  a.act(other, false, false);
+  EXPECT_GT(a.info().goal_image_distance, 0);
 }
 
 // achiever.plan_warm: each search starts from the last plan, shifted one step; a new goal
@@ -686,10 +713,11 @@ TEST(Agent, WarmPlansCarryTheLastPlanToTheNextStepUntilANewGoal) {
 // encoder embeds nearest it. It needs the graph; a frame of the replay lands in a node, the same
 // one every time, and frames from opposite corners land apart.
 // route.goal replay | node: the goal's node from the replay state that looks most like the goal
-// image; with node the achiever's target stays the goal image's own latent.
+// image; with node the achiever's target stays the goal image's own latent. The pose recorded with
+// that replay state is where the agent placed the goal (ActInfo::goal_place, the eval's column).
 TEST(Agent, GoalImagesArePlacedAtTheReplayStateThatLooksMostLikeThem) {
   const int S = tiny().first.world_model.image_size;
-  auto replay = syntheticReplay(S, 400, 1);
+  auto replay = syntheticReplay(S, 400, 1, /*poses=*/true);
   auto corner = [&](int cx, int cy) {  // the replay's picture of the square at (cx, cy)
     core::Image img(S, S);
     for (int py = 0; py < S; ++py)
@@ -700,6 +728,7 @@ TEST(Agent, GoalImagesArePlacedAtTheReplayStateThatLooksMostLikeThem) {
   struct Placed {
     int low, high;                 // the goal nodes of two corners' pictures
     std::vector<float> achieving;  // the first achiever-only action towards the low corner
+    std::optional<core::Pose2> low_at, high_at;  // where the two corners were placed
   };
   auto place = [&](const std::string& goal) {
     auto [run, cfg] = tiny({"agent.route.mode=graph", "agent.route.goal=" + goal, "agent.route.nodes=8",
@@ -713,8 +742,10 @@ TEST(Agent, GoalImagesArePlacedAtTheReplayStateThatLooksMostLikeThem) {
       a.beginGoal(g);
       return a.info().goal_node;
     };
-    Placed p{nodeOf(corner(2, 2)), nodeOf(corner(S - 3, S - 3)), {}};
+    Placed p{nodeOf(corner(2, 2)), nodeOf(corner(S - 3, S - 3)), {}, {}, {}};
+    p.high_at = a.info().goal_place;
     EXPECT_EQ(nodeOf(corner(2, 2)), p.low) << goal;
+    p.low_at = a.info().goal_place;
     a.beginGoal(corner(2, 2), /*achiever_only=*/true);
     p.achieving = a.act(corner(S - 3, S - 3), true, false);
     return p;
@@ -728,6 +759,29 @@ TEST(Agent, GoalImagesArePlacedAtTheReplayStateThatLooksMostLikeThem) {
   EXPECT_EQ(node.high, replayed.high);
   EXPECT_EQ(node.achieving, latent.achieving);    // node: the planner's target is the goal's latent,
   EXPECT_NE(replayed.achieving, latent.achieving);  // replay: the retrieved state
+  EXPECT_FALSE(latent.low_at);  // the goal's own latent has no recorded pose
+  for (const Placed* p : {&replayed, &node}) {
+    ASSERT_TRUE(p->low_at && p->high_at);
+    auto l1 = [](const core::Pose2& q, double c) { return std::abs(q.x - c) + std::abs(q.y - c); };
+    // A recorded square centre (the walk keeps to [2, S - 3]), the low corner's nearer its own corner.
+    for (const auto& q : {*p->low_at, *p->high_at}) {
+      EXPECT_GE(std::min(q.x, q.y), 2.0);
+      EXPECT_LE(std::max(q.x, q.y), S - 3.0);
+    }
+    EXPECT_LT(l1(*p->low_at, 2), l1(*p->high_at, 2));
+    EXPECT_LT(l1(*p->high_at, S - 3), l1(*p->low_at, S - 3));
+  }
+  // Without poses in the replay, no place is claimed.
+  auto [run, cfg] = tiny({"agent.route.mode=graph", "agent.route.goal=node", "agent.route.nodes=8",
+                          "agent.route.sequences=16", "agent.achiever.planner=gradient", "agent.achiever.plan_candidates=8"});
+  Agent a(run, cfg);
+  auto blind = syntheticReplay(S, 400, 1);
+  a.update(blind);
+  std::ostringstream log;
+  a.buildRoutes(blind, log);
+  a.beginGoal(corner(2, 2));
+  EXPECT_GE(a.info().goal_node, 0);
+  EXPECT_FALSE(a.info().goal_place);
 }
 
 TEST(Agent, OverARouteGraphGoalsNeedTheGraphWhichLeavesLearningAsItWas) {

@@ -137,3 +137,26 @@ TEST(EvalReport, AHighwayThatArrivesAtOnceCountsAsAnArrivedHighwayTrial) {
   near.add("a", core::Pose2{3, 0, 0}, achiever_only);
   EXPECT_TRUE(std::isnan(near.highwayArrivalShare()));
 }
+
+TEST(EvalReport, WhereTheAgentPlacedAGoalIsItsDistanceFromTheGoalAndAbsentWhenUnknown) {
+  core::EvalReport r("w");
+  const core::Pose2 goal{3, 0, 0};
+  core::TrialRecord near = test::straightTrial(3, 1.0, true, true);
+  near.placed = core::Pose2{3.5, -0.5, 0};  // L1 1.0 from the goal
+  core::TrialRecord far = test::straightTrial(3, 1.0, false, true);
+  far.placed = core::Pose2{-20, 4, 1};  // another room: L1 27, though its highway "arrived"
+  core::TrialRecord unknown = test::straightTrial(3, 1.0, false, true);
+  r.add("a", goal, near);
+  r.add("a", goal, far);
+  r.add("a", goal, unknown);  // placed otherwise: not in the mean
+  r.add("b", goal, unknown);
+  EXPECT_NEAR(r.goals()[0].mean_placed, (1.0 + 27.0) / 2, 1e-12);
+  EXPECT_TRUE(std::isnan(r.goals()[1].mean_placed));
+  EXPECT_NE(r.goalLine(0).find("goal placed 14.00 from it"), std::string::npos) << r.goalLine(0);
+  EXPECT_EQ(r.goalLine(1).find("placed"), std::string::npos) << r.goalLine(1);
+  EXPECT_NE(r.summaryLine().find("goal placed 14.00 from it"), std::string::npos) << r.summaryLine();
+  auto j = nlohmann::json::parse(r.json());
+  EXPECT_NEAR(j["placed"].get<double>(), 14.0, 1e-12);
+  EXPECT_NEAR(j["goals"][0]["placed"].get<double>(), 14.0, 1e-12);
+  EXPECT_TRUE(j["goals"][1]["placed"].is_null());
+}

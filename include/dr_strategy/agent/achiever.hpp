@@ -47,8 +47,10 @@ class Achiever {
   /// achiever.plan_target: the distance to the goal image the achiever's phase plans against:
   /// to `goal_deter` [1, D], or ("embed") of the embedding head's prediction to the encoder's
   /// embedding of the goal image `goal_image_embed` [1, E].
+  /// "near_embed": the latter when `image_distance` (the current frame's embedding to the goal
+  /// image's, L2) is below near_embed_distance, else the former.
   PlanCost goalCost(learn::WorldModelImpl& model, const torch::Tensor& goal_deter,
-                    const torch::Tensor& goal_image_embed) const;
+                    const torch::Tensor& goal_image_embed, double image_distance) const;
   /// planner "cem": the first action [1, A] of the action sequence (goal_offset steps) whose
   /// imagined states from `now` stay nearest the goal by `cost` on average, found by the
   /// cross-entropy method (AchieverConfig::planner).

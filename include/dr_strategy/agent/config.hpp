@@ -124,8 +124,13 @@ struct AchieverConfig {
   /// latent deter (its posterior after goal_warmup steps, as the G-landmark), or "embed": the
   /// encoder's embedding of the goal image, against the embedding head's prediction from each
   /// imagined state (the space that places the robot most precisely; the goal's latent is not
-  /// used). The route graph's hops always plan in deters (its nodes are deters).
+  /// used). "near_embed": "deter" while the current frame's encoder embedding is at least
+  /// near_embed_distance (L2) from the goal image's, "embed" below it: the deter brings the agent
+  /// near without confusing the goal with a look-alike place, the embedding places it within the
+  /// last fraction of a unit, where deters hardly differ. The route graph's hops always plan in
+  /// deters (its nodes are deters).
   std::string plan_target = "deter";
+  double near_embed_distance = 6.0;
   learn::OptimConfig td_opt{3e-4, 1e-5, 100, 1e-6};
 };
 

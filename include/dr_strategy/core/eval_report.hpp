@@ -3,6 +3,7 @@
 // map.png, from ground-truth trials. Torch-free and ROS-free, so that drs eval (in-process) and
 // eval_goals (through the ROS action) build the same report.
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,6 +28,10 @@ struct TrialRecord {
   bool success = false;          ///< the world's rule held at the last state (the trial stopped there)
   bool highway_arrived = false;  ///< the highway handed over by arriving at its landmark (not by its step limit)
   int switch_step = -1;          ///< step at which the achiever took over (0: achiever only; -1: never)
+  /// Where the agent placed the goal, by the ground truth of the experience it matched the goal
+  /// image to (agent.route.goal node | replay: the replay state nearest the image); none when
+  /// the agent placed it otherwise or the truth is unknown.
+  std::optional<Pose2> placed;
 };
 
 /// One goal's row of the report.
@@ -47,6 +52,10 @@ struct GoalResult {
   /// the same trials (NaN if none): where the highway delivered the agent, by ground truth,
   /// whatever the agent believed about its arrival. Near starts: the start's distance.
   double mean_handover = 0;
+  /// L1 distance from the goal to where the agent placed it (TrialRecord::placed), mean over the
+  /// trials that placed it (NaN if none did): a goal image matched to another place shows here,
+  /// where the arrival column would count it as arrived.
+  double mean_placed = 0;
   /// Trials whose closest L1 approach came below each of EvalReport::radii(); a looser view
   /// beside the world's rule, never the success rate.
   std::vector<int> within;
@@ -88,7 +97,7 @@ class EvalReport {
   /// The printed summary line (ends in a newline).
   std::string summaryLine() const;
   /// eval.json: world, starts, success_rate, mean_closest, radii, within, highway (trials,
-  /// arrived, successes after arrival), achiever_closest, handover, goals.
+  /// arrived, successes after arrival), achiever_closest, handover, placed, goals.
   std::string json() const;
   /// Writes json() to `path` atomically.
   void writeJson(const std::string& path) const;
@@ -105,6 +114,8 @@ class EvalReport {
   std::vector<double> achiever_closest_sum_;     // per row
   std::vector<double> handover_sum_;             // per row
   std::vector<int> handovers_;                   // per row
+  std::vector<double> placed_sum_;               // per row
+  std::vector<int> placements_;                  // per row
 };
 
 }  // namespace drs::core
