@@ -35,9 +35,11 @@ agent:
     td_layers: 2
     td_units: 256
     planner: gradient   # goals are reached by searching the model's imagination, not by the learned achiever
-  route: {mode: graph, goal: node, hop_patience: 15}  # the way to the goal's node over a graph of the replay,
-                                    # not the learned highway; the goal's node found by place recognition over
-                                    # the replay; a hop not made in 15 steps is dropped and the route replanned
+    plan_target: near_embed  # towards the goal's deter, then, once the frame looks like the goal image, its embedding
+  route: {mode: graph, goal: replay, hop_patience: 15}  # the way to the goal's node over a graph of the replay,
+                                    # not the learned highway; the goal placed by place recognition over the
+                                    # replay (its node and the achiever's deter target); a hop not made in 15
+                                    # steps is dropped and the route replanned
   strategy:
     unstick: 5          # exploring: after 5 still frames, a random action held for 10 steps
   train:
