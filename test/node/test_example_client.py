@@ -34,7 +34,12 @@ class ExampleClient(unittest.TestCase):
         state, result = client.reach_by_action(image, max_steps=4, reach_distance=-1.0, feedback=feedback.append)
         self.assertEqual(state, GoalStatus.SUCCEEDED)
         self.assertEqual(result.steps, 4)
-        steps = [f.step for f in feedback]  # the last ones may still be in flight
+        # Feedback and result are separate topics: the result may come first, so wait a little for
+        # the feedback still in flight (the last ones may not have arrived even then).
+        deadline = rospy.Time.now() + rospy.Duration(2.0)
+        while not feedback and rospy.Time.now() < deadline:
+            rospy.sleep(0.05)
+        steps = [f.step for f in feedback]
         self.assertTrue(steps)
         self.assertEqual(steps, sorted(steps))
         self.assertLessEqual(steps[-1], 4)
