@@ -373,7 +373,6 @@ struct Agent::Impl {
     if (strategy.goalMode()) {
       strategy.info().goal_distance = achiever->goalDistance(*wm->model(), feat, goal_embed);
       strategy.info().goal_image_distance = (embed - goal_image_embed).norm().item<double>();
-      strategy.info().goal_deter_distance = (latent.deter - goal_deter).norm().item<double>();
     }
     torch::Tensor action;
     switch (phase) {

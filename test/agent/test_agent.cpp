@@ -655,7 +655,6 @@ TEST(Agent, ThePlannersActTowardsTheGoalTheyWereGiven) {
     EXPECT_EQ(planned(bright), to_bright);  // the same goal and seed: the same plan
     EXPECT_EQ(a.info().phase, core::Phase::Achiever);
     EXPECT_GT(a.info().goal_image_distance, 0);  // the blank frame is not the goal image
-    EXPECT_GT(a.info().goal_deter_distance, 0);
     if (planner == "gradient") by_target[target == "near_embed" ? target + within : target] = to_bright;
   }
   EXPECT_NE(by_target["deter"], by_target["embed"]);  // another cost, another plan from the same draws

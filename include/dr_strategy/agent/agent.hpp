@@ -32,10 +32,8 @@ struct ActInfo {
   int switch_step = -1;         ///< goal mode: step at which the achiever took over (-1: not yet)
   double goal_distance = 0.0;   ///< goal mode: predicted temporal distance to the goal (in horizons)
   /// goal mode: L2 distance of the current frame's encoder embedding to the goal image's (how
-  /// alike the two views are, by the encoder), and of the current posterior deter to the goal's
-  /// target deter (the planners' deter cost at this step).
+  /// alike the two views are, by the encoder; achiever.plan_target near_embed switches on it).
   double goal_image_distance = 0.0;
-  double goal_deter_distance = 0.0;
   bool highway_arrived = false; ///< the last highway phase ended by arriving (not by T_L)
   int route_node = -1;          ///< highway over a route graph (agent.route): the node the latent is in (-1: not routed)
   int route_hops = -1;          ///< the same: hops left to the target's node (-1: no route there)
