@@ -82,6 +82,8 @@ agent:
     replay_bc: 0.0               # weight of hindsight behaviour cloning on real replay (0: the paper)
     planner: policy              # or cem / gradient: act by searching action sequences in imagination
     plan_candidates: 64          # cem: action sequences per round (gradient: a quarter of it)
+    plan_iters: 8                # gradient: Adam steps per search
+    plan_lr: 0.3                 # gradient: their learning rate (pre-tanh actions)
     plan_warm: false             # true: each step's search starts from the last plan, shifted (docs/options.md)
     plan_target: deter           # or embed / near_embed: what the achiever's planner brings near the goal (docs/options.md)
     near_embed_distance: 6.0     # near_embed: below this L2 distance of the frame's embedding to the goal image's, embed
@@ -110,6 +112,7 @@ agent:
     explore: false             # graph: exploring's highway phase over the graph too
     rebuild_every: 5000        # graph + explore: frames between rebuilds in drs train
     goal: latent               # graph: or replay / node: the replay state whose frame looks most like it places the goal (node: its node only)
+    space: deter               # graph: or embed: nodes are centres of the replay frames' encoder embeddings, not of deters (docs/options.md)
     hop_patience: 0            # graph: steps with no node nearer the target before the hop out of the nearest node reached is dropped and the route replanned (0: never)
   train:
     seed_frames: 4000          # maze 1000, kitchen 2500

@@ -169,8 +169,12 @@ Achiever::PlanCost Achiever::goalCost(learn::WorldModelImpl& model, const torch:
                                       const torch::Tensor& goal_image_embed, double image_distance) const {
   if (cfg_.plan_target == "deter" || (cfg_.plan_target == "near_embed" && image_distance >= cfg_.near_embed_distance))
     return deterCost(goal_deter);
-  return [&model, goal_image_embed](const RssmState& s) {
-    return (model.embed_head->forward(model.rssm->feat(s)) - goal_image_embed.unsqueeze(0)).norm(2, -1);
+  return embedCost(model, goal_image_embed);
+}
+
+Achiever::PlanCost Achiever::embedCost(learn::WorldModelImpl& model, const torch::Tensor& goal_embed) {
+  return [&model, goal_embed](const RssmState& s) {
+    return (model.embed_head->forward(model.rssm->feat(s)) - goal_embed.unsqueeze(0)).norm(2, -1);
   };
 }
 
@@ -180,16 +184,16 @@ torch::Tensor Achiever::plan(learn::RssmImpl& rssm, const RssmState& now, const 
 }
 
 torch::Tensor Achiever::gradientPlan(learn::RssmImpl& rssm, const RssmState& now, const PlanCost& cost_of) {
-  // plan_candidates / 4 sequences, 8 Adam steps on their pre-tanh actions through the model's
+  // plan_candidates / 4 sequences, plan_iters Adam steps on their pre-tanh actions through the model's
   // mode imagination (the straight-through categorical, as the actor's gradient sees it): about
   // the compute of cem's 4 rounds of plan_candidates rollouts. Gradients go to the actions only.
-  const int N = std::max(1, cfg_.plan_candidates / 4), H = cfg_.goal_offset, iters = 8;
+  const int N = std::max(1, cfg_.plan_candidates / 4), H = cfg_.goal_offset, iters = cfg_.plan_iters;
   const std::int64_t A = rssm.actionDim();
   torch::AutoGradMode grad_on(true);
   auto u0 = 0.5 * learn::normalLike(torch::zeros({N, H, A}, now.deter.options()));
   if (auto w = warmStart(); w.defined()) u0 = u0 + torch::atanh(w.clamp(-0.995, 0.995)).unsqueeze(0);
   auto u = u0.requires_grad_(true);
-  torch::optim::Adam opt({u}, torch::optim::AdamOptions(0.3));
+  torch::optim::Adam opt({u}, torch::optim::AdamOptions(cfg_.plan_lr));
   torch::Tensor cost;
   for (int i = 0; i <= iters; ++i) {
     cost = sequenceCost(rssm, now, torch::tanh(u), cost_of);

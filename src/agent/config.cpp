@@ -150,6 +150,8 @@ void fields(V& v, AchieverConfig& c) {
   v.num("replay_bc", c.replay_bc, 0, 1e6);
   v.choice("planner", c.planner, {"policy", "cem", "gradient"});
   v.pos("plan_candidates", c.plan_candidates);
+  v.pos("plan_iters", c.plan_iters);
+  v.num("plan_lr", c.plan_lr, 1e-6, 100);
   v.any("plan_warm", c.plan_warm);
   v.choice("plan_target", c.plan_target, {"deter", "embed", "near_embed"});
   v.num("near_embed_distance", c.near_embed_distance, 0, 1e9);
@@ -177,6 +179,7 @@ void fields(V& v, RouteConfig& c) {
   v.choice("mode", c.mode, {"highway", "graph"});
   v.choice("planner", c.planner, {"cem", "gradient"});
   v.choice("goal", c.goal, {"latent", "replay", "node"});
+  v.choice("space", c.space, {"deter", "embed"});
   v.pos("nodes", c.nodes);
   v.pos("sequences", c.sequences);
   v.pos("min_edge", c.min_edge);
@@ -244,6 +247,8 @@ AgentConfig parseAgent(const core::YamlField& f) {
   if (c.explorer.members < 2) f["explorer"]["members"].fail("disagreement needs at least 2 members");
   if (!c.achiever.td_imagined && !c.achiever.td_replay)
     f["achiever"]["td_imagined"].fail("false needs td_replay: true (the temporal distance would learn from nothing)");
+  if (c.route.explore && c.route.space == "embed")
+    f["route"]["space"].fail("embed is for goal mode only: route.explore needs deter (landmarks are deters)");
   if (f.has("kind")) applyKind(c, c.kind);
   return c;
 }

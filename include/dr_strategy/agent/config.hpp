@@ -116,6 +116,9 @@ struct AchieverConfig {
   /// gradient is then the softmax's at the mode).
   bool imagine_sample = true;
   int plan_candidates = 64;
+  /// gradient: Adam steps per search and their learning rate (on the pre-tanh actions).
+  int plan_iters = 8;
+  double plan_lr = 0.3;
   /// The planners start from their last plan, shifted one step (its last action repeated), as
   /// model-predictive control warm-starts (false: every step's search starts afresh). gradient:
   /// its sequences start around it (the same noise added); cem: its first mean. Forgotten at every new goal.
@@ -180,6 +183,12 @@ struct RouteConfig {
   /// node and the achiever's planner target; "node": that replay state gives the goal's node only,
   /// the achiever's target stays the goal image's latent.
   std::string goal = "latent";
+  /// graph: the space its nodes are k-means centres in. "deter": the replay's posterior deters;
+  /// the agent's node is its latent's, the hops' planner target a centre deter. "embed": the
+  /// encoder's embeddings of the replay's frames; the agent's node is its current frame's, the
+  /// goal's the goal image's, and each hop plans the embedding head's prediction towards the
+  /// next centre (goal mode only: route.explore needs "deter").
+  std::string space = "deter";
 };
 
 /// The learner loop.
