@@ -112,7 +112,6 @@ agent:
     explore: false             # graph: exploring's highway phase over the graph too
     rebuild_every: 5000        # graph + explore: frames between rebuilds in drs train
     goal: latent               # graph: or replay / node: the replay state whose frame looks most like it places the goal (node: its node only)
-    space: deter               # graph: or embed: nodes are centres of the replay frames' encoder embeddings, not of deters (docs/options.md)
     hop_patience: 0            # graph: steps with no node nearer the target before the hop out of the nearest node reached is dropped and the route replanned (0: never)
   train:
     seed_frames: 4000          # maze 1000, kitchen 2500

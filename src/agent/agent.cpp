@@ -364,8 +364,7 @@ struct Agent::Impl {
     int here = -1;
     auto targetNode = [&](int l) { return strategy.goalMode() ? goal_node : routes.node(cpuRow(lm_deters[l]).data_ptr<float>()); };
     if (routed) {
-      // route.space: the latent's deter or the current frame's embedding places the agent.
-      here = routes.node(cpuRow(embedSpace() ? embed[0] : latent.deter[0]).data_ptr<float>());
+      here = routes.node(cpuRow(latent.deter[0]).data_ptr<float>());
       in.arrived = [&](int l) { return here == targetNode(l); };
     }
     std::int64_t lexa_goal = -1;
@@ -383,14 +382,10 @@ struct Agent::Impl {
           const int hop = follow.hop(here, to);  // -1: no route, straight at the target
           strategy.info().route_node = here;
           strategy.info().route_hops = follow.hops(here, to);
-          Achiever::PlanCost cost;
-          if (hop >= 0) {
-            auto centre = torch::from_blob(const_cast<float*>(routes.centre(hop)), {1, routes.dim()}, torch::kFloat32).to(device);
-            cost = embedSpace() ? Achiever::embedCost(*wm->model(), centre) : Achiever::deterCost(centre);
-          } else {
-            cost = Achiever::deterCost(strategy.goalMode() ? goal_deter : lm_deters[l].unsqueeze(0));
-          }
-          action = achiever->plan(rssm(), latent, cost, cfg.route.planner);
+          auto target = hop >= 0 ? torch::from_blob(const_cast<float*>(routes.centre(hop)), {1, D}, torch::kFloat32).to(device)
+                        : strategy.goalMode() ? goal_deter
+                                              : lm_deters[l].unsqueeze(0);
+          action = achiever->plan(rssm(), latent, Achiever::deterCost(target), cfg.route.planner);
         } else {
           action = highway->act(feat, strategy.info().landmark, sample);
         }
@@ -459,15 +454,13 @@ struct Agent::Impl {
         goal_place = route_poses[static_cast<std::size_t>(nearest)];
         if (cfg.route.goal == "replay") goal_deter = place;
       }
-      goal_node = routes.node(cpuRow(embedSpace() ? goal_image_embed[0] : place[0]).data_ptr<float>());
+      goal_node = routes.node(cpuRow(place[0]).data_ptr<float>());
       follow.reset(routes);
     }
     strategy.beginGoal(static_cast<int>(landmarks->assign(place).item<int64_t>()), achiever_only);
     strategy.info().goal_node = goal_node;
     strategy.info().goal_place = goal_place;
   }
-
-  bool embedSpace() const { return cfg.route.space == "embed"; }
 
   void buildRoutes(const core::ReplayBuffer& replay, std::ostream& out) {
     if (cfg.route.mode != "graph") return;
@@ -477,7 +470,7 @@ struct Agent::Impl {
     // Not the training streams (the replay draw's nor torch's): routes leave learning as it was.
     std::mt19937_64 r(run.seed * 104729 + 3);
     learn::GeneratorScope own(run.seed * 104729 + 5);
-    std::vector<float> deters, points;  // points: route.space embed's, the frames' embeddings [B, T, E]
+    std::vector<float> deters;
     std::vector<std::uint8_t> first;
     std::vector<torch::Tensor> embeds;  // route.goal replay | node: [b, T - warmup, E] per slice
     route_poses.clear();
@@ -496,16 +489,11 @@ struct Agent::Impl {
           for (int t = W; t < T; ++t) route_poses.push_back(recordedPose(batch, i * T + t));
       }
       deters.insert(deters.end(), d.data_ptr<float>(), d.data_ptr<float>() + d.numel());
-      if (embedSpace()) {
-        auto e = embed.to(torch::kCPU).contiguous();
-        points.insert(points.end(), e.data_ptr<float>(), e.data_ptr<float>() + e.numel());
-      }
       auto f = in.is_first.to(torch::kCPU).to(torch::kUInt8).contiguous();
       first.insert(first.end(), f.data_ptr<std::uint8_t>(), f.data_ptr<std::uint8_t>() + f.numel());
       done += b;
     }
-    if (embedSpace()) routes.build(points, first, B, T, E, cfg.route, run.seed * 7 + 1);
-    else routes.build(deters, first, B, T, D, cfg.route, run.seed * 7 + 1);
+    routes.build(deters, first, B, T, D, cfg.route, run.seed * 7 + 1);
     follow = RouteFollower(cfg.route.hop_patience);
     follow.reset(routes);
     route_embeds = route_deters = torch::Tensor();

@@ -179,7 +179,6 @@ void fields(V& v, RouteConfig& c) {
   v.choice("mode", c.mode, {"highway", "graph"});
   v.choice("planner", c.planner, {"cem", "gradient"});
   v.choice("goal", c.goal, {"latent", "replay", "node"});
-  v.choice("space", c.space, {"deter", "embed"});
   v.pos("nodes", c.nodes);
   v.pos("sequences", c.sequences);
   v.pos("min_edge", c.min_edge);
@@ -247,8 +246,6 @@ AgentConfig parseAgent(const core::YamlField& f) {
   if (c.explorer.members < 2) f["explorer"]["members"].fail("disagreement needs at least 2 members");
   if (!c.achiever.td_imagined && !c.achiever.td_replay)
     f["achiever"]["td_imagined"].fail("false needs td_replay: true (the temporal distance would learn from nothing)");
-  if (c.route.explore && c.route.space == "embed")
-    f["route"]["space"].fail("embed is for goal mode only: route.explore needs deter (landmarks are deters)");
   if (f.has("kind")) applyKind(c, c.kind);
   return c;
 }

@@ -2,7 +2,6 @@
 // checkpoints.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -10,7 +9,6 @@
 #include <fstream>
 #include <map>
 #include <random>
-#include <set>
 #include <sstream>
 
 #include "dr_strategy/agent/agent.hpp"
@@ -783,55 +781,6 @@ TEST(Agent, GoalImagesArePlacedAtTheReplayStateThatLooksMostLikeThem) {
   a.beginGoal(corner(2, 2));
   EXPECT_GE(a.info().goal_node, 0);
   EXPECT_FALSE(a.info().goal_place);
-}
-
-// agent.route.space embed: the graph's nodes are centres of the replay frames' embeddings. The
-// agent's node is its current frame's: shown the goal image itself it has arrived at once (the
-// achiever takes over), shown the opposite corner it drives hop by hop, and the two corners'
-// pictures are different nodes. Exploring over the graph needs the deter space.
-TEST(Agent, ARouteGraphOfEmbeddingsPlacesTheAgentByWhatItSees) {
-  const int S = tiny().first.world_model.image_size;
-  auto replay = syntheticReplay(S, 400, 1);
-  auto corner = [&](int cx, int cy) {
-    core::Image img(S, S);
-    for (int py = 0; py < S; ++py)
-      for (int px = 0; px < S; ++px)
-        if (std::abs(px - cx) < 2 && std::abs(py - cy) < 2) img.at(px, py)[0] = img.at(px, py)[1] = 255;
-    return img;
-  };
-  auto [run, cfg] = tiny({"agent.route.mode=graph", "agent.route.space=embed", "agent.route.nodes=8",
-                          "agent.route.sequences=16", "agent.achiever.planner=gradient", "agent.achiever.plan_candidates=8"});
-  Agent a(run, cfg);
-  for (int i = 0; i < 5; ++i) a.update(replay);
-  std::ostringstream log;
-  a.buildRoutes(replay, log);
-  EXPECT_NE(log.str().find("route graph: 8 nodes"), std::string::npos) << log.str();
-  // The square along the diagonal: several places, several nodes.
-  std::vector<core::Image> along;
-  std::vector<int> nodes;
-  for (int c = 2; c < S - 2; c += 2) {
-    along.push_back(corner(c, c));
-    a.beginGoal(along.back());
-    nodes.push_back(a.info().goal_node);
-    EXPECT_GE(nodes.back(), 0);
-    EXPECT_LT(nodes.back(), 8);
-  }
-  EXPECT_GE(std::set<int>(nodes.begin(), nodes.end()).size(), 3u);
-  const std::size_t other = std::find_if(nodes.begin(), nodes.end(), [&](int n) { return n != nodes[0]; }) - nodes.begin();
-  ASSERT_LT(other, nodes.size());
-
-  a.beginGoal(along[0]);
-  a.act(along[0], true, false);  // its own picture: in the goal's node
-  EXPECT_EQ(a.info().phase, core::Phase::Achiever);
-  EXPECT_TRUE(a.info().highway_arrived);
-  a.beginGoal(along[0]);
-  auto act = a.act(along[other], true, false);  // another node's picture: on the way
-  EXPECT_EQ(a.info().phase, core::Phase::Highway);
-  EXPECT_EQ(a.info().route_node, nodes[other]);
-  EXPECT_NE(a.info().route_hops, 0);
-  for (float v : act) EXPECT_TRUE(v >= -1.0f && v <= 1.0f) << v;
-
-  EXPECT_THROW(tiny({"agent.route.mode=graph", "agent.route.space=embed", "agent.route.explore=true"}), core::ConfigError);
 }
 
 TEST(Agent, OverARouteGraphGoalsNeedTheGraphWhichLeavesLearningAsItWas) {

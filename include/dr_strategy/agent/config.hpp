@@ -183,12 +183,6 @@ struct RouteConfig {
   /// node and the achiever's planner target; "node": that replay state gives the goal's node only,
   /// the achiever's target stays the goal image's latent.
   std::string goal = "latent";
-  /// graph: the space its nodes are k-means centres in. "deter": the replay's posterior deters;
-  /// the agent's node is its latent's, the hops' planner target a centre deter. "embed": the
-  /// encoder's embeddings of the replay's frames; the agent's node is its current frame's, the
-  /// goal's the goal image's, and each hop plans the embedding head's prediction towards the
-  /// next centre (goal mode only: route.explore needs "deter").
-  std::string space = "deter";
 };
 
 /// The learner loop.

@@ -1,7 +1,6 @@
 #pragma once
 // A graph of the places the replay has been, for goal mode's way to the goal (agent.route, a
-// departure from the paper): nodes are k-means centres of the replay's posterior deters (or of
-// its frames' encoder embeddings, route.space embed), and an
+// departure from the paper): nodes are k-means centres of the replay's posterior deters, and an
 // edge i -> j says that the replay stepped from a state nearest i to one nearest j at least
 // min_edge times. A goal is then reached hop by hop: the planner drives towards the next node's
 // centre on a shortest route from the current state's node to the goal's, where a 15-step search
@@ -28,8 +27,6 @@ class RouteGraph {
   bool empty() const { return K_ == 0; }
   /// Number of nodes.
   int nodes() const { return K_; }
-  /// The centres' dimension (route.space: the deter's or the embedding's).
-  int dim() const { return D_; }
   /// Number of directed edges.
   int edges() const;
   /// The node whose centre is nearest `deter` [D] (L2).
