@@ -112,6 +112,9 @@ agent:
     explore: false             # graph: exploring's highway phase over the graph too
     rebuild_every: 5000        # graph + explore: frames between rebuilds in drs train
     goal: latent               # graph: or replay / node: the replay state whose frame looks most like it places the goal (node: its node only)
+    finish: achiever           # graph, goal replay|node: or path: the last leg over the goal node's replay states (docs/options.md)
+    path_lookahead: 3          # finish path: the subgoal this many states ahead
+    path_link: 3.0             # finish path: frames embedded within this L2 distance are one place
     hop_patience: 0            # graph: steps with no node nearer the target before the hop out of the nearest node reached is dropped and the route replanned (0: never)
   train:
     seed_frames: 4000          # maze 1000, kitchen 2500

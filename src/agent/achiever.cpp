@@ -169,8 +169,12 @@ Achiever::PlanCost Achiever::goalCost(learn::WorldModelImpl& model, const torch:
                                       const torch::Tensor& goal_image_embed, double image_distance) const {
   if (cfg_.plan_target == "deter" || (cfg_.plan_target == "near_embed" && image_distance >= cfg_.near_embed_distance))
     return deterCost(goal_deter);
-  return [&model, goal_image_embed](const RssmState& s) {
-    return (model.embed_head->forward(model.rssm->feat(s)) - goal_image_embed.unsqueeze(0)).norm(2, -1);
+  return embedCost(model, goal_image_embed);
+}
+
+Achiever::PlanCost Achiever::embedCost(learn::WorldModelImpl& model, const torch::Tensor& goal_embed) {
+  return [&model, goal_embed](const RssmState& s) {
+    return (model.embed_head->forward(model.rssm->feat(s)) - goal_embed.unsqueeze(0)).norm(2, -1);
   };
 }
 

@@ -105,6 +105,10 @@ struct Agent::Impl {
   torch::Tensor route_embeds;  // [M, E] encoder embeddings of the graph's replay states (route.goal replay | node)
   torch::Tensor route_deters;  // [M, D] and their posterior deters
   std::vector<std::optional<core::Pose2>> route_poses;  // [M] and their recorded poses (none: unknown)
+  std::vector<int> route_node_of;          // [M] and their nodes
+  std::vector<std::uint8_t> route_first;   // [M] and whether each starts an episode
+  int route_steps = 0;                     // states kept per window (M = windows x route_steps)
+  NodePath finish_path;                    // route.finish path: over the goal node's states
   core::Image last_obs;                // agent.strategy.unstick: the previous camera image,
   int still_steps = 0;                 // the steps in a row it did not change,
   int recover_left = 0;                // the recovery's steps left
@@ -391,10 +395,25 @@ struct Agent::Impl {
         }
         break;
       case core::Phase::Achiever:
-        action = achiever->plans() && strategy.goalMode()
-                     ? achiever->plan(rssm(), latent, achiever->goalCost(*wm->model(), goal_deter, goal_image_embed,
-                                                                             strategy.info().goal_image_distance))
-                     : achiever->act(feat, goal_cond, sample);
+        if (achiever->plans() && strategy.goalMode()) {
+          auto& inf = strategy.info();
+          Achiever::PlanCost cost;
+          // route.finish path: a subgoal along the node's states until the frame's nearest state is
+          // the goal's (a frame that only looks like the goal is elsewhere on the path).
+          inf.path_hops = -1;
+          if (!finish_path.empty()) {
+            const NodePath::Step st = finish_path.toward(cpuRow(embed[0]).data_ptr<float>(), cfg.route.path_lookahead);
+            inf.path_hops = st.hops;
+            if (st.hops > 0) {
+              auto sub = torch::from_blob(const_cast<float*>(finish_path.embed(st.subgoal)), {1, E}, torch::kFloat32).to(device);
+              cost = Achiever::embedCost(*wm->model(), sub);
+            }
+          }
+          if (!cost) cost = achiever->goalCost(*wm->model(), goal_deter, goal_image_embed, inf.goal_image_distance);
+          action = achiever->plan(rssm(), latent, cost);
+        } else {
+          action = achiever->act(feat, goal_cond, sample);
+        }
         break;
       case core::Phase::Explorer: action = explorer->act(feat, sample); break;
     }
@@ -448,18 +467,44 @@ struct Agent::Impl {
         throw core::InvalidInput("agent.route.mode graph: no route graph yet (Agent::buildRoutes from the run's replay)");
       // route.goal replay | node: the replay state that looks most like the goal image places the
       // goal; with replay it is the planner's target too.
+      std::int64_t nearest = -1;
       if (cfg.route.goal != "latent") {
-        const auto nearest = (route_embeds - goal_image_embed).pow(2).sum(-1).argmin().item<std::int64_t>();
+        nearest = (route_embeds - goal_image_embed).pow(2).sum(-1).argmin().item<std::int64_t>();
         place = route_deters[nearest].unsqueeze(0);
         goal_place = route_poses[static_cast<std::size_t>(nearest)];
         if (cfg.route.goal == "replay") goal_deter = place;
       }
       goal_node = routes.node(cpuRow(place[0]).data_ptr<float>());
+      finish_path = NodePath{};
+      if (cfg.route.finish == "path") buildPath(nearest);
       follow.reset(routes);
     }
     strategy.beginGoal(static_cast<int>(landmarks->assign(place).item<int64_t>()), achiever_only);
     strategy.info().goal_node = goal_node;
     strategy.info().goal_place = goal_place;
+  }
+
+  // route.finish path: the goal node's replay states, the paths leading to `goal` (a state of it).
+  void buildPath(std::int64_t goal) {
+    std::vector<std::int64_t> members;
+    int goal_member = -1;
+    for (std::size_t i = 0; i < route_node_of.size(); ++i) {
+      if (route_node_of[i] != goal_node) continue;
+      if (static_cast<std::int64_t>(i) == goal) goal_member = static_cast<int>(members.size());
+      members.push_back(static_cast<std::int64_t>(i));
+    }
+    if (goal_member < 0) return;  // cannot happen: the goal's node is its state's
+    auto e = route_embeds.index_select(0, torch::tensor(members, torch::kInt64).to(device)).to(torch::kCPU).contiguous();
+    std::vector<float> embeds(e.data_ptr<float>(), e.data_ptr<float>() + e.numel());
+    std::vector<std::int64_t> seq;
+    std::vector<int> step;
+    std::vector<std::uint8_t> first;
+    for (std::int64_t i : members) {
+      seq.push_back(i / route_steps);
+      step.push_back(static_cast<int>(i % route_steps));
+      first.push_back(route_first[static_cast<std::size_t>(i)]);
+    }
+    finish_path.build(embeds, E, seq, step, first, cfg.route.path_link, goal_member);
   }
 
   void buildRoutes(const core::ReplayBuffer& replay, std::ostream& out) {
@@ -497,7 +542,17 @@ struct Agent::Impl {
     follow = RouteFollower(cfg.route.hop_patience);
     follow.reset(routes);
     route_embeds = route_deters = torch::Tensor();
+    route_node_of.clear();
+    route_first.clear();
+    finish_path = NodePath{};
+    route_steps = T - W;
     if (keep_embeds) {
+      for (int b = 0; b < B; ++b)
+        for (int t = W; t < T; ++t) {
+          const std::size_t k = static_cast<std::size_t>(b) * T + t;
+          route_node_of.push_back(routes.node(deters.data() + k * D));
+          route_first.push_back(first[k]);
+        }
       route_embeds = torch::cat(embeds, 0).reshape({-1, E}).to(device);
       route_deters = torch::from_blob(deters.data(), {B, T, D}, torch::kFloat32).slice(1, W).reshape({-1, D}).clone().to(device);
     }
@@ -574,6 +629,7 @@ struct Agent::Impl {
     has_latent = false;
     strategy.resetSchedule();
     routes = RouteGraph{};  // its centres are the old model's deters: buildRoutes() again
+    finish_path = NodePath{};
     follow = RouteFollower{};
     goal_node = -1;
   }

@@ -179,6 +179,9 @@ void fields(V& v, RouteConfig& c) {
   v.choice("mode", c.mode, {"highway", "graph"});
   v.choice("planner", c.planner, {"cem", "gradient"});
   v.choice("goal", c.goal, {"latent", "replay", "node"});
+  v.choice("finish", c.finish, {"achiever", "path"});
+  v.pos("path_lookahead", c.path_lookahead);
+  v.num("path_link", c.path_link, 0, 1e9);
   v.pos("nodes", c.nodes);
   v.pos("sequences", c.sequences);
   v.pos("min_edge", c.min_edge);
@@ -246,6 +249,8 @@ AgentConfig parseAgent(const core::YamlField& f) {
   if (c.explorer.members < 2) f["explorer"]["members"].fail("disagreement needs at least 2 members");
   if (!c.achiever.td_imagined && !c.achiever.td_replay)
     f["achiever"]["td_imagined"].fail("false needs td_replay: true (the temporal distance would learn from nothing)");
+  if (c.route.finish == "path" && c.route.goal == "latent")
+    f["route"]["finish"].fail("path needs route.goal replay or node (the goal's replay state is where the path leads)");
   if (f.has("kind")) applyKind(c, c.kind);
   return c;
 }

@@ -166,4 +166,68 @@ int RouteFollower::hop(int here, int to) {
   return live_.nextHop(here, to);
 }
 
+void NodePath::build(const std::vector<float>& embeds, int E, const std::vector<std::int64_t>& seq,
+                     const std::vector<int>& step, const std::vector<std::uint8_t>& first, double link, int goal) {
+  const int m = static_cast<int>(seq.size());
+  if (E <= 0 || embeds.size() != static_cast<std::size_t>(m) * E || step.size() != seq.size() || first.size() != seq.size() ||
+      goal < 0 || goal >= m)
+    throw core::InvalidInput("NodePath::build: embeds must be m*E, seq / step / first m values and the goal a member");
+  m_ = m;
+  E_ = E;
+  embeds_ = embeds;
+  std::vector<std::vector<int>> adj(m);
+  {
+    torch::NoGradGuard ng;
+    auto x = torch::from_blob(embeds_.data(), {m, E}, torch::kFloat32);
+    auto near = (torch::cdist(x, x) < link).to(torch::kUInt8).contiguous();
+    const std::uint8_t* p = near.data_ptr<std::uint8_t>();
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < m; ++j)
+        if (i != j && p[static_cast<std::size_t>(i) * m + j]) adj[i].push_back(j);
+  }
+  // A move: the next step of the same window (the member list is in any order).
+  std::vector<int> order(m);
+  for (int i = 0; i < m; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return seq[a] != seq[b] ? seq[a] < seq[b] : step[a] < step[b]; });
+  for (int k = 1; k < m; ++k) {
+    const int a = order[k - 1], b = order[k];
+    if (seq[a] == seq[b] && step[b] == step[a] + 1 && !first[b]) {
+      adj[a].push_back(b);
+      adj[b].push_back(a);
+    }
+  }
+  next_.assign(m, -1);
+  hops_.assign(m, -1);
+  hops_[goal] = 0;
+  next_[goal] = goal;
+  std::deque<int> q{goal};
+  while (!q.empty()) {
+    const int u = q.front();
+    q.pop_front();
+    for (int v : adj[u]) {
+      if (hops_[v] >= 0) continue;
+      hops_[v] = hops_[u] + 1;
+      next_[v] = u;
+      q.push_back(v);
+    }
+  }
+}
+
+NodePath::Step NodePath::toward(const float* embed, int lookahead) const {
+  Step s;
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < m_; ++i) {
+    const float* e = this->embed(i);
+    double d = 0;
+    for (int k = 0; k < E_; ++k) d += (e[k] - embed[k]) * static_cast<double>(e[k] - embed[k]);
+    if (d < best) best = d, s.here = i;
+  }
+  if (s.here < 0) return s;
+  s.hops = hops_[s.here];
+  if (s.hops < 0) return s;
+  s.subgoal = s.here;
+  for (int k = 0; k < lookahead && hops_[s.subgoal] > 0; ++k) s.subgoal = next_[s.subgoal];
+  return s;
+}
+
 }  // namespace drs::agent

@@ -783,6 +783,55 @@ TEST(Agent, GoalImagesArePlacedAtTheReplayStateThatLooksMostLikeThem) {
   EXPECT_FALSE(a.info().goal_place);
 }
 
+// agent.route.finish path: in the achiever's phase the planner heads for a replay state of the
+// goal's node a few states along a path to the goal's state, from the state that looks most like
+// the frame: a frame elsewhere in the node is some states away (ActInfo::path_hops) and plans
+// otherwise than straight at the goal; the goal image itself is at the path's end (0: the
+// achiever's own target). finish achiever follows no path; path needs the goal's replay state.
+TEST(Agent, TheLastLegFollowsThePathOverTheGoalNodesReplayStates) {
+  const int S = tiny().first.world_model.image_size;
+  auto replay = syntheticReplay(S, 400, 1, /*poses=*/true);
+  auto square = [&](int cx, int cy) {
+    core::Image img(S, S);
+    for (int py = 0; py < S; ++py)
+      for (int px = 0; px < S; ++px)
+        if (std::abs(px - cx) < 2 && std::abs(py - cy) < 2) img.at(px, py)[0] = img.at(px, py)[1] = 255;
+    return img;
+  };
+  auto agentWith = [&](const std::string& finish) {
+    auto [run, cfg] = tiny({"agent.route.mode=graph", "agent.route.goal=replay", "agent.route.finish=" + finish,
+                            "agent.route.nodes=2", "agent.route.sequences=16", "agent.achiever.planner=gradient",
+                            "agent.achiever.plan_candidates=8", "agent.achiever.near_embed_distance=0"});
+    auto a = std::make_unique<Agent>(run, cfg);
+    a->update(replay);
+    std::ostringstream log;
+    a->buildRoutes(replay, log);
+    return a;
+  };
+  auto path = agentWith("path"), direct = agentWith("achiever");
+  const core::Image goal = square(S / 2, S / 2);
+  auto firstAct = [&](Agent& a, const core::Image& frame) {
+    a.beginGoal(goal, /*achiever_only=*/true);
+    torch::manual_seed(7);
+    return a.act(frame, true, false);
+  };
+  EXPECT_EQ(firstAct(*path, goal), firstAct(*direct, goal));  // at the path's end: the same target
+  EXPECT_EQ(path->info().path_hops, 0);
+  EXPECT_EQ(direct->info().path_hops, -1);
+  // Frames of the walk, in the goal's node and joined to the goal's state: some states away.
+  int followed = 0;
+  for (int c = 3; c < S - 3; ++c) {
+    const core::Image frame = square(c, S / 2 + 1);
+    const auto via = firstAct(*path, frame);
+    if (path->info().path_hops <= 0) continue;
+    ++followed;
+    EXPECT_NE(via, firstAct(*direct, frame)) << c;
+    EXPECT_EQ(direct->info().path_hops, -1);
+  }
+  EXPECT_GE(followed, 1);
+  EXPECT_THROW(tiny({"agent.route.mode=graph", "agent.route.finish=path"}), core::ConfigError);  // goal: latent
+}
+
 TEST(Agent, OverARouteGraphGoalsNeedTheGraphWhichLeavesLearningAsItWas) {
   const std::vector<std::string> graph = {"agent.route.mode=graph", "agent.route.nodes=8", "agent.route.sequences=8",
                                           "agent.achiever.plan_candidates=16"};

@@ -272,3 +272,45 @@ TEST(RouteFollower, DropsTheFrontiersHopWhenPushedBack) {
   EXPECT_GE(f.hops(a, b), 4);       // the jump is gone
   EXPECT_EQ(f.hops(below, a), 1);   // the edge up the arm is kept
 }
+
+// NodePath: two walks along a line (embeddings [x, 0] and [x, 3]) from x = 0 to 9, the second
+// starting an episode half way (no move into x = 5). Paths lead to the goal's state (the first
+// walk's x = 9) along moves, and across to the other walk only where frames are within `link`.
+TEST(NodePath, LeadsAlongMovesAndAcrossLookAlikeFramesToTheGoal) {
+  std::vector<float> e;
+  std::vector<std::int64_t> seq;
+  std::vector<int> step;
+  std::vector<std::uint8_t> first;
+  for (int w = 0; w < 2; ++w)
+    for (int x = 9; x >= 0; --x) {  // in any order
+      e.insert(e.end(), {static_cast<float>(x), 3.0f * w});
+      seq.push_back(w);
+      step.push_back(x);
+      first.push_back(w == 1 && x == 5);
+    }
+  const int goal = 0;  // the first walk's x = 9
+  auto at = [](float x, float y) { return std::vector<float>{x, y}; };
+
+  NodePath alone;
+  alone.build(e, 2, seq, step, first, /*link=*/0.5, goal);  // no frame within 0.5 of another
+  EXPECT_EQ(alone.members(), 20);
+  NodePath::Step s = alone.toward(at(0.1f, 0.2f).data(), 3);
+  EXPECT_EQ(s.hops, 9);
+  EXPECT_EQ(alone.embed(s.here)[0], 0.0f);
+  EXPECT_EQ(alone.embed(s.subgoal)[0], 3.0f);  // three moves on
+  EXPECT_EQ(alone.embed(s.subgoal)[1], 0.0f);
+  s = alone.toward(at(8.0f, 0.0f).data(), 3);
+  EXPECT_EQ(s.hops, 1);
+  EXPECT_EQ(s.subgoal, goal);  // never past the goal
+  EXPECT_EQ(alone.toward(at(2.0f, 3.0f).data(), 3).hops, -1);  // the other walk: not joined
+
+  NodePath linked;
+  linked.build(e, 2, seq, step, first, /*link=*/3.5, goal);  // x and the other walk's x look alike
+  s = linked.toward(at(2.0f, 3.0f).data(), 1);
+  EXPECT_GE(s.hops, 1);
+  EXPECT_LT(s.hops, 9);  // across, then along: the links are shortcuts as well
+  EXPECT_NE(s.subgoal, s.here);
+
+  EXPECT_THROW(alone.build(e, 2, seq, step, first, 0.5, 20), core::InvalidInput);  // the goal not a member
+  EXPECT_THROW(alone.build({1.0f}, 2, {0}, {0}, {0}, 0.5, 0), core::InvalidInput);  // misshapen
+}

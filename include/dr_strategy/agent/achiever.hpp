@@ -44,6 +44,8 @@ class Achiever {
   using PlanCost = std::function<torch::Tensor(const learn::RssmState& imagined)>;
   /// L2 distance of the imagined deters to `goal_deter` [1, D].
   static PlanCost deterCost(const torch::Tensor& goal_deter);
+  /// L2 from the embedding head's prediction of each imagined state to `goal_embed` [1, E].
+  static PlanCost embedCost(learn::WorldModelImpl& model, const torch::Tensor& goal_embed);
   /// achiever.plan_target: the distance to the goal image the achiever's phase plans against:
   /// to `goal_deter` [1, D], or ("embed") of the embedding head's prediction to the encoder's
   /// embedding of the goal image `goal_image_embed` [1, E].

@@ -34,6 +34,9 @@ struct ActInfo {
   /// goal mode: L2 distance of the current frame's encoder embedding to the goal image's (how
   /// alike the two views are, by the encoder; achiever.plan_target near_embed switches on it).
   double goal_image_distance = 0.0;
+  /// route.finish path, in the achiever's phase: states from the frame's nearest state of the
+  /// goal's node to the goal's (-1: not following a path).
+  int path_hops = -1;
   bool highway_arrived = false; ///< the last highway phase ended by arriving (not by T_L)
   int route_node = -1;          ///< highway over a route graph (agent.route): the node the latent is in (-1: not routed)
   int route_hops = -1;          ///< the same: hops left to the target's node (-1: no route there)

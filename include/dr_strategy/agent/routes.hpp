@@ -80,4 +80,36 @@ class RouteFollower {
   int to_ = -1, best_ = -1, frontier_ = -1, since_ = 0, dropped_ = 0;
 };
 
+/// The last leg inside the goal's node (agent.route.finish path). A node of deters can span most
+/// of a room (the deters of one room are alike), so the achiever may take over several units
+/// from the goal, beyond its planner's sight. The node's own replay states make a finer graph:
+/// a state is joined to the next step of its window (a move the robot made) and to every state
+/// whose frame the encoder embeds within `link` (L2: the same place seen again). A path over it
+/// from the state that looks most like the current frame to the goal's state gives a subgoal a
+/// few states ahead, near enough for the embedding to steer by.
+class NodePath {
+ public:
+  /// `embeds` [m * E] the member states' embeddings; `seq` and `step` [m] their window and step
+  /// in it; `first` [m] 1 where a state starts an episode (no move into it); `goal` the member
+  /// the paths lead to.
+  void build(const std::vector<float>& embeds, int E, const std::vector<std::int64_t>& seq, const std::vector<int>& step,
+             const std::vector<std::uint8_t>& first, double link, int goal);
+  bool empty() const { return m_ == 0; }
+  int members() const { return m_; }
+  struct Step {
+    int here = -1;     ///< the member whose frame is nearest the query
+    int hops = -1;     ///< states from it to the goal's along the path (-1: not connected)
+    int subgoal = -1;  ///< the member `lookahead` states further along (the goal's at most)
+  };
+  /// The way from the frame embedded as `embed` [E].
+  Step toward(const float* embed, int lookahead) const;
+  /// Member `i`'s embedding [E].
+  const float* embed(int i) const { return &embeds_[static_cast<std::size_t>(i) * E_]; }
+
+ private:
+  int m_ = 0, E_ = 0;
+  std::vector<float> embeds_;    // [m, E]
+  std::vector<int> next_, hops_;  // [m]: the neighbour one state nearer the goal, and states to it
+};
+
 }  // namespace drs::agent
