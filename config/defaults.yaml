@@ -114,6 +114,7 @@ agent:
     goal: latent               # graph: or replay / node: the replay state whose frame looks most like it places the goal (node: its node only)
     finish: achiever           # graph, goal replay|node: or path: the last leg over the goal node's replay states (docs/options.md)
     path_lookahead: 3          # finish path: the subgoal this many states ahead
+    path_reach: 1              # finish path: the states of nodes up to this many hops into the goal's node too
     path_link: 3.0             # finish path: frames embedded within this L2 distance are one place
     hop_patience: 0            # graph: steps with no node nearer the target before the hop out of the nearest node reached is dropped and the route replanned (0: never)
   train:

@@ -404,8 +404,10 @@ struct Agent::Impl {
           if (!finish_path.empty()) {
             const NodePath::Step st = finish_path.toward(cpuRow(embed[0]).data_ptr<float>(), cfg.route.path_lookahead);
             inf.path_hops = st.hops;
-            if (st.hops > 0) {
-              auto sub = torch::from_blob(const_cast<float*>(finish_path.embed(st.subgoal)), {1, E}, torch::kFloat32).to(device);
+            if (st.hops > 0) {  // the goal's own state ahead: the goal image itself (that state is only near it)
+              auto sub = st.subgoal == finish_path.goal()
+                             ? goal_image_embed
+                             : torch::from_blob(const_cast<float*>(finish_path.embed(st.subgoal)), {1, E}, torch::kFloat32).to(device);
               cost = Achiever::embedCost(*wm->model(), sub);
             }
           }
@@ -484,12 +486,14 @@ struct Agent::Impl {
     strategy.info().goal_place = goal_place;
   }
 
-  // route.finish path: the goal node's replay states, the paths leading to `goal` (a state of it).
+  // route.finish path: the replay states of the goal's node and of the nodes route.path_reach
+  // hops from it, the paths leading to `goal` (a state of the goal's node).
   void buildPath(std::int64_t goal) {
     std::vector<std::int64_t> members;
     int goal_member = -1;
     for (std::size_t i = 0; i < route_node_of.size(); ++i) {
-      if (route_node_of[i] != goal_node) continue;
+      const int h = routes.hops(route_node_of[i], goal_node);  // the node's and those route.path_reach hops in
+      if (h < 0 || h > cfg.route.path_reach) continue;
       if (static_cast<std::int64_t>(i) == goal) goal_member = static_cast<int>(members.size());
       members.push_back(static_cast<std::int64_t>(i));
     }

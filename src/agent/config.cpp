@@ -181,6 +181,7 @@ void fields(V& v, RouteConfig& c) {
   v.choice("goal", c.goal, {"latent", "replay", "node"});
   v.choice("finish", c.finish, {"achiever", "path"});
   v.pos("path_lookahead", c.path_lookahead);
+  v.nonNeg("path_reach", c.path_reach);
   v.num("path_link", c.path_link, 0, 1e9);
   v.pos("nodes", c.nodes);
   v.pos("sequences", c.sequences);

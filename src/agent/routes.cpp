@@ -174,6 +174,7 @@ void NodePath::build(const std::vector<float>& embeds, int E, const std::vector<
     throw core::InvalidInput("NodePath::build: embeds must be m*E, seq / step / first m values and the goal a member");
   m_ = m;
   E_ = E;
+  goal_ = goal;
   embeds_ = embeds;
   std::vector<std::vector<int>> adj(m);
   {

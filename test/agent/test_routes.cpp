@@ -302,6 +302,7 @@ TEST(NodePath, LeadsAlongMovesAndAcrossLookAlikeFramesToTheGoal) {
   s = alone.toward(at(8.0f, 0.0f).data(), 3);
   EXPECT_EQ(s.hops, 1);
   EXPECT_EQ(s.subgoal, goal);  // never past the goal
+  EXPECT_EQ(alone.goal(), goal);
   EXPECT_EQ(alone.toward(at(2.0f, 3.0f).data(), 3).hops, -1);  // the other walk: not joined
 
   NodePath linked;

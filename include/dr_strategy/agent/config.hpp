@@ -192,6 +192,7 @@ struct RouteConfig {
   /// goal image (a look-alike box) is then still some states away.
   std::string finish = "achiever";
   int path_lookahead = 3;
+  int path_reach = 1;  ///< path: the states of the nodes up to this many hops into the goal's node too
   double path_link = 3.0;
 };
 

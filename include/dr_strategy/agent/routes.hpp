@@ -103,11 +103,13 @@ class NodePath {
   };
   /// The way from the frame embedded as `embed` [E].
   Step toward(const float* embed, int lookahead) const;
+  /// The member the paths lead to.
+  int goal() const { return goal_; }
   /// Member `i`'s embedding [E].
   const float* embed(int i) const { return &embeds_[static_cast<std::size_t>(i) * E_]; }
 
  private:
-  int m_ = 0, E_ = 0;
+  int m_ = 0, E_ = 0, goal_ = -1;
   std::vector<float> embeds_;    // [m, E]
   std::vector<int> next_, hops_;  // [m]: the neighbour one state nearer the goal, and states to it
 };
