@@ -36,10 +36,11 @@ agent:
     td_units: 256
     planner: gradient   # goals are reached by searching the model's imagination, not by the learned achiever
     plan_target: near_embed  # towards the goal's deter, then, once the frame looks like the goal image, its embedding
-  route: {mode: graph, goal: replay, hop_patience: 15}  # the way to the goal's node over a graph of the replay,
-                                    # not the learned highway; the goal placed by place recognition over the
-                                    # replay (its node and the achiever's deter target); a hop not made in 15
-                                    # steps is dropped and the route replanned
+  route: {mode: graph, goal: replay, hop_patience: 15, finish: path}  # the way to the goal's node over a graph
+                                    # of the replay, not the learned highway; the goal placed by place recognition
+                                    # over the replay (its node and the achiever's deter target); a hop not made in
+                                    # 15 steps is dropped and the route replanned; inside the goal's node, a path
+                                    # over its replay states to the goal's
   strategy:
     unstick: 5          # exploring: after 5 still frames, a random action held for 10 steps
   train:
