@@ -108,7 +108,7 @@ struct Agent::Impl {
   std::vector<int> route_node_of;          // [M] and their nodes
   std::vector<std::uint8_t> route_first;   // [M] and whether each starts an episode
   int route_steps = 0;                     // states kept per window (M = windows x route_steps)
-  NodePath finish_path;                    // route.finish path: over the goal node's states
+  NodePath finish_path;                    // route.finish path: over the states of the goal's node and its neighbours
   core::Image last_obs;                // agent.strategy.unstick: the previous camera image,
   int still_steps = 0;                 // the steps in a row it did not change,
   int recover_left = 0;                // the recovery's steps left

@@ -184,9 +184,9 @@ struct RouteConfig {
   /// the achiever's target stays the goal image's latent.
   std::string goal = "latent";
   /// graph, goal replay | node: how the achiever finishes in the goal's node. "achiever": its
-  /// planner straight at the goal (achiever.plan_target). "path": over a graph of the node's own
-  /// replay states (agent::NodePath: a move to the next step of a window, or frames embedded
-  /// within path_link of each other), the planner targets the embedding of the state
+  /// planner straight at the goal (achiever.plan_target). "path": over a graph of the replay
+  /// states of the goal's node and of the nodes path_reach hops into it (agent::NodePath: a move
+  /// to the next step of a window, or frames embedded within path_link of each other), the planner targets the embedding of the state
   /// path_lookahead states ahead of the one that looks most like the current frame, until that
   /// state is the goal's own (then achiever.plan_target's way). A frame that only looks like the
   /// goal image (a look-alike box) is then still some states away.

@@ -82,7 +82,8 @@ class RouteFollower {
 
 /// The last leg inside the goal's node (agent.route.finish path). A node of deters can span most
 /// of a room (the deters of one room are alike), so the achiever may take over several units
-/// from the goal, beyond its planner's sight. The node's own replay states make a finer graph:
+/// from the goal, beyond its planner's sight. The replay states of the node (and of the nodes next
+/// to it: the node's own are cut into pieces) make a finer graph:
 /// a state is joined to the next step of its window (a move the robot made) and to every state
 /// whose frame the encoder embeds within `link` (L2: the same place seen again). A path over it
 /// from the state that looks most like the current frame to the goal's state gives a subgoal a
