@@ -551,12 +551,13 @@ struct Agent::Impl {
     finish_path = NodePath{};
     route_steps = T - W;
     if (keep_embeds) {
-      for (int b = 0; b < B; ++b)
-        for (int t = W; t < T; ++t) {
-          const std::size_t k = static_cast<std::size_t>(b) * T + t;
-          route_node_of.push_back(routes.node(deters.data() + k * D));
-          route_first.push_back(first[k]);
-        }
+      if (cfg.route.finish == "path")  // each state's node, for the paths over a goal's node
+        for (int b = 0; b < B; ++b)
+          for (int t = W; t < T; ++t) {
+            const std::size_t k = static_cast<std::size_t>(b) * T + t;
+            route_node_of.push_back(routes.node(deters.data() + k * D));
+            route_first.push_back(first[k]);
+          }
       route_embeds = torch::cat(embeds, 0).reshape({-1, E}).to(device);
       route_deters = torch::from_blob(deters.data(), {B, T, D}, torch::kFloat32).slice(1, W).reshape({-1, D}).clone().to(device);
     }
