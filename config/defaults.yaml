@@ -116,6 +116,7 @@ agent:
     path_lookahead: 3          # finish path: the subgoal this many states ahead
     path_reach: 1              # finish path: the states of nodes up to this many hops into the goal's node too
     path_link: 3.0             # finish path: frames embedded within this L2 distance are one place
+    path_patience: 0           # finish path: steps without getting nearer before the frontier's edge is dropped (0: never)
     hop_patience: 0            # graph: steps with no node nearer the target before the hop out of the nearest node reached is dropped and the route replanned (0: never)
   train:
     seed_frames: 4000          # maze 1000, kitchen 2500

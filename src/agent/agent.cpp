@@ -402,7 +402,8 @@ struct Agent::Impl {
           // the goal's (a frame that only looks like the goal is elsewhere on the path).
           inf.path_hops = -1;
           if (!finish_path.empty()) {
-            const NodePath::Step st = finish_path.toward(cpuRow(embed[0]).data_ptr<float>(), cfg.route.path_lookahead);
+            const NodePath::Step st = finish_path.follow(cpuRow(embed[0]).data_ptr<float>(), cfg.route.path_lookahead,
+                                                           cfg.route.path_patience);
             inf.path_hops = st.hops;
             if (st.hops > 0) {  // the goal's own state ahead: the goal image itself (that state is only near it)
               auto sub = st.subgoal == finish_path.goal()

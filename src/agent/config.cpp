@@ -183,6 +183,7 @@ void fields(V& v, RouteConfig& c) {
   v.pos("path_lookahead", c.path_lookahead);
   v.nonNeg("path_reach", c.path_reach);
   v.num("path_link", c.path_link, 0, 1e9);
+  v.nonNeg("path_patience", c.path_patience);
   v.pos("nodes", c.nodes);
   v.pos("sequences", c.sequences);
   v.pos("min_edge", c.min_edge);

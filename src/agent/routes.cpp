@@ -176,7 +176,10 @@ void NodePath::build(const std::vector<float>& embeds, int E, const std::vector<
   E_ = E;
   goal_ = goal;
   embeds_ = embeds;
-  std::vector<std::vector<int>> adj(m);
+  best_ = frontier_ = -1;
+  since_ = dropped_ = 0;
+  std::vector<std::vector<int>>& adj = adj_;
+  adj.assign(m, {});
   {
     torch::NoGradGuard ng;
     auto x = torch::from_blob(embeds_.data(), {m, E}, torch::kFloat32);
@@ -197,15 +200,19 @@ void NodePath::build(const std::vector<float>& embeds, int E, const std::vector<
       adj[b].push_back(a);
     }
   }
-  next_.assign(m, -1);
-  hops_.assign(m, -1);
-  hops_[goal] = 0;
-  next_[goal] = goal;
-  std::deque<int> q{goal};
+  paths();
+}
+
+void NodePath::paths() {
+  next_.assign(m_, -1);
+  hops_.assign(m_, -1);
+  hops_[goal_] = 0;
+  next_[goal_] = goal_;
+  std::deque<int> q{goal_};
   while (!q.empty()) {
     const int u = q.front();
     q.pop_front();
-    for (int v : adj[u]) {
+    for (int v : adj_[u]) {
       if (hops_[v] >= 0) continue;
       hops_[v] = hops_[u] + 1;
       next_[v] = u;
@@ -228,6 +235,32 @@ NodePath::Step NodePath::toward(const float* embed, int lookahead) const {
   if (s.hops < 0) return s;
   s.subgoal = s.here;
   for (int k = 0; k < lookahead && hops_[s.subgoal] > 0; ++k) s.subgoal = next_[s.subgoal];
+  return s;
+}
+
+NodePath::Step NodePath::follow(const float* embed, int lookahead, int patience) {
+  Step s = toward(embed, lookahead);
+  if (s.hops >= 0 && (best_ < 0 || s.hops < best_)) {
+    best_ = s.hops;
+    frontier_ = s.here;
+    since_ = 0;
+  } else if (patience > 0 && ++since_ >= patience && frontier_ >= 0) {
+    const int a = frontier_, b = next_[a];
+    if (b >= 0 && b != a) {
+      auto cut = [&](int from, int to) {
+        auto& out = adj_[static_cast<std::size_t>(from)];
+        out.erase(std::remove(out.begin(), out.end(), to), out.end());
+      };
+      cut(a, b);
+      cut(b, a);
+      ++dropped_;
+      paths();
+    }
+    best_ = -1;  // progress counts from the next step on, over the paths left
+    frontier_ = -1;
+    since_ = 0;
+    s = toward(embed, lookahead);
+  }
   return s;
 }
 

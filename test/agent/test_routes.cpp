@@ -315,3 +315,49 @@ TEST(NodePath, LeadsAlongMovesAndAcrossLookAlikeFramesToTheGoal) {
   EXPECT_THROW(alone.build(e, 2, seq, step, first, 0.5, 20), core::InvalidInput);  // the goal not a member
   EXPECT_THROW(alone.build({1.0f}, 2, {0}, {0}, {0}, 0.5, 0), core::InvalidInput);  // misshapen
 }
+
+// NodePath::follow: a walk along a line ([x, 0], x = 0..9, the goal at 9) and a look-alike pair:
+// a state that looks like x = 2 whose window's next step looks like x = 8.5 (a shortcut the
+// robot cannot drive). Stuck at x = 2, follow() drops the shortcut after `patience` steps and
+// leads along the walk; patience 0 never drops.
+TEST(NodePath, FollowDropsAnEdgeNotMadeWithinPatience) {
+  std::vector<float> e;
+  std::vector<std::int64_t> seq;
+  std::vector<int> step;
+  std::vector<std::uint8_t> first;
+  for (int x = 0; x < 10; ++x) {
+    e.insert(e.end(), {static_cast<float>(x), 0.0f});
+    seq.push_back(0);
+    step.push_back(x);
+    first.push_back(x == 0);
+  }
+  for (float x : {2.0f, 8.5f}) {
+    e.insert(e.end(), {x, 1.2f});
+    seq.push_back(1);
+    step.push_back(x < 5 ? 0 : 1);
+    first.push_back(x < 5);
+  }
+  const int goal = 9;
+  const std::vector<float> at2{2.0f, 0.0f}, at3{3.0f, 0.0f};
+
+  NodePath p;
+  p.build(e, 2, seq, step, first, /*link=*/1.5, goal);
+  EXPECT_EQ(p.toward(at2.data(), 1).hops, 3);  // x = 2, the look-alike, its next step, the goal
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(p.follow(at2.data(), 1, /*patience=*/3).hops, 3);
+  EXPECT_EQ(p.dropped(), 0);
+  const NodePath::Step s = p.follow(at2.data(), 1, 3);  // the third step without progress
+  EXPECT_EQ(p.dropped(), 1);
+  EXPECT_EQ(s.hops, 7);  // along the walk
+  EXPECT_EQ(p.embed(s.subgoal)[0], 3.0f);
+  EXPECT_EQ(p.embed(s.subgoal)[1], 0.0f);
+  EXPECT_EQ(p.follow(at3.data(), 1, 3).hops, 6);  // progress again: nothing dropped
+  EXPECT_EQ(p.dropped(), 1);
+
+  NodePath never;
+  never.build(e, 2, seq, step, first, 1.5, goal);
+  for (int k = 0; k < 20; ++k) EXPECT_EQ(never.follow(at2.data(), 1, 0).hops, 3);
+  EXPECT_EQ(never.dropped(), 0);
+  p.build(e, 2, seq, step, first, 1.5, goal);  // a new build: every edge again
+  EXPECT_EQ(p.dropped(), 0);
+  EXPECT_EQ(p.toward(at2.data(), 1).hops, 3);
+}

@@ -194,6 +194,7 @@ struct RouteConfig {
   int path_lookahead = 3;
   int path_reach = 1;  ///< path: the states of the nodes up to this many hops into the goal's node too
   double path_link = 3.0;
+  int path_patience = 0;  ///< path: steps without getting nearer the goal's state before the frontier's edge is dropped (0: never)
 };
 
 /// The learner loop.

@@ -104,15 +104,26 @@ class NodePath {
   };
   /// The way from the frame embedded as `embed` [E].
   Step toward(const float* embed, int lookahead) const;
+  /// toward(), counting this step: when `patience` steps (> 0) pass without the nearest state
+  /// being fewer states from the goal's than any since build() or the last drop, the edge out of
+  /// the nearest of them (the frontier: a look-alike link to a place the robot cannot drive to
+  /// straight, or a move it cannot repeat) is dropped and the paths found again without it.
+  Step follow(const float* embed, int lookahead, int patience);
+  /// Edges dropped by follow() since build().
+  int dropped() const { return dropped_; }
   /// The member the paths lead to.
   int goal() const { return goal_; }
   /// Member `i`'s embedding [E].
   const float* embed(int i) const { return &embeds_[static_cast<std::size_t>(i) * E_]; }
 
  private:
+  void paths();  // next_ and hops_ from adj_ (breadth-first from the goal)
+
   int m_ = 0, E_ = 0, goal_ = -1;
-  std::vector<float> embeds_;    // [m, E]
-  std::vector<int> next_, hops_;  // [m]: the neighbour one state nearer the goal, and states to it
+  std::vector<float> embeds_;            // [m, E]
+  std::vector<std::vector<int>> adj_;    // [m]: moves and links, both ways
+  std::vector<int> next_, hops_;         // [m]: the neighbour one state nearer the goal, and states to it
+  int best_ = -1, frontier_ = -1, since_ = 0, dropped_ = 0;  // follow()'s progress
 };
 
 }  // namespace drs::agent
