@@ -4,7 +4,6 @@
 // trainOnEnv in train_loop.cpp (drs_agent).
 #include <algorithm>
 #include <filesystem>
-#include <optional>
 
 #include "dr_strategy/agent/episode_runner.hpp"
 #include "dr_strategy/core/error.hpp"
@@ -51,14 +50,17 @@ core::EvalReport evaluate(Agent& agent, core::Env& env, const EvalOptions& o, co
       for (const core::Goal& g : env.goals()) known += (known.empty() ? "" : ", ") + g.name;
       throw core::InvalidInput("no goal '" + name + "' in " + env.name() + " (its goals: " + known + ")");
     }
-  // A seed > 0: the trials' draws from their own stream, and learning's stream left as it was.
-  std::optional<learn::GeneratorScope> own;
-  if (o.seed > 0) own.emplace(o.seed * 2654435761ULL + 11);
   out << "evaluating " << goals.size() << " goals x " << trials << " trials, "
       << (o.max_steps > 0 ? o.max_steps : env.goalStepLimit()) << " steps each, from "
       << (near ? core::startsText(o.near_radius) + " starts (achiever only)" : "the world's start") << std::endl;
+  const std::vector<core::Goal>& all = env.goals();
   for (const core::Goal& g : goals) {
     GoalTarget target{env.renderState(g.state), g};
+    // Each goal's draws from a stream of its own (the seed and the goal's place in the world):
+    // --goals X runs X's trials of the whole evaluation, and learning's stream is left as it was.
+    const auto index = static_cast<std::uint64_t>(
+        std::find_if(all.begin(), all.end(), [&](const core::Goal& w) { return w.name == g.name; }) - all.begin());
+    learn::GeneratorScope own((o.seed + 1) * 2654435761ULL + 11 + 1000003ULL * index);
     for (int t = 0; t < trials; ++t) {
       const core::Observation start = near ? env.resetNear(g, o.near_radius, o.seed + t) : env.reset(o.seed + t);
       rep.add(g.name, g.state.pose, reachGoal(env, agent, target, start, limits));

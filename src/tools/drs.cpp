@@ -39,7 +39,8 @@ const char* kUsage = R"(usage: drs COMMAND [options]
         [--threads T] [--seed S] [--goals NAME,...] [--set agent.a.b=v]...
         every goal of the world (or those named), trials each; per-goal table, eval.json, map.png,
         landmarks.png; near:R starts every trial R units from its goal, achiever only (RUN/eval_near_R);
-        --seed S > 0: other trials (starts, and the agent's draws from a stream seeded with S)
+        --seed S: other trials (starts, and the agent's draws from a stream per goal seeded with S;
+        a goal's trials are the same with or without --goals)
   train-achiever --wm WM_RUN --out RUN [--data DIR] [--world four_rooms] [--updates 2000]
         [--eval-every 500] [--starts near:3|world] [--steps 200] [--trials 10] [--seed 0] [--threads T]
         [--set agent.a.b=v]...

@@ -222,7 +222,7 @@ TEST(EpisodeRunner, NearStartEvaluationStartsEveryTrialAtTheRadiusAchieverOnly) 
   EXPECT_EQ(w.starts(), "world");
   EXPECT_EQ(w.goals()[0].highway_trials, 3);
   EXPECT_DOUBLE_EQ(w.trials()[0].states[0].pose.x, 5);
-  // A seed > 0 gives the agent's draws a stream of their own: the same seed, the same trials.
+  // The agent's draws come from streams of their own: the same seed, the same trials.
   o.seed = 5;
   auto poses = [](const core::EvalReport& r) {
     std::vector<double> v;
@@ -247,6 +247,16 @@ TEST(EpisodeRunner, NearStartEvaluationStartsEveryTrialAtTheRadiusAchieverOnly) 
   ASSERT_EQ(one.goals().size(), 1u);
   EXPECT_EQ(one.goals()[0].name, env.goals()[1].name);
   EXPECT_EQ(one.trials().size(), 3u);
+  // ...whose trials are the whole evaluation's for that goal (a stream per goal), also at seed 0.
+  for (std::uint64_t seed : {0, 5}) {
+    o.seed = seed;
+    o.goals.clear();
+    const auto all = poses(evaluate(*agent, env, o, "", out));
+    o.goals = {env.goals()[1].name};
+    const auto second = poses(evaluate(*agent, env, o, "", out));
+    ASSERT_LT(second.size(), all.size());
+    EXPECT_EQ(std::vector<double>(all.end() - second.size(), all.end()), second) << "seed " << seed;
+  }
   o.goals = {"nowhere"};
   try {
     evaluate(*agent, env, o, "", out);

@@ -77,7 +77,8 @@ TEST(Learning, PlannerAchieverReachesNearbyGoalsOnceTheWorldModelHasLearnedTheRo
   // The cpu preset's achiever (agent.achiever.planner=gradient, world_model.compass) from near
   // starts, 1.5 units from each goal, 15 steps, on the world model of `drs train-wm` over a random
   // walk of the room: before its first update and after 2,000 (resumed). Measured (one thread,
-  // 2026-12-24, 8 goals x 4 trials): this test, success 6/32 -> 14/32, mean closest 1.17 -> 0.76.
+  // 2026-12-24, 8 goals x 4 trials): this test, success 6/32 -> 14/32, mean closest 1.17 -> 0.76
+  // (2026-12-25, a stream per goal in the evaluation: 6/32 -> 16/32, 1.26 -> 0.78).
   // By hand (drs collect, train-wm, train-achiever --updates 0; "before" after one update): seed 0
   // 5/32 -> 13/32, 1.32 -> 0.79 (1,000 updates: 10/32, 0.92); seed 1 of the walk and the model
   // 2/32 -> 15/32, 1.40 -> 0.80 (1,000: 6/32, 1.11, too close to call). About 60 s of one core.

@@ -22,10 +22,11 @@ int train(const TrainOptions& o, std::ostream& out, TrainHooks hooks = {});
 /// How an evaluation runs its trials.
 struct EvalOptions {
   int trials = 0;          ///< trials per goal (0 = the world's)
-  /// Trial t starts from reset(seed + t), or resetNear(goal, R, seed + t). A seed > 0 also
-  /// gives the agent's draws (the sampled posterior) a stream of their own seeded with it, so
-  /// that a deterministic world gives another set of trials and learning's stream is left as it
-  /// was; 0 draws from the current stream (as before: earlier evaluations' numbers).
+  /// Trial t starts from reset(seed + t), or resetNear(goal, R, seed + t). The agent's draws
+  /// (the sampled posterior, the planner's) come from a stream per goal seeded with `seed` and
+  /// the goal's place in the world: another seed gives another set of trials, a goal's trials are
+  /// the same whichever other goals run (EvalOptions::goals), and learning's stream is left as it
+  /// was. (Before 2026-12-25 the goals shared one stream, the current one for seed 0.)
   std::uint64_t seed = 0;
   /// > 0: near starts: every trial starts this many units from its goal (Env::resetNear) and the
   /// achiever drives from the first step (the achiever's rung, apart from the highway's).
