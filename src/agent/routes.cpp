@@ -244,6 +244,8 @@ NodePath::Step NodePath::follow(const float* embed, int lookahead, int patience)
     best_ = s.hops;
     frontier_ = s.here;
     since_ = 0;
+  } else if (s.subgoal == goal_) {
+    since_ = 0;  // the goal itself in sight: the last fraction is the planner's, no edge to blame
   } else if (patience > 0 && ++since_ >= patience && frontier_ >= 0) {
     const int a = frontier_, b = next_[a];
     if (b >= 0 && b != a) {

@@ -353,6 +353,9 @@ TEST(NodePath, FollowDropsAnEdgeNotMadeWithinPatience) {
   EXPECT_EQ(p.follow(at3.data(), 1, 3).hops, 6);  // progress again: nothing dropped
   EXPECT_EQ(p.dropped(), 1);
 
+  for (int k = 0; k < 10; ++k) EXPECT_EQ(p.follow(std::vector<float>{8.0f, 0.0f}.data(), 1, 3).subgoal, goal);
+  EXPECT_EQ(p.dropped(), 1);  // the goal in sight: no edge dropped however long it takes
+
   NodePath never;
   never.build(e, 2, seq, step, first, 1.5, goal);
   for (int k = 0; k < 20; ++k) EXPECT_EQ(never.follow(at2.data(), 1, 0).hops, 3);

@@ -108,6 +108,7 @@ class NodePath {
   /// being fewer states from the goal's than any since build() or the last drop, the edge out of
   /// the nearest of them (the frontier: a look-alike link to a place the robot cannot drive to
   /// straight, or a move it cannot repeat) is dropped and the paths found again without it.
+  /// Steps whose subgoal is the goal's state do not count (the goal is then in the planner's sight).
   Step follow(const float* embed, int lookahead, int patience);
   /// Edges dropped by follow() since build().
   int dropped() const { return dropped_; }
