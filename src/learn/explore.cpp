@@ -1,6 +1,8 @@
 #include "dr_strategy/learn/explore.hpp"
 
 #include <cmath>
+
+#include <ATen/Parallel.h>
 #include <vector>
 
 namespace drs::learn {
@@ -99,6 +101,75 @@ TdPairs sequenceTdPairs(const torch::Tensor& seq, int horizon, int positives, in
   return pl.gather(seq.reshape({n * steps, seq.size(2)}));
 }
 
+namespace {
+// The k-nearest mean distance of each point with its gradient written out (CPU, float), given
+// the neighbours the blocked search found: forward and backward as loops over the M k pairs,
+// without the [M, k, D] tensors (a gather, a difference, a norm and their backwards) that
+// autograd would build. d r_i / d a_i = sum_j (a_i - a_j) / (k d_ij) and d r_i / d a_j the
+// opposite, for the k neighbours j of i (a pair at distance 0 counts for nothing, as torch's norm).
+struct KnnMean : torch::autograd::Function<KnnMean> {
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& points,
+                               const torch::Tensor& idx) {
+    // The neighbours' distances again, from the points (cdist's matrix-product form loses
+    // precision between near points), accumulated in double.
+    const auto a = points.contiguous(), id = idx.contiguous();
+    const int64_t m = a.size(0), D = a.size(1), k = id.size(1);
+    auto dist = torch::empty({m, k}, a.options());
+    const float* pa = a.data_ptr<float>();
+    const int64_t* pi = id.data_ptr<int64_t>();
+    float* pd = dist.data_ptr<float>();
+    at::parallel_for(0, m, 64, [&](int64_t lo, int64_t hi) {
+      for (int64_t i = lo; i < hi; ++i)
+        for (int64_t n = 0; n < k; ++n) {
+          const float *ai = pa + i * D, *aj = pa + pi[i * k + n] * D;
+          double s = 0;
+          for (int64_t c = 0; c < D; ++c) {
+            const double v = static_cast<double>(ai[c]) - aj[c];
+            s += v * v;
+          }
+          pd[i * k + n] = static_cast<float>(std::sqrt(s));
+        }
+    });
+    auto mean = dist.mean(-1) - 1e-4;
+    ctx->save_for_backward({a, id, dist, mean});
+    return mean.clamp_min(0.0);
+  }
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grad) {
+    const auto saved = ctx->get_saved_variables();
+    const auto a = saved[0].contiguous(), idx = saved[1].contiguous(), dist = saved[2].contiguous();
+    const auto g = (grad[0] * (saved[3] >= 0).to(grad[0].dtype())).contiguous();
+    const int64_t m = a.size(0), D = a.size(1), k = idx.size(1);
+    auto out = torch::zeros_like(a);
+    const float* pa = a.data_ptr<float>();
+    const float* pd = dist.data_ptr<float>();
+    const float* pg = g.data_ptr<float>();
+    const int64_t* pi = idx.data_ptr<int64_t>();
+    float* po = out.data_ptr<float>();
+    for (int64_t i = 0; i < m; ++i) {
+      const float gi = pg[i] / static_cast<float>(k);
+      if (gi == 0.0f) continue;
+      const float* ai = pa + i * D;
+      float* oi = po + i * D;
+      for (int64_t n = 0; n < k; ++n) {
+        const float d = pd[i * k + n];
+        if (!(d > 0.0f)) continue;
+        const float w = gi / d;
+        const int64_t j = pi[i * k + n];
+        const float* aj = pa + j * D;
+        float* oj = po + j * D;
+        for (int64_t c = 0; c < D; ++c) {
+          const float v = w * (ai[c] - aj[c]);
+          oi[c] += v;
+          oj[c] -= v;
+        }
+      }
+    }
+    return {out, torch::Tensor()};
+  }
+};
+}  // namespace
+
 torch::Tensor particleReward(const torch::Tensor& points, int k, int64_t rows) {
   const int64_t m = points.size(0);
   const int64_t kk = std::min<int64_t>(k + 1, m);
@@ -111,13 +182,18 @@ torch::Tensor particleReward(const torch::Tensor& points, int k, int64_t rows) {
   {
     torch::NoGradGuard ng;
     const auto p = points.detach();
+    // Ranked by |b|^2 - 2 a.b, the squared distance less the row's own |a|^2: one matrix
+    // product per block, no square root.
+    const auto sq = p.pow(2).sum(-1).unsqueeze(0);  // [1, M]
+    const auto pt = p.t();
     std::vector<torch::Tensor> parts;
     for (int64_t r = 0; r < m; r += rows) {
-      auto d = torch::cdist(p.narrow(0, r, std::min(rows, m - r)), p);
+      auto d = torch::addmm(sq, p.narrow(0, r, std::min(rows, m - r)), pt, /*beta=*/1, /*alpha=*/-2);
       parts.push_back(std::get<1>(d.topk(kk, -1, /*largest=*/false, /*sorted=*/true)).narrow(1, 1, kk - 1));
     }
     idx = torch::cat(parts, 0);
   }
+  if (points.device().is_cpu() && points.scalar_type() == torch::kFloat32 && kk > 1) return KnnMean::apply(points, idx);
   const int64_t D = points.size(1);
   auto neighbours = points.index_select(0, idx.reshape({-1})).view({m, kk - 1, D});
   auto nearest = (neighbours - points.unsqueeze(1)).norm(2, -1);  // [M, kk - 1]

@@ -33,6 +33,23 @@ TEST(Rewards, BlockedParticleRewardGivesTheSameRewardsAndGradients) {
   EXPECT_TRUE(torch::allclose(blocked, full, 1e-5, 1e-5));
   EXPECT_TRUE(torch::allclose(blocked_in.grad(), full_in.grad(), 1e-4, 1e-5));
   EXPECT_TRUE(torch::allclose(particleReward(p, 5, 300), full.detach()));  // rows >= M: one matrix
+  // Points seen twice (a neighbour at distance 0 pulls nowhere), against the same sum in double
+  // (cdist's matrix-product form rounds the distance between a point and its twin up to ~1e-3).
+  auto q = torch::randn({500, 16});
+  q = torch::cat({q, q.slice(0, 0, 20)});
+  auto qd = q.to(torch::kDouble).requires_grad_(true), qb = q.clone().requires_grad_(true);
+  auto wq = torch::rand({q.size(0)});
+  auto rd = particleReward(qd, 7, 100);  // double: the distances through autograd
+  (rd * wq.to(torch::kDouble)).sum().backward();
+  auto rq = particleReward(qb, 7, 100);
+  (rq * wq).sum().backward();
+  EXPECT_TRUE(torch::allclose(rq.to(torch::kDouble), rd, 1e-5, 1e-5)) << (rq.to(torch::kDouble) - rd).abs().max();
+  // A third point's neighbour may be either twin (a tie): compare each pair of twins' sum.
+  auto twins = [](const torch::Tensor& g) {
+    return torch::cat({g.slice(0, 0, 20) + g.slice(0, 500, 520), g.slice(0, 20, 500)}).to(torch::kDouble);
+  };
+  EXPECT_TRUE(torch::allclose(twins(qb.grad()), twins(qd.grad()), 1e-4, 1e-5))
+      << (twins(qb.grad()) - twins(qd.grad())).abs().max();
   // The known points of ParticleRewardOnKnownPoints, one row at a time.
   auto r = particleReward(torch::tensor({{0.f}, {1.f}, {3.f}, {7.f}}), 1, 1);
   EXPECT_NEAR(r[2].item<double>(), 2.0 - 1e-4, 1e-5);
