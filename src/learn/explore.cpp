@@ -1,9 +1,9 @@
 #include "dr_strategy/learn/explore.hpp"
 
 #include <cmath>
+#include <vector>
 
 #include <ATen/Parallel.h>
-#include <vector>
 
 namespace drs::learn {
 

@@ -51,10 +51,10 @@ TdPairs sequenceTdPairs(const torch::Tensor& seq, int horizon, int positives, in
 
 /// Particle-based novelty of the highway reward: each point's mean distance to its k nearest
 /// other points, minus 1e-4, clipped at 0. points [M, D] -> [M].
-/// rows > 0 and < M: the distance matrix is taken `rows` rows at a time without gradients, to
-/// find each point's neighbours and their distances; the gradient to the points is then written
-/// out over the M k pairs (float CPU points; otherwise the neighbours' distances are computed
-/// again with autograd). Memory about rows x M + M k instead of several M x M matrices, no
+/// rows > 0 and < M: the distance matrix is taken `rows` rows at a time without gradients, only
+/// to find each point's neighbours; their distances and the gradient to the points are then
+/// written out over the M k pairs (float CPU points; otherwise the neighbours' distances are
+/// computed again with autograd). Memory about rows x M + M k instead of several M x M matrices, no
 /// M x M backward. The same neighbours, values and gradients up to float rounding.
 torch::Tensor particleReward(const torch::Tensor& points, int k, int64_t rows = 0);
 
