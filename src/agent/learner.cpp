@@ -41,25 +41,24 @@ core::EvalReport evaluate(Agent& agent, core::Env& env, const EvalOptions& o, co
   limits.max_steps = o.max_steps;
   limits.achiever_only = near;
   core::EvalReport rep(env.name(), core::startsText(o.near_radius));
-  std::vector<core::Goal> goals;
-  for (const core::Goal& g : env.goals())
-    if (o.goals.empty() || std::count(o.goals.begin(), o.goals.end(), g.name)) goals.push_back(g);
+  const std::vector<core::Goal>& all = env.goals();
+  std::vector<std::size_t> goals;  // the goals to run, by their place in the world
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (o.goals.empty() || std::count(o.goals.begin(), o.goals.end(), all[i].name)) goals.push_back(i);
   for (const std::string& name : o.goals)
-    if (std::none_of(goals.begin(), goals.end(), [&](const core::Goal& g) { return g.name == name; })) {
+    if (std::none_of(goals.begin(), goals.end(), [&](std::size_t i) { return all[i].name == name; })) {
       std::string known;
-      for (const core::Goal& g : env.goals()) known += (known.empty() ? "" : ", ") + g.name;
+      for (const core::Goal& g : all) known += (known.empty() ? "" : ", ") + g.name;
       throw core::InvalidInput("no goal '" + name + "' in " + env.name() + " (its goals: " + known + ")");
     }
   out << "evaluating " << goals.size() << " goals x " << trials << " trials, "
       << (o.max_steps > 0 ? o.max_steps : env.goalStepLimit()) << " steps each, from "
       << (near ? core::startsText(o.near_radius) + " starts (achiever only)" : "the world's start") << std::endl;
-  const std::vector<core::Goal>& all = env.goals();
-  for (const core::Goal& g : goals) {
+  for (std::size_t index : goals) {
+    const core::Goal& g = all[index];
     GoalTarget target{env.renderState(g.state), g};
     // Each goal's draws from a stream of its own (the seed and the goal's place in the world):
     // --goals X runs X's trials of the whole evaluation, and learning's stream is left as it was.
-    const auto index = static_cast<std::uint64_t>(
-        std::find_if(all.begin(), all.end(), [&](const core::Goal& w) { return w.name == g.name; }) - all.begin());
     learn::GeneratorScope own((o.seed + 1) * 2654435761ULL + 11 + 1000003ULL * index);
     for (int t = 0; t < trials; ++t) {
       const core::Observation start = near ? env.resetNear(g, o.near_radius, o.seed + t) : env.reset(o.seed + t);
