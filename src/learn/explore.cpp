@@ -28,10 +28,87 @@ torch::Tensor EnsembleImpl::loss(const torch::Tensor& x, const torch::Tensor& ta
   return (forward(x) - target.unsqueeze(0)).pow(2).mean();
 }
 
+namespace {
+// The disagreement of frozen members with its gradient to the input written out (CPU, float):
+// r_n = 1 / (M E) sum_m |p_mn - mean_m p_mn|^2 with p_m = relu(x W1_m + b1_m) W2_m + b2_m.
+// d r_n / d p_mn = 2 / (M E) (p_mn - mean) (the mean's own term sums to zero over members).
+// Autograd's formula passes a [M, N, E] tensor through memory about twenty times (the bias,
+// the ReLU, the mean, the difference, the square and each of their backwards); this makes five
+// passes: the hidden layer, the predictions, their deviations, the masked hidden gradient and
+// the input gradient.
+struct FrozenDisagreement : torch::autograd::Function<FrozenDisagreement> {
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x, const torch::Tensor& w1,
+                               const torch::Tensor& b1, const torch::Tensor& w2, const torch::Tensor& b2) {
+    const int64_t m = w1.size(0), in = w1.size(1), hid = w1.size(2), E = w2.size(2), n = x.size(0);
+    // Every member's hidden layer as one GEMM: [N, in] x [in, M H], members side by side.
+    const auto w1c = w1.permute({1, 0, 2}).reshape({in, m * hid});
+    auto h = torch::addmm(b1.reshape({m * hid}), x, w1c).clamp_min_(0.0);  // [N, M H]
+    auto dev = torch::empty({m, n, E}, x.options());
+    for (int64_t k = 0; k < m; ++k) {
+      auto out = dev[k];
+      at::addmm_out(out, b2[k], h.narrow(1, k * hid, hid), w2[k]);
+    }
+    auto r = torch::empty({n}, x.options());
+    float* pd = dev.data_ptr<float>();
+    float* pr = r.data_ptr<float>();
+    const int64_t stride = n * E;  // from one member's prediction to the next's
+    at::parallel_for(0, n, 16, [&](int64_t lo, int64_t hi) {
+      std::vector<float> mean(E);
+      for (int64_t i = lo; i < hi; ++i) {
+        float* row = pd + i * E;
+        std::fill(mean.begin(), mean.end(), 0.0f);
+        for (int64_t k = 0; k < m; ++k)
+          for (int64_t e = 0; e < E; ++e) mean[e] += row[k * stride + e];
+        for (int64_t e = 0; e < E; ++e) mean[e] /= static_cast<float>(m);
+        double s = 0;
+        for (int64_t k = 0; k < m; ++k)
+          for (int64_t e = 0; e < E; ++e) {
+            const float v = row[k * stride + e] - mean[e];
+            row[k * stride + e] = v;  // the predictions become their deviations
+            s += static_cast<double>(v) * v;
+          }
+        pr[i] = static_cast<float>(s / static_cast<double>(m * E));
+      }
+    });
+    ctx->save_for_backward({h, dev, w1c, w2});
+    return r;
+  }
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grad) {
+    const auto saved = ctx->get_saved_variables();
+    const auto &h = saved[0], &dev = saved[1], &w1c = saved[2], &w2 = saved[3];
+    const int64_t m = w2.size(0), hid = w2.size(1), E = w2.size(2), n = h.size(0);
+    auto gh = torch::empty({n, m * hid}, h.options());
+    for (int64_t k = 0; k < m; ++k) {
+      auto out = gh.narrow(1, k * hid, hid);
+      at::mm_out(out, dev[k], w2[k].t());
+    }
+    // Each row's scale (its reward's gradient), the constant and the ReLU's mask in one pass.
+    const auto g = (grad[0].contiguous() * (2.0 / static_cast<double>(m * E))).contiguous();
+    const float* pg = g.data_ptr<float>();
+    const float* ph = h.data_ptr<float>();
+    float* po = gh.data_ptr<float>();
+    const int64_t w = m * hid;
+    at::parallel_for(0, n, 16, [&](int64_t lo, int64_t hi) {
+      for (int64_t i = lo; i < hi; ++i) {
+        const float s = pg[i];
+        for (int64_t j = i * w; j < (i + 1) * w; ++j) po[j] = ph[j] > 0.0f ? s * po[j] : 0.0f;
+      }
+    });
+    return {torch::mm(gh, w1c.t()), torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor()};
+  }
+};
+}  // namespace
+
 torch::Tensor EnsembleImpl::disagreement(const torch::Tensor& x) {
   auto shape = x.sizes().vec();
   shape.pop_back();
-  auto pred = forward(x.reshape({-1, x.size(-1)}));  // [M, N, E]
+  const auto flat = x.reshape({-1, x.size(-1)});
+  const bool frozen = !torch::GradMode::is_enabled() ||
+                      !(w1.requires_grad() || b1.requires_grad() || w2.requires_grad() || b2.requires_grad());
+  if (frozen && fused && x.device().is_cpu() && x.scalar_type() == torch::kFloat32)
+    return FrozenDisagreement::apply(flat.contiguous(), w1, b1, w2, b2).reshape(shape);
+  auto pred = forward(flat);  // [M, N, E]
   // Population variance across members; written out because aten::var over the leading dim
   // of a [M, N, E] tensor is ~50x slower on CPU than these elementwise ops.
   auto dev = pred - pred.mean(0, true);

@@ -69,6 +69,33 @@ TEST(Rewards, DisagreementIsZeroWhenMembersAgree) {
   EXPECT_EQ(e->disagreement(torch::randn({2, 6, 3})).sizes(), (std::vector<int64_t>{2, 6}));
 }
 
+TEST(Rewards, FrozenDisagreementGivesAutogradsRewardsAndInputGradients) {
+  // The written-out disagreement (members frozen) against autograd's formula (fused = false),
+  // values and gradients to the input, on shapes with rows that are not a multiple of the
+  // parallel grain and a ReLU that cuts about half the hidden units.
+  for (auto [members, in, hidden, out, rows] : {std::tuple{5, 7, 16, 9, 37}, std::tuple{2, 3, 4, 1, 1}, std::tuple{3, 12, 20, 33, 200}}) {
+    torch::manual_seed(members + rows);
+    Ensemble e(members, in, hidden, out);
+    for (auto& p : e->parameters()) p.requires_grad_(false);
+    auto x0 = torch::randn({rows, in});
+    auto wgt = torch::rand({rows});
+    torch::Tensor r[2], g[2];
+    for (int ref = 0; ref < 2; ++ref) {
+      e->fused = ref == 0;
+      auto x = x0.clone().requires_grad_(true);
+      r[ref] = e->disagreement(x);
+      (r[ref] * wgt).sum().backward();
+      g[ref] = x.grad();
+    }
+    EXPECT_TRUE(torch::allclose(r[0], r[1], 1e-5, 1e-7)) << (r[0] - r[1]).abs().max();
+    EXPECT_TRUE(torch::allclose(g[0], g[1], 1e-4, 1e-6)) << (g[0] - g[1]).abs().max();
+    EXPECT_GT(g[1].abs().max().item<double>(), 0.0);
+    torch::NoGradGuard ng;  // curiosity's path: no graph at all
+    e->fused = true;
+    EXPECT_TRUE(torch::allclose(e->disagreement(x0.view({1, rows, in})).view({rows}), r[1], 1e-5, 1e-7));
+  }
+}
+
 TEST(Rewards, TemporalDistanceLabels) {
   // Trajectory embeddings that encode (t, trajectory): [H + 1 = 5, N = 3, E = 2].
   const int64_t steps = 5, n = 3;

@@ -20,10 +20,12 @@ class EnsembleImpl : public torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& x);
   /// Mean over members of the MSE to target [N, out].
   torch::Tensor loss(const torch::Tensor& x, const torch::Tensor& target);
-  /// Disagreement: variance across members, mean over dims: x [..., in] -> [...].
+  /// Disagreement: variance across members, mean over dims: x [..., in] -> [...]. With the
+  /// members frozen (or no grad) on CPU in float, a written-out forward and input gradient.
   torch::Tensor disagreement(const torch::Tensor& x);
 
   torch::Tensor w1, b1, w2, b2;
+  bool fused = true;  ///< false: always autograd's formula (the reference of the tests)
 };
 TORCH_MODULE(Ensemble);
 
