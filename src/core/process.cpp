@@ -14,8 +14,8 @@ void preferPassiveOpenMp(char** argv) {
 }
 
 void keepFreedHeapMemory() {
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, -1);
 }
 
 }  // namespace drs::core

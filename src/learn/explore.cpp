@@ -41,12 +41,23 @@ struct FrozenDisagreement : torch::autograd::Function<FrozenDisagreement> {
                                const torch::Tensor& b1, const torch::Tensor& w2, const torch::Tensor& b2) {
     const int64_t m = w1.size(0), in = w1.size(1), hid = w1.size(2), E = w2.size(2), n = x.size(0);
     // Every member's hidden layer as one GEMM: [N, in] x [in, M H], members side by side.
+    // The biases are added in the passes below: addmm's copy of a broadcast bias into its
+    // output takes longer than the product's own pass over it.
     const auto w1c = w1.permute({1, 0, 2}).reshape({in, m * hid});
-    auto h = torch::addmm(b1.reshape({m * hid}), x, w1c).clamp_min_(0.0);  // [N, M H]
+    auto h = torch::mm(x, w1c);  // [N, M H]
+    const auto bias1 = b1.contiguous(), bias2 = b2.contiguous();
+    const float* pb1 = bias1.data_ptr<float>();
+    const float* pb2 = bias2.data_ptr<float>();
+    float* ph = h.data_ptr<float>();
+    const int64_t w = m * hid;
+    at::parallel_for(0, n, 16, [&](int64_t lo, int64_t hi) {
+      for (int64_t i = lo; i < hi; ++i)
+        for (int64_t j = 0; j < w; ++j) ph[i * w + j] = std::max(ph[i * w + j] + pb1[j], 0.0f);
+    });
     auto dev = torch::empty({m, n, E}, x.options());
     for (int64_t k = 0; k < m; ++k) {
       auto out = dev[k];
-      at::addmm_out(out, b2[k], h.narrow(1, k * hid, hid), w2[k]);
+      at::mm_out(out, h.narrow(1, k * hid, hid), w2[k]);
     }
     auto r = torch::empty({n}, x.options());
     float* pd = dev.data_ptr<float>();
@@ -58,7 +69,7 @@ struct FrozenDisagreement : torch::autograd::Function<FrozenDisagreement> {
         float* row = pd + i * E;
         std::fill(mean.begin(), mean.end(), 0.0f);
         for (int64_t k = 0; k < m; ++k)
-          for (int64_t e = 0; e < E; ++e) mean[e] += row[k * stride + e];
+          for (int64_t e = 0; e < E; ++e) mean[e] += (row[k * stride + e] += pb2[k * E + e]);
         for (int64_t e = 0; e < E; ++e) mean[e] /= static_cast<float>(m);
         double s = 0;
         for (int64_t k = 0; k < m; ++k)
@@ -260,12 +271,14 @@ torch::Tensor particleReward(const torch::Tensor& points, int k, int64_t rows) {
     torch::NoGradGuard ng;
     const auto p = points.detach();
     // Ranked by |b|^2 - 2 a.b, the squared distance less the row's own |a|^2: one matrix
-    // product per block, no square root.
-    const auto sq = p.pow(2).sum(-1).unsqueeze(0);  // [1, M]
-    const auto pt = p.t();
+    // product per block, no square root, and no bias either ([a, 1] . [-2 b, |b|^2]: addmm's
+    // copy of a broadcast |b|^2 into each block took twice as long as the product).
+    const auto ones = torch::ones({m, 1}, p.options());
+    const auto a1 = torch::cat({p, ones}, 1);                                // [M, D + 1]
+    const auto b1 = torch::cat({p * -2.0, p.pow(2).sum(-1, true)}, 1).t();  // [D + 1, M]
     std::vector<torch::Tensor> parts;
     for (int64_t r = 0; r < m; r += rows) {
-      auto d = torch::addmm(sq, p.narrow(0, r, std::min(rows, m - r)), pt, /*beta=*/1, /*alpha=*/-2);
+      auto d = torch::mm(a1.narrow(0, r, std::min(rows, m - r)), b1);
       parts.push_back(std::get<1>(d.topk(kk, -1, /*largest=*/false, /*sorted=*/true)).narrow(1, 1, kk - 1));
     }
     idx = torch::cat(parts, 0);

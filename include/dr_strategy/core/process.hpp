@@ -10,11 +10,12 @@ namespace drs::core {
 /// already set or the re-exec fails.
 void preferPassiveOpenMp(char** argv);
 
-/// Makes freed heap memory stay with the process: blocks up to 32 MiB come from the heap rather
-/// than fresh mappings (M_MMAP_THRESHOLD) and the heap is given back to the system only above
-/// 1 GiB of free space at its top (M_TRIM_THRESHOLD). libtorch allocates and frees its tensors
-/// every update; with glibc's defaults each of those blocks was mapped and unmapped again, which
-/// cost about 11,000 minor page faults per agent update (about 20 after). Call early in main().
+/// Makes freed heap memory stay with the process: every block comes from the heap, never from a
+/// fresh mapping (M_MMAP_MAX 0), and the heap is never given back to the system (M_TRIM_THRESHOLD
+/// -1), so the process keeps its peak. libtorch allocates and frees its tensors every update;
+/// with glibc's defaults each large block was mapped and unmapped again, and its first writes
+/// page-faulted (a third of the time of the K-NN reward's distance blocks at paper sizes; about
+/// 11,000 minor faults per cpu-preset update). Call early in main().
 void keepFreedHeapMemory();
 
 }  // namespace drs::core
