@@ -80,6 +80,8 @@ agent:
     value_grad: true             # false: the achiever learns through its rewards only
     reinforce: 0.0               # share of REINFORCE in its actor gradient (0: dynamics, the paper)
     replay_bc: 0.0               # weight of hindsight behaviour cloning on real replay (0: the paper)
+    distill: 0.0                 # weight of cloning the gradient planner's plans in imagination (0: the paper)
+    distill_starts: 8            # distill: imagination starts planned from per update
     planner: policy              # or cem / gradient: act by searching action sequences in imagination
     plan_candidates: 64          # cem: action sequences per round (gradient: a quarter of it)
     plan_iters: 8                # gradient: Adam steps per search

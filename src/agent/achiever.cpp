@@ -98,6 +98,11 @@ std::map<std::string, double> Achiever::learn(const ImagineBatch& b, learn::Worl
     m["achiever/bc_nll"] = bc.item<double>();
     bc = cfg_.replay_bc * bc;
   }
+  if (cfg_.distill > 0) {
+    auto d = distillLoss(b, goal_deter, cond, m);
+    m["achiever/distill_nll"] = d.item<double>();
+    bc = bc.defined() ? bc + cfg_.distill * d : cfg_.distill * d;
+  }
   // Under pure REINFORCE the rollout ran without gradients: update() runs the actor again.
   for (const auto& [k, v] : ac_.update(input, reward, traj.action, &actor, bc)) m[k] = v;
   imagined_ = pred.detach();
@@ -133,6 +138,22 @@ torch::Tensor Achiever::replayCloningLoss(const ImagineBatch& b, learn::WorldMod
   return -ac_.actor->logProb(torch::tanh(mu), std, action).mean();
 }
 
+torch::Tensor Achiever::distillLoss(const ImagineBatch& b, const torch::Tensor& goal_deter, const torch::Tensor& cond,
+                                    std::map<std::string, double>& m) {
+  const std::int64_t n = std::min<std::int64_t>(cfg_.distill_starts, goal_deter.size(0));
+  const int N = std::max(1, cfg_.plan_candidates / 4), H = cfg_.goal_offset;
+  const RssmState starts{b.start.logits.slice(0, 0, n).detach(), b.start.stoch.slice(0, 0, n).detach(),
+                         b.start.deter.slice(0, 0, n).detach()};
+  const Plans p =
+      gradientPlans(b.rssm, starts, deterCost(goal_deter.slice(0, 0, n).detach().repeat_interleave(N, 0)), {});
+  m["achiever/distill_cost"] = p.cost.mean().item<double>();
+  // The states each action is taken in: the start, then the plan's first H - 1.
+  auto feat = torch::cat({b.rssm.feat(starts).unsqueeze(1), b.rssm.feat(p.states).slice(1, 0, H - 1)}, 1).detach();
+  auto goal = cond.slice(0, 0, n).detach().unsqueeze(1).expand({n, H, cond.size(1)});
+  auto [mu, std] = ac_.actor->rawDist(torch::cat({feat, goal}, -1));
+  return -ac_.actor->logProb(torch::tanh(mu), std, p.actions.clamp(-0.999, 0.999)).mean();
+}
+
 double Achiever::learnTemporalDistance(const torch::Tensor& embed, std::mt19937_64& rng) {
   torch::Tensor loss = torch::zeros({}, embed.options());
   if (cfg_.td_imagined) {
@@ -162,7 +183,7 @@ torch::Tensor sequenceCost(learn::RssmImpl& rssm, const RssmState& now, const to
 }  // namespace
 
 Achiever::PlanCost Achiever::deterCost(const torch::Tensor& goal_deter) {
-  return [goal_deter](const RssmState& s) { return (s.deter - goal_deter.unsqueeze(0)).norm(2, -1); };
+  return [goal_deter](const RssmState& s) { return (s.deter - goal_deter.unsqueeze(-2)).norm(2, -1); };
 }
 
 Achiever::PlanCost Achiever::goalCost(learn::WorldModelImpl& model, const torch::Tensor& goal_deter,
@@ -174,7 +195,7 @@ Achiever::PlanCost Achiever::goalCost(learn::WorldModelImpl& model, const torch:
 
 Achiever::PlanCost Achiever::embedCost(learn::WorldModelImpl& model, const torch::Tensor& goal_embed) {
   return [&model, goal_embed](const RssmState& s) {
-    return (model.embed_head->forward(model.rssm->feat(s)) - goal_embed.unsqueeze(0)).norm(2, -1);
+    return (model.embed_head->forward(model.rssm->feat(s)) - goal_embed.unsqueeze(-2)).norm(2, -1);
   };
 }
 
@@ -184,19 +205,31 @@ torch::Tensor Achiever::plan(learn::RssmImpl& rssm, const RssmState& now, const 
 }
 
 torch::Tensor Achiever::gradientPlan(learn::RssmImpl& rssm, const RssmState& now, const PlanCost& cost_of) {
-  // plan_candidates / 4 sequences, plan_iters Adam steps on their pre-tanh actions through the model's
-  // mode imagination (the straight-through categorical, as the actor's gradient sees it): about
-  // the compute of cem's 4 rounds of plan_candidates rollouts. Gradients go to the actions only.
+  auto plan = gradientPlans(rssm, now, cost_of, warmStart()).actions[0];
+  if (cfg_.plan_warm) warm_ = plan;
+  return plan.slice(0, 0, 1);
+}
+
+Achiever::Plans Achiever::gradientPlans(learn::RssmImpl& rssm, const RssmState& starts, const PlanCost& cost_of,
+                                        const torch::Tensor& warm) {
+  // plan_candidates / 4 sequences per start, plan_iters Adam steps on their pre-tanh actions through
+  // the model's mode imagination (the straight-through categorical, as the actor's gradient sees
+  // it): about the compute of cem's 4 rounds of plan_candidates rollouts. Gradients go to the
+  // actions only.
   const int N = std::max(1, cfg_.plan_candidates / 4), H = cfg_.goal_offset, iters = cfg_.plan_iters;
-  const std::int64_t A = rssm.actionDim();
+  const std::int64_t n = starts.deter.size(0), A = rssm.actionDim();
   torch::AutoGradMode grad_on(true);
-  auto u0 = 0.5 * learn::normalLike(torch::zeros({N, H, A}, now.deter.options()));
-  if (auto w = warmStart(); w.defined()) u0 = u0 + torch::atanh(w.clamp(-0.995, 0.995)).unsqueeze(0);
+  auto rep = [&](const torch::Tensor& t) { return t.detach().repeat_interleave(N, 0); };
+  const RssmState from{rep(starts.logits), rep(starts.stoch), rep(starts.deter)};  // start-major
+  auto u0 = 0.5 * learn::normalLike(torch::zeros({n * N, H, A}, starts.deter.options()));
+  if (warm.defined()) u0 = u0 + torch::atanh(warm.clamp(-0.995, 0.995)).unsqueeze(0);
   auto u = u0.requires_grad_(true);
   torch::optim::Adam opt({u}, torch::optim::AdamOptions(cfg_.plan_lr));
   torch::Tensor cost;
+  RssmState imagined;
   for (int i = 0; i <= iters; ++i) {
-    cost = sequenceCost(rssm, now, torch::tanh(u), cost_of);
+    imagined = rssm.imagineActions(from, torch::tanh(u), /*sample=*/false);
+    cost = cost_of(imagined).mean(1);
     if (i == iters) break;
     auto g = torch::autograd::grad({cost.sum()}, {u});
     opt.zero_grad();
@@ -204,10 +237,10 @@ torch::Tensor Achiever::gradientPlan(learn::RssmImpl& rssm, const RssmState& now
     opt.step();
   }
   torch::NoGradGuard ng;
-  const auto best = cost.argmin().item<std::int64_t>();
-  auto plan = torch::tanh(u[best]).detach();
-  if (cfg_.plan_warm) warm_ = plan;
-  return plan.slice(0, 0, 1);
+  auto best = std::get<1>(cost.view({n, N}).min(1)) + torch::arange(n, torch::TensorOptions().dtype(torch::kLong).device(u.device())) * N;
+  RssmState s = selectRows(imagined, best);
+  return {torch::tanh(u.index_select(0, best)).detach(), {s.logits.detach(), s.stoch.detach(), s.deter.detach()},
+          cost.index_select(0, best).detach()};
 }
 
 torch::Tensor Achiever::warmStart() const {

@@ -591,8 +591,16 @@ struct Agent::Impl {
   }
 
   void loadWorldModel(const std::string& path) {
-    const learn::RunConfig stored = learn::checkpointConfig(path);  // DataError: not a train-wm checkpoint
-    auto diff = learn::architectureDiff(stored.world_model, run.world_model);
+    // A train-wm checkpoint, or an agent's (its world model); DataError: neither.
+    learn::WorldModelConfig stored;
+    if (learn::CheckpointReader(path).text("format") == kFormat) {
+      core::YamlField f = core::YamlField::parse(learn::CheckpointReader(path).text("config"), path + " (stored config)");
+      learn::moveRenamedFields(f.node(), path + " (stored config)", nullptr);
+      stored = learn::parseWorldModel(f["world_model"]);
+    } else {
+      stored = learn::checkpointConfig(path).world_model;
+    }
+    auto diff = learn::architectureDiff(stored, run.world_model);
     if (!diff.empty()) {
       std::string msg = "world model was made with another architecture (checkpoint vs agent):";
       for (const auto& d : diff) msg += "\n  " + d;

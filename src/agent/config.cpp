@@ -148,6 +148,8 @@ void fields(V& v, AchieverConfig& c) {
   v.any("value_grad", c.value_grad);
   v.num("reinforce", c.reinforce, 0, 1);
   v.num("replay_bc", c.replay_bc, 0, 1e6);
+  v.num("distill", c.distill, 0, 1e6);
+  v.pos("distill_starts", c.distill_starts);
   v.choice("planner", c.planner, {"policy", "cem", "gradient"});
   v.pos("plan_candidates", c.plan_candidates);
   v.pos("plan_iters", c.plan_iters);

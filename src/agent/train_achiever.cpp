@@ -92,7 +92,7 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
       throw core::InvalidInput("train-achiever: --set " + s + ": only agent.* fields (the world model is the wm run's, frozen)");
   const core::RunDirectory wm(o.wm_run);
   if (!fs::exists(wm.checkpointPath()) || !fs::exists(wm.configPath()))
-    throw core::DataError(o.wm_run + ": no checkpoint.pt and config.yaml (a drs train-wm run directory?)");
+    throw core::DataError(o.wm_run + ": no checkpoint.pt and config.yaml (a drs train-wm or drs train run directory?)");
   std::string data = o.data;
   if (data.empty()) {
     learn::TrainWmData d;
@@ -157,7 +157,8 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
     j["within"] = r.withinShares();
     j["mean_closest"] = r.meanClosest();
     for (const char* k : {"achiever/return", "achiever/progress", "achiever/replay_progress", "achiever/std",
-                          "achiever/saturated", "achiever/bc_nll", "achiever/td_own", "achiever/td_goal",
+                          "achiever/saturated", "achiever/bc_nll", "achiever/distill_nll", "achiever/distill_cost",
+                          "achiever/td_own", "achiever/td_goal",
                           "temporal_distance/loss"})
       if (last.count(k) && std::isfinite(last[k])) j[k] = last[k];
     log << j.dump() << "\n";
@@ -192,6 +193,8 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
       << " std " << fmt(last["achiever/std"]) << " saturated " << fmt(last["achiever/saturated"])
       << " td " << fmt(last["temporal_distance/loss"]);
     if (last.count("achiever/bc_nll")) x << " bc nll " << fmt(last["achiever/bc_nll"]);
+    if (last.count("achiever/distill_nll"))
+      x << " distill nll " << fmt(last["achiever/distill_nll"]) << " plan cost " << fmt(last["achiever/distill_cost"]);
     if (last.count("achiever/td_own")) x << " td own/goal " << fmt(last["achiever/td_own"]) << "/" << fmt(last["achiever/td_goal"]);
     progress.update(static_cast<std::uint64_t>(agent.updates() - start_updates), x.str());
     if (agent.updates() % o.eval_every == 0 && agent.updates() < o.updates) {

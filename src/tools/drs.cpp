@@ -44,7 +44,8 @@ const char* kUsage = R"(usage: drs COMMAND [options]
   train-achiever --wm WM_RUN --out RUN [--data DIR] [--world four_rooms] [--updates 2000]
         [--eval-every 500] [--starts near:3|world] [--steps 200] [--trials 10] [--seed 0] [--threads T]
         [--set agent.a.b=v]...
-        the achiever alone on a frozen train-wm world model; near-start evaluations as it learns
+        the achiever alone on a frozen world model (of a train-wm run, or of a train run with
+        --data RUN/replay); near-start evaluations as it learns
         (world: from the world's start, still the achiever alone)
   fidelity --run RUN [--data DIR] [--probe-data DIR] [--out DIR] [--context 5] [--sample]
         imagination fidelity in world units (pose error, share of the true move, image MSE)

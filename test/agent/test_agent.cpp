@@ -460,7 +460,32 @@ TEST(Agent, ReplayCloningLearnsTheActionsThatReachedTheGoals) {
   EXPECT_FALSE(b.update(replay).count("achiever/bc_nll")) << "off by default (the paper)";
 }
 
-TEST(Agent, LoadWorldModelTakesATrainWmCheckpointAndRefusesOthers) {
+TEST(Agent, DistillationFitsTheGradientPlannersActions) {
+  // achiever.distill: the actor also fits the gradient planner's plans from imagination starts
+  // to their goals. Its likelihood of the plans' actions must rise with training (here from
+  // about 2.3 to about 1.7 nats while the actor also learns from its rewards).
+  auto [run, cfg] = tiny({"agent.achiever.distill=10", "agent.achiever.distill_starts=16",
+                          "agent.achiever.plan_candidates=8", "agent.achiever.plan_iters=4",
+                          "agent.actor_critic.actor_opt.lr=3.0e-3"});
+  auto replay = syntheticReplay(run.world_model.image_size, 400, 6);
+  Agent a(run, cfg);
+  for (int i = 0; i < 3; ++i) a.update(replay);
+  double first = 0, last = 0;
+  const int updates = 120;
+  for (int i = 0; i < updates; ++i) {
+    Metrics m = a.update(replay, UpdateScope::Achiever);
+    ASSERT_TRUE(m.count("achiever/distill_nll") && m.count("achiever/distill_cost"));
+    ASSERT_TRUE(std::isfinite(m["achiever/distill_nll"]));
+    if (i < 5) first += m["achiever/distill_nll"] / 5;
+    if (i >= updates - 20) last += m["achiever/distill_nll"] / 20;
+  }
+  EXPECT_LT(last, first - 0.2) << "first " << first << " last " << last;
+  auto [run0, cfg0] = tiny();
+  Agent b(run0, cfg0);
+  EXPECT_FALSE(b.update(replay).count("achiever/distill_nll")) << "off by default (the paper)";
+}
+
+TEST(Agent, LoadWorldModelTakesATrainWmOrAnAgentCheckpointAndRefusesOthers) {
   auto [run, cfg] = tiny();
   auto replay = syntheticReplay(run.world_model.image_size, 400, 6);
   const auto dir = std::filesystem::temp_directory_path();
@@ -483,7 +508,15 @@ TEST(Agent, LoadWorldModelTakesATrainWmCheckpointAndRefusesOthers) {
   } catch (const core::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("rssm.deter"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(a.loadWorldModel(agent_path), core::DataError);
+  // An agent's checkpoint gives its world model (drs train-achiever --wm AGENT_RUN).
+  Agent d(run, cfg);
+  d.loadWorldModel(agent_path);
+  const std::string d_path = (dir / "drs_wm_agent_d.pt").string();
+  d.save(d_path);
+  EXPECT_TRUE(sameParameters(*storedWorldModel(run, wm_path), *storedWorldModel(run, d_path)));
+  const std::string junk = (dir / "drs_wm_junk.pt").string();
+  std::ofstream(junk) << "not a checkpoint";
+  EXPECT_THROW(a.loadWorldModel(junk), core::DataError);
 }
 
 TEST(Agent, RefusesTheTwoFrameEncoderWithTheReason) {

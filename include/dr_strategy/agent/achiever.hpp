@@ -80,6 +80,22 @@ class Achiever {
  private:
   torch::Tensor cemPlan(learn::RssmImpl& rssm, const learn::RssmState& now, const PlanCost& cost);
   torch::Tensor gradientPlan(learn::RssmImpl& rssm, const learn::RssmState& now, const PlanCost& cost);
+  /// The gradient planner's search from each of `starts` [n, ...] at once (plan_candidates / 4
+  /// sequences each; `cost` sees the n x candidates rollouts, start-major): per start the best
+  /// sequence's actions [n, H, A], its mode-imagined states [n, H, ...] (state h follows action h)
+  /// and its cost [n]. `warm` [H, A] (or undefined): the sequences start around it.
+  struct Plans {
+    torch::Tensor actions;
+    learn::RssmState states;
+    torch::Tensor cost;
+  };
+  Plans gradientPlans(learn::RssmImpl& rssm, const learn::RssmState& starts, const PlanCost& cost,
+                      const torch::Tensor& warm);
+  /// Planner distillation (achiever.distill): the gradient planner's plans from the first
+  /// distill_starts imagination starts to their goals' deters; minus the actor's mean
+  /// log-likelihood of each plan's actions in the states the plan passes through, goal `cond`.
+  torch::Tensor distillLoss(const ImagineBatch& b, const torch::Tensor& goal_deter, const torch::Tensor& cond,
+                            std::map<std::string, double>& m);
   /// Hindsight behaviour cloning (achiever.replay_bc): minus the mean log-likelihood of the
   /// replay's actions towards the states they reached 1..goal_offset steps later.
   torch::Tensor replayCloningLoss(const ImagineBatch& b, learn::WorldModelImpl& model);

@@ -116,9 +116,9 @@ class Agent {
   /// `keep_random`: keep this agent's own random generators (an actor of a fleet takes the
   /// learner's model but goes on drawing its own landmarks and samples, not the learner's).
   void load(const std::string& path, bool keep_random = false);
-  /// Takes the world model's weights from a `drs train-wm` checkpoint (not its optimizer; every
-  /// other module stays). Throws DataError if `path` is not one, ConfigError if its world-model
-  /// architecture differs from this agent's (naming the fields).
+  /// Takes the world model's weights from a `drs train-wm` checkpoint or from an agent's (not
+  /// its optimizer; every other module stays). Throws DataError if `path` is neither, ConfigError
+  /// if its world-model architecture differs from this agent's (naming the fields).
   void loadWorldModel(const std::string& path);
   /// The merged config as YAML text (world model + agent), as saved with checkpoints.
   std::string configText() const;

@@ -103,6 +103,13 @@ struct AchieverConfig {
   /// actions did reach, learned without imagination. Only where the action changes (a decision;
   /// a held action would be cloned from the state's memory of its last action).
   double replay_bc = 0;
+  /// Weight of planner distillation (0: off, the paper). The actor also maximises the
+  /// likelihood of the gradient planner's actions (plan_candidates, plan_iters, plan_lr): each
+  /// update plans from distill_starts of the imagination starts to their goals' deters, all at
+  /// once, and the actor fits each plan's actions in the states the plan passes through, with the
+  /// same goal input. A policy that acts as the planner would, at a policy's speed.
+  double distill = 0;
+  int distill_starts = 8;
   /// How the achiever acts: "policy" (the paper: its actor) or "cem" (a yardstick, not the paper:
   /// at every step the cross-entropy method searches plan_candidates action sequences of
   /// goal_offset steps in the frozen model's imagination for the one whose deters stay nearest
