@@ -238,9 +238,7 @@ Achiever::Plans Achiever::gradientPlans(learn::RssmImpl& rssm, const RssmState& 
   }
   torch::NoGradGuard ng;
   auto best = std::get<1>(cost.view({n, N}).min(1)) + torch::arange(n, torch::TensorOptions().dtype(torch::kLong).device(u.device())) * N;
-  RssmState s = selectRows(imagined, best);
-  return {torch::tanh(u.index_select(0, best)).detach(), {s.logits.detach(), s.stoch.detach(), s.deter.detach()},
-          cost.index_select(0, best).detach()};
+  return {torch::tanh(u.index_select(0, best)), selectRows(imagined, best), cost.index_select(0, best)};
 }
 
 torch::Tensor Achiever::warmStart() const {

@@ -38,6 +38,13 @@ namespace {
 
 constexpr const char* kFormat = "dr_strategy agent checkpoint v1";
 
+// The config stored in an agent checkpoint, older checkpoints' renamed fields moved to their names.
+core::YamlField storedAgentConfig(learn::CheckpointReader& r, const std::string& path) {
+  core::YamlField stored = core::YamlField::parse(r.text("config"), path + " (stored config)");
+  learn::moveRenamedFields(stored.node(), path + " (stored config)", nullptr);
+  return stored;
+}
+
 // The pose recorded with step `k` of a replay batch (core::stateVector: x, y, yaw first); none
 // where the replay keeps no truth or this step's is unknown.
 std::optional<core::Pose2> recordedPose(const core::ReplayBatch& b, std::size_t k) {
@@ -591,12 +598,12 @@ struct Agent::Impl {
   }
 
   void loadWorldModel(const std::string& path) {
-    // A train-wm checkpoint, or an agent's (its world model); DataError: neither.
+    // An agent's checkpoint (its world model) or a train-wm one; DataError: neither.
+    learn::CheckpointReader r(path);
     learn::WorldModelConfig stored;
-    if (learn::CheckpointReader(path).text("format") == kFormat) {
-      core::YamlField f = core::YamlField::parse(learn::CheckpointReader(path).text("config"), path + " (stored config)");
-      learn::moveRenamedFields(f.node(), path + " (stored config)", nullptr);
-      stored = learn::parseWorldModel(f["world_model"]);
+    if (r.text("format") == kFormat) {
+      const core::YamlField agent_cfg = storedAgentConfig(r, path);
+      stored = learn::parseWorldModel(agent_cfg["world_model"]);
     } else {
       stored = learn::checkpointConfig(path).world_model;
     }
@@ -606,7 +613,6 @@ struct Agent::Impl {
       for (const auto& d : diff) msg += "\n  " + d;
       throw core::ConfigError(path, msg);
     }
-    learn::CheckpointReader r(path);
     r.module("world_model", *wm->model());
     wm->model()->to(device);
     has_latent = false;
@@ -616,8 +622,7 @@ struct Agent::Impl {
     const std::mt19937_64 own_rng = rng, own_wm_rng = wm->rng();
     learn::CheckpointReader r(path);
     if (r.text("format") != kFormat) throw core::DataError(path + ": not a dr_strategy agent checkpoint");
-    core::YamlField stored = core::YamlField::parse(r.text("config"), path + " (stored config)");
-    learn::moveRenamedFields(stored.node(), path + " (stored config)", nullptr);  // older checkpoints
+    const core::YamlField stored = storedAgentConfig(r, path);
     auto diff = learn::architectureDiff(learn::parseWorldModel(stored["world_model"]), run.world_model);
     auto adiff = agentArchitectureDiff(parseAgent(stored["agent"]), cfg);
     diff.insert(diff.end(), adiff.begin(), adiff.end());

@@ -33,9 +33,9 @@ namespace {
 // r_n = 1 / (M E) sum_m |p_mn - mean_m p_mn|^2 with p_m = relu(x W1_m + b1_m) W2_m + b2_m.
 // d r_n / d p_mn = 2 / (M E) (p_mn - mean) (the mean's own term sums to zero over members).
 // Autograd's formula passes a [M, N, E] tensor through memory about twenty times (the bias,
-// the ReLU, the mean, the difference, the square and each of their backwards); this makes five
-// passes: the hidden layer, the predictions, their deviations, the masked hidden gradient and
-// the input gradient.
+// the ReLU, the mean, the difference, the square and each of their backwards); besides its four
+// matrix products this makes three passes: the hidden layer's bias and ReLU, the predictions'
+// bias and deviations, and the hidden gradient's scale and mask.
 struct FrozenDisagreement : torch::autograd::Function<FrozenDisagreement> {
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x, const torch::Tensor& w1,
                                const torch::Tensor& b1, const torch::Tensor& w2, const torch::Tensor& b2) {
