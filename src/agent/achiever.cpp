@@ -144,12 +144,25 @@ torch::Tensor Achiever::distillLoss(const ImagineBatch& b, const torch::Tensor& 
   const int N = std::max(1, cfg_.plan_candidates / 4), H = cfg_.goal_offset;
   const RssmState starts{b.start.logits.slice(0, 0, n).detach(), b.start.stoch.slice(0, 0, n).detach(),
                          b.start.deter.slice(0, 0, n).detach()};
-  const Plans p =
-      gradientPlans(b.rssm, starts, deterCost(goal_deter.slice(0, 0, n).detach().repeat_interleave(N, 0)), {});
+  const auto goal_in = cond.slice(0, 0, n).detach();
+  const auto target = goal_deter.slice(0, 0, n).detach();
+  // The actor's own mean actions from the starts (mode imagination, [n, H, A]) and what they cost:
+  // how much the search improves on the actor, and how far its plans lie from what it does.
+  torch::Tensor own;
+  {
+    torch::NoGradGuard ng;
+    auto tr = b.rssm.imagine(
+        starts, [&](const torch::Tensor& f) { return ac_.act(torch::cat({f, goal_in}, -1), false); }, H, false);
+    own = tr.action.slice(0, 1, H + 1).transpose(0, 1).contiguous();
+    m["achiever/distill_own_cost"] =
+        (tr.state.deter.slice(0, 1, H + 1) - target.unsqueeze(0)).norm(2, -1).mean().item<double>();
+  }
+  const Plans p = gradientPlans(b.rssm, starts, deterCost(target.repeat_interleave(N, 0)), {});
   m["achiever/distill_cost"] = p.cost.mean().item<double>();
+  m["achiever/distill_shift"] = (p.actions - own).abs().mean().item<double>();
   // The states each action is taken in: the start, then the plan's first H - 1.
   auto feat = torch::cat({b.rssm.feat(starts).unsqueeze(1), b.rssm.feat(p.states).slice(1, 0, H - 1)}, 1).detach();
-  auto goal = cond.slice(0, 0, n).detach().unsqueeze(1).expand({n, H, cond.size(1)});
+  auto goal = goal_in.unsqueeze(1).expand({n, H, cond.size(1)});
   auto [mu, std] = ac_.actor->rawDist(torch::cat({feat, goal}, -1));
   return -ac_.actor->logProb(torch::tanh(mu), std, p.actions.clamp(-0.999, 0.999)).mean();
 }

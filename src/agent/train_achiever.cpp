@@ -158,6 +158,7 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
     j["mean_closest"] = r.meanClosest();
     for (const char* k : {"achiever/return", "achiever/progress", "achiever/replay_progress", "achiever/std",
                           "achiever/saturated", "achiever/bc_nll", "achiever/distill_nll", "achiever/distill_cost",
+                          "achiever/distill_own_cost", "achiever/distill_shift",
                           "achiever/td_own", "achiever/td_goal",
                           "temporal_distance/loss"})
       if (last.count(k) && std::isfinite(last[k])) j[k] = last[k];
@@ -194,7 +195,8 @@ int trainAchiever(const AchieverRunOptions& o, std::ostream& out) {
       << " td " << fmt(last["temporal_distance/loss"]);
     if (last.count("achiever/bc_nll")) x << " bc nll " << fmt(last["achiever/bc_nll"]);
     if (last.count("achiever/distill_nll"))
-      x << " distill nll " << fmt(last["achiever/distill_nll"]) << " plan cost " << fmt(last["achiever/distill_cost"]);
+      x << " distill nll " << fmt(last["achiever/distill_nll"]) << " plan cost " << fmt(last["achiever/distill_cost"])
+        << " own cost " << fmt(last["achiever/distill_own_cost"]) << " shift " << fmt(last["achiever/distill_shift"]);
     if (last.count("achiever/td_own")) x << " td own/goal " << fmt(last["achiever/td_own"]) << "/" << fmt(last["achiever/td_goal"]);
     progress.update(static_cast<std::uint64_t>(agent.updates() - start_updates), x.str());
     if (agent.updates() % o.eval_every == 0 && agent.updates() < o.updates) {

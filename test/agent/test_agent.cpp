@@ -470,16 +470,20 @@ TEST(Agent, DistillationFitsTheGradientPlannersActions) {
   auto replay = syntheticReplay(run.world_model.image_size, 400, 6);
   Agent a(run, cfg);
   for (int i = 0; i < 3; ++i) a.update(replay);
-  double first = 0, last = 0;
+  double first = 0, last = 0, plan = 0, own = 0;
   const int updates = 120;
   for (int i = 0; i < updates; ++i) {
     Metrics m = a.update(replay, UpdateScope::Achiever);
-    ASSERT_TRUE(m.count("achiever/distill_nll") && m.count("achiever/distill_cost"));
+    ASSERT_TRUE(m.count("achiever/distill_nll") && m.count("achiever/distill_cost") &&
+                m.count("achiever/distill_own_cost") && m.count("achiever/distill_shift"));
     ASSERT_TRUE(std::isfinite(m["achiever/distill_nll"]));
     if (i < 5) first += m["achiever/distill_nll"] / 5;
     if (i >= updates - 20) last += m["achiever/distill_nll"] / 20;
+    plan += m["achiever/distill_cost"] / updates;
+    own += m["achiever/distill_own_cost"] / updates;
   }
   EXPECT_LT(last, first - 0.2) << "first " << first << " last " << last;
+  EXPECT_LT(plan, own) << "the search improves on the actor's own actions";
   auto [run0, cfg0] = tiny();
   Agent b(run0, cfg0);
   EXPECT_FALSE(b.update(replay).count("achiever/distill_nll")) << "off by default (the paper)";
