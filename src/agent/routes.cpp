@@ -134,34 +134,25 @@ void RouteGraph::drop(int from, int to) {
 void RouteFollower::reset(const RouteGraph& graph) {
   graph_ = &graph;
   live_ = graph;
-  to_ = best_ = frontier_ = -1;
-  since_ = dropped_ = 0;
+  to_ = -1;
+  dropped_ = 0;
+  watch_.restart();
 }
 
 int RouteFollower::hop(int here, int to) {
-  auto restart = [&] {  // progress is counted from here on
-    best_ = live_.hops(here, to);
-    frontier_ = here;
-    since_ = 0;
-  };
   if (to != to_) {  // a new target: every edge again
     if (dropped_ > 0) live_ = *graph_;
     to_ = to;
     dropped_ = 0;
-    restart();
+    watch_.restart(live_.hops(here, to), here);
   }
-  const int left = live_.hops(here, to);
-  if (left >= 0 && (best_ < 0 || left < best_)) {
-    restart();
-  } else if (patience_ > 0 && ++since_ >= patience_) {
-    // The hop not made is the frontier's (where the way got nearest), wherever the agent has been
-    // pushed back to since.
-    const int next = live_.nextHop(frontier_, to);
-    if (next >= 0 && next != frontier_) {
-      live_.drop(frontier_, next);
+  if (watch_.stalled(live_.hops(here, to), here, patience_)) {
+    const int next = live_.nextHop(watch_.frontier, to);
+    if (next >= 0 && next != watch_.frontier) {
+      live_.drop(watch_.frontier, next);
       ++dropped_;
     }
-    restart();
+    watch_.restart(live_.hops(here, to), here);  // progress is counted from here on
   }
   return live_.nextHop(here, to);
 }
@@ -176,8 +167,8 @@ void NodePath::build(const std::vector<float>& embeds, int E, const std::vector<
   E_ = E;
   goal_ = goal;
   embeds_ = embeds;
-  best_ = frontier_ = -1;
-  since_ = dropped_ = 0;
+  dropped_ = 0;
+  watch_.restart();
   std::vector<std::vector<int>>& adj = adj_;
   adj.assign(m, {});
   {
@@ -240,30 +231,21 @@ NodePath::Step NodePath::toward(const float* embed, int lookahead) const {
 
 NodePath::Step NodePath::follow(const float* embed, int lookahead, int patience) {
   Step s = toward(embed, lookahead);
-  if (s.hops >= 0 && (best_ < 0 || s.hops < best_)) {
-    best_ = s.hops;
-    frontier_ = s.here;
-    since_ = 0;
-  } else if (s.subgoal == goal_) {
-    since_ = 0;  // the goal itself in sight: the last fraction is the planner's, no edge to blame
-  } else if (patience > 0 && ++since_ >= patience && frontier_ >= 0) {
-    const int a = frontier_, b = next_[a];
-    if (b >= 0 && b != a) {
-      auto cut = [&](int from, int to) {
-        auto& out = adj_[static_cast<std::size_t>(from)];
-        out.erase(std::remove(out.begin(), out.end(), to), out.end());
-      };
-      cut(a, b);
-      cut(b, a);
-      ++dropped_;
-      paths();
-    }
-    best_ = -1;  // progress counts from the next step on, over the paths left
-    frontier_ = -1;
-    since_ = 0;
-    s = toward(embed, lookahead);
+  // The goal itself in sight: the last fraction is the planner's, no edge to blame.
+  if (!watch_.stalled(s.hops, s.here, patience, s.subgoal == goal_)) return s;
+  const int a = watch_.frontier, b = next_[a];
+  if (b >= 0 && b != a) {
+    auto cut = [&](int from, int to) {
+      auto& out = adj_[static_cast<std::size_t>(from)];
+      out.erase(std::remove(out.begin(), out.end(), to), out.end());
+    };
+    cut(a, b);
+    cut(b, a);
+    ++dropped_;
+    paths();
   }
-  return s;
+  watch_.restart();  // progress counts from the next step on, over the paths left
+  return toward(embed, lookahead);
 }
 
 }  // namespace drs::agent

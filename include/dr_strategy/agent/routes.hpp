@@ -52,6 +52,26 @@ class RouteGraph {
   std::vector<int> next_, hops_;       // [K, K]
 };
 
+/// Progress along a way of hops to a target, for dropping the hop that is not made: the fewest
+/// hops left seen since the last restart, where that was (the frontier: where the way stopped,
+/// wherever the agent has been pushed back to since) and the steps since.
+struct StallWatch {
+  int best = -1, frontier = -1, since = 0;
+  /// Progress counts from a way of `hops` hops at `here` (-1, -1: from the next step's).
+  void restart(int hops = -1, int here = -1) { best = hops, frontier = here, since = 0; }
+  /// Counts one step, `hops` left (-1: no way) at `here`: true when `patience` (> 0) steps in a
+  /// row have not come nearer than the best (the frontier's hop is then the one not made).
+  /// `exempt`: a step that does not come nearer but does not count either.
+  bool stalled(int hops, int here, int patience, bool exempt = false) {
+    if (hops >= 0 && (best < 0 || hops < best)) {
+      restart(hops, here);
+      return false;
+    }
+    if (exempt) since = 0;
+    return !exempt && patience > 0 && ++since >= patience && frontier >= 0;
+  }
+};
+
 /// The way to one target over a graph, dropping hops that are not made (agent.route.hop_patience):
 /// a replay edge says the robot once stepped from one node to the next, not that the planner can
 /// drive it there from anywhere in the node. When `patience` steps pass without the agent entering
@@ -77,7 +97,8 @@ class RouteFollower {
   const RouteGraph* graph_ = nullptr;
   RouteGraph live_;  // the graph less the dropped edges
   int patience_;
-  int to_ = -1, best_ = -1, frontier_ = -1, since_ = 0, dropped_ = 0;
+  int to_ = -1, dropped_ = 0;
+  StallWatch watch_;
 };
 
 /// The last leg inside the goal's node (agent.route.finish path). A node of deters can span most
@@ -124,7 +145,8 @@ class NodePath {
   std::vector<float> embeds_;            // [m, E]
   std::vector<std::vector<int>> adj_;    // [m]: moves and links, both ways
   std::vector<int> next_, hops_;         // [m]: the neighbour one state nearer the goal, and states to it
-  int best_ = -1, frontier_ = -1, since_ = 0, dropped_ = 0;  // follow()'s progress
+  int dropped_ = 0;
+  StallWatch watch_;  // follow()'s progress
 };
 
 }  // namespace drs::agent
