@@ -17,10 +17,18 @@ core::ReplayBuffer spriteReplay() {
   test::fillSpriteWorld(rb, 600, 7);
   return rb;
 }
+// A directory of this process's own, removed with everything in it when the process ends.
+struct TmpDir {
+  fs::path path = fs::temp_directory_path() / ("drs_test_ckpt_" + std::to_string(::getpid()));
+  TmpDir() { fs::create_directories(path); }
+  ~TmpDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
 std::string tmpPath(const std::string& name) {
-  auto d = fs::temp_directory_path() / ("drs_test_ckpt_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return (d / name).string();
+  static const TmpDir dir;
+  return (dir.path / name).string();
 }
 void expectSameParameters(WorldModelTrainer& a, WorldModelTrainer& b) {
   auto pa = a.model()->named_parameters(), pb = b.model()->named_parameters();
