@@ -605,7 +605,7 @@ struct Agent::Impl {
       const core::YamlField agent_cfg = storedAgentConfig(r, path);
       stored = learn::parseWorldModel(agent_cfg["world_model"]);
     } else {
-      stored = learn::checkpointConfig(path).world_model;
+      stored = learn::checkpointConfig(r, path).world_model;
     }
     auto diff = learn::architectureDiff(stored, run.world_model);
     if (!diff.empty()) {

@@ -60,6 +60,10 @@ void WorldModelTrainer::save(const std::string& path) const {
 
 RunConfig checkpointConfig(const std::string& path) {
   CheckpointReader r(path);
+  return checkpointConfig(r, path);
+}
+
+RunConfig checkpointConfig(CheckpointReader& r, const std::string& path) {
   if (r.text("format") != kFormat) throw core::DataError(path + ": not a world-model checkpoint");
   core::YamlField f = core::YamlField::parse(r.text("config"), path + " (stored config)");
   RunConfig c;
@@ -73,14 +77,14 @@ RunConfig checkpointConfig(const std::string& path) {
 }
 
 void WorldModelTrainer::load(const std::string& path) {
-  const RunConfig stored = checkpointConfig(path);
+  CheckpointReader r(path);
+  const RunConfig stored = checkpointConfig(r, path);
   auto diff = architectureDiff(stored.world_model, config_.world_model);
   if (!diff.empty()) {
     std::string msg = "checkpoint was made with another architecture (checkpoint vs current):";
     for (const auto& d : diff) msg += "\n  " + d;
     throw core::ConfigError(path, msg);
   }
-  CheckpointReader r(path);
   r.module("world_model", *model_);
   model_->to(device_);
   r.optimizer("world_model", *opt_);

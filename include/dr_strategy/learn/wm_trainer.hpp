@@ -68,5 +68,7 @@ class WorldModelTrainer {
 
 /// The config stored in a checkpoint (for tools that inspect a run).
 RunConfig checkpointConfig(const std::string& path);
+/// The same from a reader already open on `path` (DataError: not a world-model checkpoint).
+RunConfig checkpointConfig(CheckpointReader& r, const std::string& path);
 
 }  // namespace drs::learn
