@@ -46,7 +46,9 @@ def reach_by_service(image, max_steps=0, reach_distance=0.0, timeout=30.0):
 def reach_by_action(image, max_steps=0, reach_distance=0.0, feedback=None, timeout=30.0):
     """Sends the reach_goal_image action goal and waits; returns (goal state, result).
 
-    `feedback(msg)` is called with every feedback message (phase, step, landmark, distance, pose).
+    `feedback(msg)` is called with every feedback message (phase, step, landmark, distance, pose)
+    that arrives before the result: feedback and result travel on separate topics, and actionlib's
+    client drops feedback that comes after the result, so the last steps' may be missing.
     """
     client = actionlib.SimpleActionClient("reach_goal_image", ReachGoalImageAction)
     if not client.wait_for_server(rospy.Duration(timeout)):

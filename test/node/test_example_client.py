@@ -31,18 +31,16 @@ class ExampleClient(unittest.TestCase):
     def test_action_gives_feedback_every_step(self):
         image = client.render_goal("simulator", pose=Pose2D(x=7.0, y=7.0, theta=0.0))
         feedback = []
-        state, result = client.reach_by_action(image, max_steps=4, reach_distance=-1.0, feedback=feedback.append)
+        # Feedback and result are separate topics, and actionlib's client drops the feedback that
+        # arrives after the result: with a handful of steps on a loaded machine all of it can
+        # (it did at 4 steps beside an evaluation on both cores), so the goal runs 20 steps.
+        state, result = client.reach_by_action(image, max_steps=20, reach_distance=-1.0, feedback=feedback.append)
         self.assertEqual(state, GoalStatus.SUCCEEDED)
-        self.assertEqual(result.steps, 4)
-        # Feedback and result are separate topics: the result may come first, so wait a little for
-        # the feedback still in flight (the last ones may not have arrived even then).
-        deadline = rospy.Time.now() + rospy.Duration(2.0)
-        while not feedback and rospy.Time.now() < deadline:
-            rospy.sleep(0.05)
+        self.assertEqual(result.steps, 20)
         steps = [f.step for f in feedback]
         self.assertTrue(steps)
         self.assertEqual(steps, sorted(steps))
-        self.assertLessEqual(steps[-1], 4)
+        self.assertLessEqual(steps[-1], 20)
         self.assertTrue(all(f.phase in ("highway", "achiever") for f in feedback))
 
     def test_a_pose_inside_a_wall_is_refused_with_the_reason(self):
