@@ -14,6 +14,7 @@
 // dr_strategy/landmark_images).
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 
 #include <actionlib/client/simple_action_client.h>
@@ -81,33 +82,44 @@ int main(int argc, char** argv) {
         rs.request.near_goal = static_cast<int>(gi);
         if (!ros::service::call(reset_srv, rs) || !rs.response.success)
           throw std::runtime_error(reset_srv + " failed: " + rs.response.message);
-        drs::core::TrialRecord tr;
-        tr.states.push_back(drs::core::WorldState{drs::node::fromPoseMsg(rs.response.observation.pose), {}});
-        tr.phases.push_back(near > 0 ? drs::core::Phase::Achiever : drs::core::Phase::Highway);
-        std::mutex m;
-        int success_step = -1;
+        // A trial's record lives as long as its feedback callback may run: feedback travels on its
+        // own topic and can arrive after the result (the spinner thread then finds it done).
+        struct Trial {
+          std::mutex m;
+          drs::core::TrialRecord tr;
+          int success_step = -1;
+          bool done = false;
+        };
+        auto trial = std::make_shared<Trial>();
+        trial->tr.states.push_back(drs::core::WorldState{drs::node::fromPoseMsg(rs.response.observation.pose), {}});
+        trial->tr.phases.push_back(near > 0 ? drs::core::Phase::Achiever : drs::core::Phase::Highway);
         dr_strategy::ReachGoalImageGoal goal;
         goal.goal = g.image;
         goal.max_steps = max_steps;
         goal.reach_distance = -1;  // run until ground-truth success or the step limit
         goal.achiever_only = near > 0;
-        ac.sendGoal(goal, {}, {}, [&](const dr_strategy::ReachGoalImageFeedbackConstPtr& fb) {
-          std::lock_guard<std::mutex> l(m);
-          if (success_step >= 0) return;
+        const double l1 = R.position_l1, heading_deg = R.heading_deg;
+        ac.sendGoal(goal, {}, {}, [trial, gp, l1, heading_deg, &ac](const dr_strategy::ReachGoalImageFeedbackConstPtr& fb) {
+          std::lock_guard<std::mutex> l(trial->m);
+          if (trial->done || trial->success_step >= 0) return;
           const drs::core::Pose2 p = drs::node::fromPoseMsg(fb->pose);
-          tr.states.push_back(drs::core::WorldState{p, {}});
-          tr.phases.push_back(fb->phase == "highway" ? drs::core::Phase::Highway : drs::core::Phase::Achiever);
-          if (drs::core::poseSuccess(gp, p, R.position_l1, R.heading_deg)) {
-            success_step = fb->step;
+          trial->tr.states.push_back(drs::core::WorldState{p, {}});
+          trial->tr.phases.push_back(fb->phase == "highway" ? drs::core::Phase::Highway : drs::core::Phase::Achiever);
+          if (drs::core::poseSuccess(gp, p, l1, heading_deg)) {
+            trial->success_step = fb->step;
             ac.cancelGoal();
           }
         });
         ac.waitForResult(ros::Duration(0));
         const auto state = ac.getState();
         const auto res = ac.getResult();
+        std::unique_lock<std::mutex> l(trial->m);
+        trial->done = true;
+        drs::core::TrialRecord tr = std::move(trial->tr);
+        const int success_step = trial->success_step;
+        l.unlock();
         if (state == actionlib::SimpleClientGoalState::ABORTED || state == actionlib::SimpleClientGoalState::REJECTED)
           throw std::runtime_error("goal " + g.name + " aborted: " + (res ? res->message : state.getText()));
-        std::lock_guard<std::mutex> l(m);
         tr.success = success_step >= 0;
         tr.steps = tr.success ? success_step : res ? res->steps : static_cast<int>(tr.states.size()) - 1;
         tr.highway_arrived = res && res->highway_arrived;
