@@ -127,14 +127,15 @@ TEST(AgentNode, BadGoalImagesAreRefusedAndTheNodeKeepsServing) {
 
 TEST(AgentNode, ActionGivesFeedbackAndCanBePreempted) {
   ros::NodeHandle nh;
+  // Declared before the client, so that they outlive it: feedback may still arrive until it is gone.
+  std::atomic<int> feedback{0}, last_step{0};
+  std::atomic<bool> phase_ok{true};
   Client ac(nh, "reach_goal_image", true);
   ASSERT_TRUE(ac.waitForServer(ros::Duration(30)));
   dr_strategy::ReachGoalImageGoal g;
   g.goal = goalImage(2);
   g.max_steps = 100000;
   g.reach_distance = -1;
-  std::atomic<int> feedback{0}, last_step{0};
-  std::atomic<bool> phase_ok{true};
   ac.sendGoal(g, {}, {}, [&](const dr_strategy::ReachGoalImageFeedbackConstPtr& fb) {
     ++feedback;
     last_step = fb->step;
